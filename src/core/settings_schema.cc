@@ -1,0 +1,73 @@
+// Copyright (c) 2026, the motionslam developers. BSD-3-Clause.
+// The table of every settings key. A module that reads a new key adds it here (with type,
+// default, range and a one-line meaning), which is what makes unknown keys detectable and the
+// effective settings printable.
+#include <algorithm>
+
+#include "motionslam/core/settings.h"
+
+namespace motionslam {
+namespace {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+KeySpec number(const std::string& key, ValueKind kind, const std::string& def, double lo,
+               double hi, const std::string& doc) {
+  return KeySpec{key, kind, def, false, lo, hi, {}, doc};
+}
+KeySpec required_real(const std::string& key, double lo, double hi, const std::string& doc) {
+  return KeySpec{key, ValueKind::Real, "", true, lo, hi, {}, doc};
+}
+}  // namespace
+
+const std::vector<KeySpec>& settings_schema() {
+  using K = ValueKind;
+  static const std::vector<KeySpec> schema = {
+      // ---- ORB-SLAM2 keys (same names, same meaning) ----
+      required_real("Camera.fx", 1e-6, 1e6, "focal length x (pixels)"),
+      required_real("Camera.fy", 1e-6, 1e6, "focal length y (pixels)"),
+      required_real("Camera.cx", -1e6, 1e6, "principal point x (pixels)"),
+      required_real("Camera.cy", -1e6, 1e6, "principal point y (pixels)"),
+      number("Camera.k1", K::Real, "0", -kInf, kInf, "radial distortion k1"),
+      number("Camera.k2", K::Real, "0", -kInf, kInf, "radial distortion k2"),
+      number("Camera.p1", K::Real, "0", -kInf, kInf, "tangential distortion p1"),
+      number("Camera.p2", K::Real, "0", -kInf, kInf, "tangential distortion p2"),
+      number("Camera.k3", K::Real, "0", -kInf, kInf, "radial distortion k3"),
+      number("Camera.width", K::Int, "640", 16, 16384, "image width (pixels)"),
+      number("Camera.height", K::Int, "480", 16, 16384, "image height (pixels)"),
+      number("Camera.fps", K::Real, "30", 0.1, 1000, "frame rate (frames/s)"),
+      required_real("Camera.bf", 1e-6, 1e7,
+                    "virtual stereo baseline times fx (m * pixels), for u_r = u - bf / z"),
+      number("Camera.RGB", K::Int, "1", 0, 1,
+             "1: colour handed over through the API is RGB, 0: BGR (files are read as BGR)"),
+      number("ThDepth", K::Real, "40", 1e-3, 1e4,
+             "close/far depth threshold in baselines (close if z < ThDepth * bf / fx)"),
+      number("DepthMapFactor", K::Real, "5000", 1e-6, 1e7,
+             "raw depth units per metre (TUM 5000, 7-Scenes 1000)"),
+      number("ORBextractor.nFeatures", K::Int, "1000", 16, 100000, "ORB features per image"),
+      number("ORBextractor.scaleFactor", K::Real, "1.2", 1.001, 4.0, "pyramid scale factor"),
+      number("ORBextractor.nLevels", K::Int, "8", 1, 32, "pyramid levels"),
+      number("ORBextractor.iniThFAST", K::Int, "20", 1, 255, "FAST threshold, first try"),
+      number("ORBextractor.minThFAST", K::Int, "7", 1, 255, "FAST threshold, fallback"),
+      // ---- motionslam's own sections ----
+      number("System.Deterministic", K::Bool, "0", 0, 1,
+             "1: run mapping and loop closing in order on the calling thread, so that the same "
+             "input gives a bit-identical trajectory"),
+      number("System.Seed", K::Int, "0", 0, 4294967295.0,
+             "seed of every random choice (RANSAC, sampling)"),
+  };
+  return schema;
+}
+
+const KeySpec* find_key_spec(const std::string& key) {
+  const auto& s = settings_schema();
+  auto it = std::find_if(s.begin(), s.end(), [&](const KeySpec& k) { return k.key == key; });
+  return it == s.end() ? nullptr : &*it;
+}
+
+const std::vector<std::string>& own_sections() {
+  static const std::vector<std::string> sections = {
+      "System", "Filters", "Perception", "MobileObjects", "Planes", "Lcm", "Viz", "Loop"};
+  return sections;
+}
+
+}  // namespace motionslam
