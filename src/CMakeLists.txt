@@ -1,5 +1,7 @@
-motionslam_add_module(core
-  SOURCES core/error.cc core/se3.cc core/random.cc core/timing.cc core/atomic_file.cc
-          core/settings.cc core/settings_schema.cc core/camera.cc
-  PUBLIC Eigen3::Eigen opencv_core
-  PRIVATE opencv_imgcodecs)
+# One folder per module; each folder's CMakeLists.txt calls motionslam_add_module().
+# Order follows the dependency table of DESIGN.md (a module never reaches "up").
+foreach(module core io eval sim)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
+    add_subdirectory(${module})
+  endif()
+endforeach()

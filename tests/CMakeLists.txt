@@ -1,1 +1,33 @@
+# gtest suite: tests/<module>/<name>_test.cc, registered as ctest "<module>/<name>" with a label
+# (unit, integration or slow). motionslam_add_test() is the one way to add a test.
+include(GoogleTest)
 
+# motionslam_add_test(<module> <name> [LABEL unit|integration|slow] [LIBS ...] [TIMEOUT s])
+function(motionslam_add_test module name)
+  cmake_parse_arguments(T "" "LABEL;TIMEOUT" "LIBS" ${ARGN})
+  if(NOT T_LABEL)
+    set(T_LABEL unit)
+  endif()
+  if(NOT T_TIMEOUT)
+    set(T_TIMEOUT 300)
+  endif()
+  set(target test_${module}_${name})
+  add_executable(${target} ${CMAKE_CURRENT_SOURCE_DIR}/${name}_test.cc)
+  target_link_libraries(${target} PRIVATE ${T_LIBS} motionslam_test_support GTest::gtest_main)
+  target_compile_options(${target} PRIVATE ${MOTIONSLAM_WARNINGS})
+  set_target_properties(${target} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
+  add_test(NAME ${module}/${name} COMMAND ${target})
+  set_tests_properties(${module}/${name} PROPERTIES LABELS ${T_LABEL} TIMEOUT ${T_TIMEOUT}
+    ENVIRONMENT "MOTIONSLAM_SOURCE_DIR=${PROJECT_SOURCE_DIR};MOTIONSLAM_BINARY_DIR=${PROJECT_BINARY_DIR};MOTIONSLAM_SHARED_DIR=${MOTIONSLAM_SHARED_DIR}")
+endfunction()
+
+add_library(motionslam_test_support STATIC support/test_support.cc)
+target_include_directories(motionslam_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_link_libraries(motionslam_test_support PUBLIC GTest::gtest motionslam::core)
+
+file(GLOB test_dirs LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*)
+foreach(dir ${test_dirs})
+  if(IS_DIRECTORY ${dir} AND EXISTS ${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()

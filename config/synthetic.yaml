@@ -1,0 +1,35 @@
+%YAML:1.0
+# Synthetic sequences written by make_sequence (ideal pinhole, no distortion).
+# Same keys as ORB-SLAM2's files; motionslam's own sections take their defaults.
+
+Camera.fx: 525.0
+Camera.fy: 525.0
+Camera.cx: 319.5
+Camera.cy: 239.5
+
+Camera.k1: 0.0
+Camera.k2: 0.0
+Camera.p1: 0.0
+Camera.p2: 0.0
+Camera.k3: 0.0
+
+Camera.width: 640
+Camera.height: 480
+Camera.fps: 30.0
+# IR projector baseline (about 8 cm) times fx
+Camera.bf: 40.0
+# 0: BGR, 1: RGB (of images handed over through the API)
+Camera.RGB: 1
+
+# Close/far threshold in baselines
+ThDepth: 40.0
+# Raw depth units per metre
+DepthMapFactor: 5000.0
+
+ORBextractor.nFeatures: 1000
+ORBextractor.scaleFactor: 1.2
+ORBextractor.nLevels: 8
+ORBextractor.iniThFAST: 20
+ORBextractor.minThFAST: 7
+
+System.Deterministic: 0

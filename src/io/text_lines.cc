@@ -1,0 +1,53 @@
+// Copyright (c) 2026, the motionslam developers. BSD-3-Clause.
+#include "text_lines.h"
+
+#include <charconv>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "motionslam/core/error.h"
+
+namespace motionslam::io_detail {
+
+std::vector<TextLine> read_text_lines(const std::string& path) {
+  if (!std::filesystem::is_regular_file(path))
+    throw Error::at(path, 0, "file does not exist or is not a regular file");
+  std::ifstream in(path);
+  if (!in) throw Error::at(path, 0, "cannot open for reading");
+  std::vector<TextLine> lines;
+  std::string raw;
+  int number = 0;
+  while (std::getline(in, raw)) {
+    ++number;
+    const auto hash = raw.find('#');
+    if (hash != std::string::npos) raw.resize(hash);
+    for (char& c : raw)
+      if (c == ',' || c == '\t' || c == '\r') c = ' ';
+    std::istringstream ss(raw);
+    TextLine line;
+    line.number = number;
+    std::string field;
+    while (ss >> field) line.fields.push_back(field);
+    if (!line.fields.empty()) lines.push_back(std::move(line));
+  }
+  if (in.bad()) throw Error::at(path, number, "read error");
+  return lines;
+}
+
+bool parse_finite(const std::string& field, double& out) {
+  if (field.empty()) return false;
+  char* end = nullptr;
+  out = std::strtod(field.c_str(), &end);
+  return end == field.c_str() + field.size() && std::isfinite(out);
+}
+
+std::string exact_number(double v) {
+  char buf[64];
+  const auto res = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, res.ptr);
+}
+
+}  // namespace motionslam::io_detail

@@ -1,0 +1,50 @@
+// Copyright (c) 2026, the motionslam developers. BSD-3-Clause.
+#include "test_support.h"
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+namespace motionslam::testing {
+namespace fs = std::filesystem;
+
+namespace {
+std::string env_or(const char* name, const std::string& fallback) {
+  const char* v = std::getenv(name);
+  return v && *v ? std::string(v) : fallback;
+}
+}  // namespace
+
+std::string source_dir() { return env_or("MOTIONSLAM_SOURCE_DIR", "."); }
+std::string binary_dir() { return env_or("MOTIONSLAM_BINARY_DIR", "."); }
+
+std::string shared_dir() {
+  const std::string dir = env_or("MOTIONSLAM_SHARED_DIR", source_dir() + "/../shared");
+  return fs::is_directory(dir + "/data") ? dir : std::string();
+}
+
+std::string scratch_dir(const std::string& name) {
+  const fs::path p = fs::path(binary_dir()) / "test_scratch" / name;
+  fs::remove_all(p);
+  fs::create_directories(p);
+  return p.string();
+}
+
+std::string read_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+void write_file(const std::string& path, const std::string& content) {
+  const fs::path p(path);
+  if (p.has_parent_path()) fs::create_directories(p.parent_path());
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out << content;
+  if (!out) throw std::runtime_error("cannot write " + path);
+}
+
+}  // namespace motionslam::testing

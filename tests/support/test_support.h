@@ -1,0 +1,23 @@
+// Copyright (c) 2026, the motionslam developers. BSD-3-Clause.
+#pragma once
+// Helpers shared by the tests: where the source tree and ../shared are, scratch folders.
+
+#include <string>
+
+namespace motionslam::testing {
+
+/// The project's source folder (from the environment ctest sets, else the compile-time path).
+std::string source_dir();
+/// The build folder.
+std::string binary_dir();
+/// ../shared (data and models), or "" when it is absent; tests that need it GTEST_SKIP().
+std::string shared_dir();
+/// A fresh, empty folder below the build folder for this test; removed by the next call with the
+/// same name.
+std::string scratch_dir(const std::string& name);
+/// Whole file as bytes ("" when unreadable).
+std::string read_file(const std::string& path);
+/// Writes bytes to a file (creating parent folders); throws on failure.
+void write_file(const std::string& path, const std::string& content);
+
+}  // namespace motionslam::testing
