@@ -1,4 +1,4 @@
 motionslam_add_module(io
-  SOURCES text_lines.cc trajectory.cc
+  SOURCES text_lines.cc trajectory.cc tum_sequence.cc
   PUBLIC motionslam::core opencv_core
   PRIVATE opencv_imgcodecs opencv_imgproc)

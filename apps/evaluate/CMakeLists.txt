@@ -1,0 +1,1 @@
+motionslam_add_app(evaluate SOURCES main.cc LIBS motionslam::eval)

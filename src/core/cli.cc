@@ -1,0 +1,154 @@
+// Copyright (c) 2026, the motionslam developers. BSD-3-Clause.
+#include "motionslam/core/cli.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <iostream>
+
+#include "motionslam/core/error.h"
+
+namespace motionslam {
+
+ArgParser::ArgParser(std::string program, std::string usage, std::string description)
+    : program_(std::move(program)), usage_(std::move(usage)), description_(std::move(description)) {
+  flag("help", "show this help and exit");
+}
+
+void ArgParser::option(const std::string& name, const std::string& value_name,
+                       const std::string& help, const std::string& def) {
+  if (!specs_.count(name)) order_.push_back(name);
+  specs_[name] = Spec{value_name, help, def, true, false};
+}
+
+void ArgParser::repeated(const std::string& name, const std::string& value_name,
+                         const std::string& help) {
+  if (!specs_.count(name)) order_.push_back(name);
+  specs_[name] = Spec{value_name, help, "", true, true};
+}
+
+void ArgParser::flag(const std::string& name, const std::string& help) {
+  if (!specs_.count(name)) order_.push_back(name);
+  specs_[name] = Spec{"", help, "", false, false};
+}
+
+bool ArgParser::parse(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i) {
+    std::string a = argv[i];
+    if (a.rfind("--", 0) != 0 || a == "--") {
+      if (positional_.size() >= max_positionals_)
+        throw Error(cat("unexpected argument '", a, "' (see --help)"));
+      positional_.push_back(a);
+      continue;
+    }
+    std::string name = a.substr(2), value;
+    bool inline_value = false;
+    if (const auto eq = name.find('='); eq != std::string::npos) {
+      value = name.substr(eq + 1);
+      name = name.substr(0, eq);
+      inline_value = true;
+    }
+    auto it = specs_.find(name);
+    if (it == specs_.end()) throw Error(cat("unknown option --", name, " (see --help)"));
+    const Spec& s = it->second;
+    if (!s.takes_value) {
+      if (inline_value) throw Error(cat("option --", name, " takes no value"));
+      values_[name].push_back("1");
+      if (name == "help") {
+        std::cout << help();
+        return false;
+      }
+      continue;
+    }
+    if (!inline_value) {
+      if (i + 1 >= argc) throw Error(cat("option --", name, " needs a value (", s.value_name, ")"));
+      value = argv[++i];
+    }
+    if (!s.repeated && values_.count(name))
+      throw Error(cat("option --", name, " given more than once"));
+    values_[name].push_back(value);
+  }
+  return true;
+}
+
+bool ArgParser::has(const std::string& name) const { return values_.count(name) > 0; }
+
+std::string ArgParser::get(const std::string& name) const {
+  auto it = values_.find(name);
+  if (it != values_.end()) return it->second.back();
+  auto s = specs_.find(name);
+  return s == specs_.end() ? std::string() : s->second.def;
+}
+
+std::string ArgParser::require(const std::string& name) const {
+  if (!has(name)) throw Error(cat("option --", name, " is required (see --help)"));
+  return get(name);
+}
+
+double ArgParser::get_double(const std::string& name, double lo, double hi) const {
+  const std::string v = get(name);
+  char* end = nullptr;
+  const double d = std::strtod(v.c_str(), &end);
+  if (v.empty() || end != v.c_str() + v.size() || !std::isfinite(d))
+    throw Error(cat("option --", name, ": '", v, "' is not a number"));
+  if (d < lo || d > hi)
+    throw Error(cat("option --", name, ": ", v, " is outside [", lo, ", ", hi, "]"));
+  return d;
+}
+
+long long ArgParser::get_int(const std::string& name, long long lo, long long hi) const {
+  const std::string v = get(name);
+  char* end = nullptr;
+  errno = 0;
+  const long long n = std::strtoll(v.c_str(), &end, 10);
+  if (v.empty() || end != v.c_str() + v.size() || errno == ERANGE)
+    throw Error(cat("option --", name, ": '", v, "' is not a whole number"));
+  if (n < lo || n > hi)
+    throw Error(cat("option --", name, ": ", v, " is outside [", lo, ", ", hi, "]"));
+  return n;
+}
+
+std::string ArgParser::get_choice(const std::string& name,
+                                  const std::vector<std::string>& choices) const {
+  const std::string v = get(name);
+  if (std::find(choices.begin(), choices.end(), v) == choices.end()) {
+    std::string allowed;
+    for (const auto& c : choices) allowed += (allowed.empty() ? "" : "|") + c;
+    throw Error(cat("option --", name, ": '", v, "' is not one of ", allowed));
+  }
+  return v;
+}
+
+const std::vector<std::string>& ArgParser::get_all(const std::string& name) const {
+  static const std::vector<std::string> none;
+  auto it = values_.find(name);
+  return it == values_.end() ? none : it->second;
+}
+
+std::string ArgParser::help() const {
+  std::string out = cat("usage: ", program_, " ", usage_, "\n\n", description_, "\n\noptions:\n");
+  for (const auto& name : order_) {
+    const Spec& s = specs_.at(name);
+    std::string left = "  --" + name + (s.takes_value ? " " + s.value_name : "");
+    if (left.size() < 28) left.resize(28, ' ');
+    else left += "\n" + std::string(28, ' ');
+    out += left + s.help;
+    if (!s.def.empty()) out += " (default " + s.def + ")";
+    if (s.repeated) out += " (repeatable)";
+    out += "\n";
+  }
+  return out;
+}
+
+int run_main(const std::string& program, const std::function<int()>& body) {
+  try {
+    return body();
+  } catch (const Error& e) {
+    std::cerr << program << ": error: " << e.what() << std::endl;
+  } catch (const std::exception& e) {
+    std::cerr << program << ": error: " << e.what() << std::endl;
+  }
+  return 1;
+}
+
+}  // namespace motionslam
