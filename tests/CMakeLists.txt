@@ -24,6 +24,9 @@ endfunction()
 add_library(motionslam_test_support STATIC support/test_support.cc)
 target_include_directories(motionslam_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
 target_link_libraries(motionslam_test_support PUBLIC GTest::gtest motionslam::core)
+target_compile_definitions(motionslam_test_support PRIVATE
+  MOTIONSLAM_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}" MOTIONSLAM_TEST_BINARY_DIR="${PROJECT_BINARY_DIR}"
+  MOTIONSLAM_TEST_SHARED_DIR="${MOTIONSLAM_SHARED_DIR}")
 
 file(GLOB test_dirs LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*)
 foreach(dir ${test_dirs})

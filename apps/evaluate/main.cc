@@ -36,6 +36,9 @@ int main(int argc, char** argv) {
     args.option("delta-unit", "s|frames", "unit of --delta (s: TUM --fixed_delta; frames: evo)", "s");
     args.flag("all-pairs", "frames: every pair (i, i+D) instead of evo's non-overlapping pairs");
     args.flag("unsorted", "accept trajectory files whose timestamps are not in order");
+    args.flag("allow-duplicates",
+              "accept equal timestamps in the estimate too (ground truth always may have them, "
+              "with a warning: real TUM mocap files do)");
     args.option("json", "FILE", "write the results as JSON");
     args.option("plot", "FILE.png", "write a plot (top view and x/y/z against time)");
     if (!args.parse(argc, argv)) return 0;
@@ -56,8 +59,15 @@ int main(int argc, char** argv) {
     TrajectoryReadOptions ropt;
     ropt.allow_unsorted = args.has("unsorted");
     const std::string gt_path = args.require("gt"), est_path = args.require("est");
-    const Trajectory gt = read_tum_trajectory(gt_path, ropt);
+    std::vector<std::string> warnings;
+    TrajectoryReadOptions gt_opt = ropt;
+    gt_opt.allow_duplicates = true;
+    gt_opt.warnings = &warnings;
+    ropt.allow_duplicates = args.has("allow-duplicates");
+    ropt.warnings = &warnings;
+    const Trajectory gt = read_tum_trajectory(gt_path, gt_opt);
     const Trajectory est = read_tum_trajectory(est_path, ropt);
+    for (const auto& w : warnings) std::cerr << "evaluate: warning: " << w << "\n";
     const TrajectoryEvaluation ev = evaluate_trajectory(gt, est, opt);
 
     std::printf("ground truth %s: %zu poses; estimate %s: %zu poses; associated %zu (%s, max diff %g s)\n",

@@ -1,7 +1,9 @@
 // Copyright (c) 2026, the motionslam developers. BSD-3-Clause.
 #include "motionslam/core/se3.h"
 
+#include <Eigen/SVD>
 #include <cmath>
+#include <limits>
 
 namespace motionslam {
 
@@ -27,12 +29,25 @@ Vec3 so3_log(const Mat3& R) {
   return q.vec() * (theta / sin_half);
 }
 
-SE3::SE3(const Eigen::Quaterniond& q, const Vec3& t) : q_(q.normalized()), t_(t) {}
+namespace {
+// Normalises unless already unit to within rounding, so that a unit quaternion passes through
+// bit-exactly (trajectory files read back to the very same poses).
+Eigen::Quaterniond unit(const Eigen::Quaterniond& q) {
+  const double n2 = q.squaredNorm();
+  return std::abs(n2 - 1.0) <= 4.0 * std::numeric_limits<double>::epsilon() ? q : q.normalized();
+}
+}  // namespace
+
+SE3::SE3(const Eigen::Quaterniond& q, const Vec3& t) : q_(unit(q)), t_(t) {}
 
 SE3::SE3(const Mat3& R, const Vec3& t) : q_(Eigen::Quaterniond(R).normalized()), t_(t) {}
 
 SE3 SE3::from_matrix(const Mat4& T) {
-  return SE3(Mat3(T.topLeftCorner<3, 3>()), Vec3(T.topRightCorner<3, 1>()));
+  // Nearest rotation (polar decomposition), so that scaled or slightly skewed input is repaired.
+  Eigen::JacobiSVD<Mat3> svd(T.topLeftCorner<3, 3>(), Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Mat3 D = Mat3::Identity();
+  if ((svd.matrixU() * svd.matrixV().transpose()).determinant() < 0) D(2, 2) = -1;
+  return SE3(Mat3(svd.matrixU() * D * svd.matrixV().transpose()), Vec3(T.topRightCorner<3, 1>()));
 }
 
 namespace {

@@ -27,6 +27,8 @@ std::string kind_name(ValueKind k) {
 }
 
 std::string format_number(double v) {
+  if (std::isfinite(v) && v == std::floor(v) && std::abs(v) < 1e15)
+    return std::to_string(static_cast<long long>(v));
   char buf[64];
   auto res = std::to_chars(buf, buf + sizeof buf, v);
   return std::string(buf, res.ptr);
@@ -217,7 +219,8 @@ Settings Settings::load(const std::string& path) {
   for (const auto& [key, node] : entries) {
     const KeySpec* spec = find_key_spec(key);
     if (!spec) {
-      if (is_own_section(key)) throw key_error(path, key, "unknown key" + suggestion_for(key));
+      if (is_own_section(key))
+        throw Error::at(path, 0, cat("unknown key ", key, suggestion_for(key)));
       s.ignored_.push_back(key);
       continue;
     }
@@ -275,7 +278,7 @@ Settings Settings::load(const std::string& path) {
 
 void Settings::set(const std::string& key, const std::string& value_text) {
   const KeySpec* spec = find_key_spec(key);
-  if (!spec) throw Error(cat("setting ", key, ": unknown key", suggestion_for(key)));
+  if (!spec) throw Error(cat("unknown settings key ", key, suggestion_for(key)));
   Value v;
   auto bad = [&]() {
     return Error(cat("setting ", key, ": value '", value_text, "' is not ", range_text(*spec)));

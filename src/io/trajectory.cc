@@ -41,22 +41,20 @@ Trajectory read_tum_trajectory(const std::string& path, const TrajectoryReadOpti
                                           "); are the columns in the order tx ty tz qx qy qz qw?"));
     rows.push_back({v[0], SE3(q, Vec3(v[1], v[2], v[3])), l.number});
   }
+  if (opt.allow_unsorted)
+    std::stable_sort(rows.begin(), rows.end(), [](const Row& a, const Row& b) { return a.t < b.t; });
   for (size_t i = 1; i < rows.size(); ++i) {
-    if (rows[i].t == rows[i - 1].t)
-      throw Error::at(path, rows[i].line, cat("duplicate timestamp ", io_detail::exact_number(rows[i].t),
-                                              " (also on line ", rows[i - 1].line, ")"));
-    if (rows[i].t < rows[i - 1].t && !opt.allow_unsorted)
+    if (rows[i].t == rows[i - 1].t) {
+      const std::string msg = cat("duplicate timestamp ", io_detail::exact_number(rows[i].t),
+                                  " (also on line ", rows[i - 1].line, ")");
+      if (!opt.allow_duplicates) throw Error::at(path, rows[i].line, msg);
+      if (opt.warnings) opt.warnings->push_back(cat(path, ":", rows[i].line, ": ", msg, ", both kept"));
+    } else if (rows[i].t < rows[i - 1].t) {
       throw Error::at(path, rows[i].line,
                       cat("timestamp ", io_detail::exact_number(rows[i].t),
                           " is earlier than the one on line ", rows[i - 1].line,
                           " (timestamps must increase)"));
-  }
-  if (opt.allow_unsorted) {
-    std::stable_sort(rows.begin(), rows.end(), [](const Row& a, const Row& b) { return a.t < b.t; });
-    for (size_t i = 1; i < rows.size(); ++i)
-      if (rows[i].t == rows[i - 1].t)
-        throw Error::at(path, rows[i].line, cat("duplicate timestamp ", io_detail::exact_number(rows[i].t),
-                                                " (also on line ", rows[i - 1].line, ")"));
+    }
   }
   Trajectory traj;
   for (const auto& r : rows) traj.push_back(r.t, r.T);

@@ -29,7 +29,8 @@ class SE3 {
   SE3(const Eigen::Quaterniond& q, const Vec3& t);
   /// From a rotation matrix (re-orthonormalised through the quaternion) and a translation.
   SE3(const Mat3& R, const Vec3& t);
-  /// From a 4x4 homogeneous matrix (the last row is ignored).
+  /// From a 4x4 homogeneous matrix; the rotation block is projected to the nearest rotation
+  /// (polar decomposition) and the last row is ignored.
   static SE3 from_matrix(const Mat4& T);
   /// Exponential map of the twist xi = [rho (translation part, m); phi (rotation vector, rad)].
   static SE3 exp(const Vec6& xi);

@@ -25,13 +25,18 @@ struct Trajectory {
 };
 
 struct TrajectoryReadOptions {
-  /// Accept timestamps out of order (they are sorted, stably). Duplicates are always an error.
+  /// Accept timestamps out of order (they are sorted, stably).
   bool allow_unsorted = false;
+  /// Accept equal timestamps and keep every pose, in file order (as evo does). Real TUM ground
+  /// truth has them (fr2/desk: two mocap poses stamped 1311868229.5760). Each one is reported in
+  /// `warnings` when given.
+  bool allow_duplicates = false;
+  std::vector<std::string>* warnings = nullptr;
 };
 
 /// Reads a TUM trajectory. Throws Error naming file and line for: a missing/unreadable file, a
-/// line without 8 numbers, a non-finite value, a zero quaternion, an unsorted or duplicate
-/// timestamp, and an empty file.
+/// line without 8 numbers, a non-finite value, a zero or far-from-unit quaternion, an unsorted or
+/// duplicate timestamp (unless allowed), and an empty file. Quaternions are normalised.
 Trajectory read_tum_trajectory(const std::string& path, const TrajectoryReadOptions& opt = {});
 
 /// Writes a TUM trajectory atomically (temporary file + rename). Numbers are written with the

@@ -1,0 +1,2 @@
+motionslam_add_test(io trajectory LABEL unit LIBS motionslam::io)
+motionslam_add_test(io tum_sequence LABEL unit LIBS motionslam::io opencv_imgcodecs)
