@@ -1,0 +1,53 @@
+#!/usr/bin/env bash
+# Copyright (c) 2026, the motionslam developers. BSD-3-Clause.
+#
+# scripts/test.sh [--sanitize] [--build-dir DIR] [--label LABEL] [--jobs N]
+#
+# Installs what is missing (scripts/setup_deps.sh), configures and builds motionslam, and runs the
+# ctest suite. Idempotent.
+#   (default)     Release build in build/, every test (labels unit, integration, slow).
+#   --sanitize    AddressSanitizer + UndefinedBehaviorSanitizer build in build-asan/, unit tests.
+#   --label L     run only the tests with ctest label L.
+set -euo pipefail
+
+root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+sanitize=0
+build_dir=
+label=
+jobs=$(nproc 2>/dev/null || echo 2)
+while (($#)); do
+  case $1 in
+    --sanitize) sanitize=1 ;;
+    --build-dir) build_dir=$2; shift ;;
+    --label) label=$2; shift ;;
+    --jobs) jobs=$2; shift ;;
+    -h | --help) sed -n '4,12p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    *) echo "test.sh: unknown argument $1 (see --help)" >&2; exit 2 ;;
+  esac
+  shift
+done
+
+start=$(date +%s)
+if ((sanitize)); then
+  build_dir=${build_dir:-$root/build-asan}
+  label=${label:-unit}
+  config=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DMOTIONSLAM_SANITIZE=ON -DMOTIONSLAM_BUILD_BENCHMARKS=OFF)
+  export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=0:strict_string_checks=1:detect_stack_use_after_return=1}
+  export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$root/scripts/lsan.supp:print_suppressions=0}
+  export UBSAN_OPTIONS=${UBSAN_OPTIONS:-halt_on_error=1:print_stacktrace=1}
+else
+  build_dir=${build_dir:-$root/build}
+  config=(-DCMAKE_BUILD_TYPE=Release)
+fi
+
+"$root/scripts/setup_deps.sh" "$root/build"
+cmake -S "$root" -B "$build_dir" -G Ninja "${config[@]}"
+cmake --build "$build_dir" -j "$jobs"
+ctest_args=(--test-dir "$build_dir" --output-on-failure -j "$jobs" --timeout 900)
+[[ -n $label ]] && ctest_args+=(-L "$label")
+if ((sanitize)); then
+  # The sanitized tests find the evo venv and ../shared exactly as the normal build does.
+  ln -sfn "$root/build/venv" "$build_dir/venv"
+fi
+ctest "${ctest_args[@]}"
+echo "test.sh: passed in $(($(date +%s) - start)) s ($build_dir${label:+, label $label})"
