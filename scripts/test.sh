@@ -34,7 +34,7 @@ if ((sanitize)); then
   config=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DMOTIONSLAM_SANITIZE=ON -DMOTIONSLAM_BUILD_BENCHMARKS=OFF)
   export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=0:strict_string_checks=1:detect_stack_use_after_return=1}
   export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$root/scripts/lsan.supp:print_suppressions=0}
-  export UBSAN_OPTIONS=${UBSAN_OPTIONS:-halt_on_error=1:print_stacktrace=1}
+  export UBSAN_OPTIONS=${UBSAN_OPTIONS:-halt_on_error=1:print_stacktrace=1:suppressions=$root/scripts/ubsan.supp}
 else
   build_dir=${build_dir:-$root/build}
   config=(-DCMAKE_BUILD_TYPE=Release)
