@@ -1,0 +1,168 @@
+// Copyright (c) 2026, the motionslam developers. BSD-3-Clause.
+// make_sequence: writes one synthetic RGB-D dynamic sequence (TUM layout + ground truth +
+// simulated perception) from a scenario file.
+#include <cerrno>
+#include <cstdio>
+#include <cstdlib>
+#include <exception>
+#include <filesystem>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "motionslam/core/error.h"
+#include "motionslam/sim/scenario.h"
+#include "motionslam/sim/sequence_writer.h"
+
+namespace {
+using namespace motionslam;
+
+const char* const kUsage = R"(usage: make_sequence --scenario NAME|FILE --out DIR [options]
+       make_sequence --list
+       make_sequence --help
+
+Writes one synthetic RGB-D sequence of a dynamic scene, from a scenario file, in the TUM RGB-D
+layout with ground truth and simulated perception beside it:
+
+  DIR/rgb/<ts>.png        colour (BGR PNG)         DIR/depth/<ts>.png  uint16, DepthMapFactor/m
+  DIR/rgb.txt, depth.txt, associations.txt        DIR/groundtruth.txt  T_wc of the colour camera
+  DIR/settings.yaml       camera settings for rgbd_slam      DIR/scenario.yaml  scenario as used
+  DIR/gt/instances.txt    "id class kind"          DIR/gt/masks/<ts>.png  uint8 object id, 0 static
+  DIR/gt/boxes.txt        "timestamp id u0 v0 u1 v1 visible_pixels" (inclusive bounds)
+  DIR/gt/objects.txt      "timestamp id tx ty tz qx qy qz qw vx vy vz" (world, m, m/s)
+  DIR/perception/classes.txt, detections.txt ("timestamp class confidence u0 v0 u1 v1"),
+  DIR/perception/segmentation/<ts>.png  uint8 class index (simulated, with noise)
+  DIR/summary.json        written last: a folder without it is incomplete
+
+Timestamps are t0 + i/fps rounded to microseconds ("1700000000.033333"). The output depends only
+on the scenario, the seed and the frame count (summary.json's timings aside).
+
+options:
+  --scenario NAME|FILE  a scenario file, or the name of one in config/scenarios (see --list)
+  --out DIR             output folder: new, empty, or an earlier sequence (replaced)
+  --frames N            number of frames (1..100000; default: the scenario's)
+  --seed S              seed of all noise (0..4294967295; default: the scenario's)
+  --set KEY=VALUE       override a scenario key before it is checked, e.g.
+                        --set objects.0.speed_mps=0.05 --set camera_path.type=still
+                        (dotted path; numbers index lists; repeatable)
+  --quiet               no progress lines (the summary is still printed)
+  --list                names and descriptions of the shipped scenarios
+  --help                this text
+
+Scenario keys are documented in include/motionslam/sim/scenario.h and in each shipped file.
+Exit status: 0 on success, 1 on an error (one line on stderr), 2 on a usage error.
+)";
+
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+long long parse_integer(const std::string& opt, const std::string& text, long long lo,
+                        long long hi) {
+  errno = 0;
+  char* end = nullptr;
+  const long long v = std::strtoll(text.c_str(), &end, 10);
+  if (text.empty() || *end != '\0' || errno == ERANGE || v < lo || v > hi)
+    throw UsageError(cat(opt, " expects an integer in [", lo, ", ", hi, "], got '", text, "'"));
+  return v;
+}
+
+int list_scenarios() {
+  bool any = false;
+  for (const auto& dir : sim::scenario_search_dirs()) {
+    const auto names = sim::list_scenarios(dir);
+    if (names.empty()) continue;
+    any = true;
+    std::cout << dir << ":\n";
+    for (const auto& n : names) {
+      std::string desc;
+      try {
+        desc = sim::load_scenario(dir + "/" + n + ".yaml").description;
+      } catch (const std::exception& e) {
+        desc = std::string("(invalid: ") + e.what() + ")";
+      }
+      std::printf("  %-22s %s\n", n.c_str(), desc.c_str());
+    }
+  }
+  if (!any) std::cout << "no scenario folders found (set MOTIONSLAM_SCENARIO_DIR)\n";
+  return 0;
+}
+
+int run(int argc, char** argv) {
+  std::string scenario_arg, out;
+  std::vector<std::string> overrides;
+  long long frames = -1, seed = -1;
+  bool quiet = false;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) throw UsageError(a + " needs a value");
+      return argv[++i];
+    };
+    if (a == "--help" || a == "-h") {
+      std::cout << kUsage;
+      return 0;
+    } else if (a == "--list") {
+      return list_scenarios();
+    } else if (a == "--scenario") {
+      scenario_arg = value();
+    } else if (a == "--out") {
+      out = value();
+    } else if (a == "--frames") {
+      frames = parse_integer(a, value(), 1, 100000);
+    } else if (a == "--seed") {
+      seed = parse_integer(a, value(), 0, 4294967295LL);
+    } else if (a == "--set") {
+      overrides.push_back(value());
+    } else if (a == "--quiet") {
+      quiet = true;
+    } else {
+      throw UsageError(cat("unknown option '", a, "' (see --help)"));
+    }
+  }
+  if (scenario_arg.empty()) throw UsageError("--scenario is required (see --help)");
+  if (out.empty()) throw UsageError("--out is required (see --help)");
+
+  const std::string path = sim::resolve_scenario_path(scenario_arg);
+  sim::Scenario s = sim::load_scenario(path, overrides);
+  if (frames > 0) s.frames = static_cast<int>(frames);
+  if (seed >= 0) s.seed = static_cast<uint64_t>(seed);
+  s.validate();
+  std::cout << "make_sequence: scenario " << s.name << " (" << path << "), " << s.frames
+            << " frames, seed " << s.seed << " -> " << out << "\n"
+            << std::flush;
+  int last_decile = 0;
+  const auto progress = [&](int done, int total, double elapsed_s) {
+    const int decile = done * 10 / total;
+    if (quiet || (decile == last_decile && done != total)) return;
+    last_decile = decile;
+    std::printf("  frame %d/%d (%3d %%), %.1f s, %.1f frames/s\n", done, total, done * 100 / total,
+                elapsed_s, elapsed_s > 0 ? done / elapsed_s : 0.0);
+    std::fflush(stdout);
+  };
+  const sim::SequenceSummary sum = sim::write_sequence(s, out, progress);
+  std::cout << sum.to_text() << "wrote " << out << "\n";
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const UsageError& e) {
+    std::cerr << "make_sequence: " << e.what() << "\n";
+    return 2;
+  } catch (const cv::Exception& e) {
+    std::cerr << "make_sequence: OpenCV error: " << e.msg << "\n";
+    return 1;
+  } catch (const std::exception& e) {
+    std::string msg = e.what();
+    for (char& c : msg)
+      if (c == '\n') c = ' ';
+    std::cerr << "make_sequence: " << msg << "\n";
+    return 1;
+  }
+}

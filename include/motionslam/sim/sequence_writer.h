@@ -1,0 +1,68 @@
+// Copyright (c) 2026, the motionslam developers. BSD-3-Clause.
+#pragma once
+/// \file
+/// Writes one synthetic sequence in the TUM RGB-D layout plus ground truth and simulated
+/// perception (the layout is listed in write_sequence()). Every file is written atomically and
+/// summary.json comes last: a folder without summary.json is incomplete. Bytes depend only on
+/// (scenario, seed, frame count), except the timings in summary.json. PNG encoding runs on
+/// worker threads (one per core), which changes the speed only.
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "motionslam/sim/scenario.h"
+
+namespace motionslam::sim {
+
+/// Ground-truth summary of a written sequence.
+struct SequenceSummary {
+  struct Object {
+    int id = 0;
+    std::string kind, class_name;
+    double mean_speed_mps = 0, max_speed_mps = 0;
+  };
+  struct Fraction {
+    double mean = 0, min = 0, max = 0;
+  };
+  std::string scenario;
+  int frames = 0;
+  double fps = 0;
+  double duration_s = 0;               ///< last timestamp minus first
+  std::string camera_path;             ///< camera path type
+  double camera_path_length_m = 0;     ///< sum of frame-to-frame camera translations
+  double camera_max_rotation_deg = 0;  ///< largest rotation from the first camera pose
+  std::vector<Object> objects;
+  Fraction dynamic_pixel_fraction;  ///< pixels of any moving object / all pixels, per frame
+  Fraction person_pixel_fraction;   ///< pixels of people / all pixels, per frame
+  double render_ms = 0;             ///< mean rendering CPU time per frame (ms), no file writes
+  double total_fps = 0;             ///< frames / wall time of the whole write (with files)
+  double setup_ms = 0;              ///< building the world (textures)
+
+  std::string to_json() const;
+  /// A few human-readable lines (make_sequence prints them).
+  std::string to_text() const;
+};
+
+/// Progress: frames done, frames in all, elapsed seconds.
+using ProgressFn = std::function<void(int done, int total, double elapsed_s)>;
+
+/// Timestamp of frame i: t0 + i / fps rounded to whole microseconds, as "1700000000.033333".
+std::string frame_timestamp_text(const Scenario& s, int i);
+
+/// Writes the sequence of `scenario` (validated here) into `out_dir`:
+///   rgb/<ts>.png, depth/<ts>.png (uint16, depth_factor per metre, 0 = none), rgb.txt, depth.txt,
+///   associations.txt, groundtruth.txt (T_wc), settings.yaml (motionslam::Settings),
+///   scenario.yaml (as used), gt/instances.txt ("id class kind"), gt/masks/<ts>.png (uint8 id),
+///   gt/boxes.txt ("timestamp id u0 v0 u1 v1 visible_pixels"), gt/objects.txt ("timestamp id tx
+///   ty tz qx qy qz qw vx vy vz", body pose in the world and linear velocity),
+///   perception/classes.txt, perception/detections.txt ("timestamp class confidence u0 v0 u1 v1"),
+///   perception/segmentation/<ts>.png (uint8 class index), summary.json.
+/// `out_dir` may be missing, empty, or an earlier sequence (its files are replaced; anything
+/// else in it is an error). Throws Error naming the path for an unwritable folder or a failed
+/// write; what was written by then has no summary.json.
+SequenceSummary write_sequence(const Scenario& scenario, const std::string& out_dir,
+                               const ProgressFn& progress = {});
+
+}  // namespace motionslam::sim
