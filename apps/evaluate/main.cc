@@ -13,17 +13,18 @@ using namespace motionslam;
 
 namespace {
 void print_stats(const char* name, const char* unit, const ErrorStats& s) {
-  std::printf("%-22s %10.6f %10.6f %10.6f %10.6f %10.6f %10.6f  %s\n", name, s.rmse, s.mean, s.median,
-              s.std, s.min, s.max, unit);
+  std::printf("%-22s %10.6f %10.6f %10.6f %10.6f %10.6f %10.6f  %s\n", name, s.rmse, s.mean,
+              s.median, s.std, s.min, s.max, unit);
 }
 }  // namespace
 
 int main(int argc, char** argv) {
   return run_main("evaluate", [&]() {
-    ArgParser args("evaluate", "--gt GT.txt --est EST.txt [options]",
-                   "Absolute trajectory error (ATE) and relative pose error (RPE) of an estimated\n"
-                   "trajectory against ground truth, both in the TUM format (timestamp tx ty tz qx\n"
-                   "qy qz qw). Same numbers as evo for the same conventions (docs/evaluation.md).");
+    ArgParser args(
+        "evaluate", "--gt GT.txt --est EST.txt [options]",
+        "Absolute trajectory error (ATE) and relative pose error (RPE) of an estimated\n"
+        "trajectory against ground truth, both in the TUM format (timestamp tx ty tz qx\n"
+        "qy qz qw). Same numbers as evo for the same conventions (docs/evaluation.md).");
     args.option("gt", "FILE", "ground-truth trajectory (TUM format)");
     args.option("est", "FILE", "estimated trajectory (TUM format)");
     args.option("max-diff", "SEC", "association window", "0.02");
@@ -33,7 +34,8 @@ int main(int argc, char** argv) {
                 "nearest");
     args.option("align", "se3|sim3|none", "Umeyama alignment of the estimate", "se3");
     args.option("delta", "D", "RPE step", "1");
-    args.option("delta-unit", "s|frames", "unit of --delta (s: TUM --fixed_delta; frames: evo)", "s");
+    args.option("delta-unit", "s|frames", "unit of --delta (s: TUM --fixed_delta; frames: evo)",
+                "s");
     args.flag("all-pairs", "frames: every pair (i, i+D) instead of evo's non-overlapping pairs");
     args.flag("unsorted", "accept trajectory files whose timestamps are not in order");
     args.flag("allow-duplicates",
@@ -49,10 +51,12 @@ int main(int argc, char** argv) {
                           ? AssociationMethod::Unique
                           : AssociationMethod::Nearest;
     const std::string align = args.get_choice("align", {"se3", "sim3", "none"});
-    opt.alignment = align == "se3" ? Alignment::SE3 : align == "sim3" ? Alignment::Sim3 : Alignment::None;
+    opt.alignment = align == "se3"    ? Alignment::SE3
+                    : align == "sim3" ? Alignment::Sim3
+                                      : Alignment::None;
     opt.delta = args.get_double("delta", 1e-9, 1e9);
-    opt.delta_unit =
-        args.get_choice("delta-unit", {"s", "frames"}) == "s" ? DeltaUnit::Seconds : DeltaUnit::Frames;
+    opt.delta_unit = args.get_choice("delta-unit", {"s", "frames"}) == "s" ? DeltaUnit::Seconds
+                                                                           : DeltaUnit::Frames;
     opt.all_pairs = args.has("all-pairs");
     opt.validate();
 
@@ -70,9 +74,10 @@ int main(int argc, char** argv) {
     for (const auto& w : warnings) std::cerr << "evaluate: warning: " << w << "\n";
     const TrajectoryEvaluation ev = evaluate_trajectory(gt, est, opt);
 
-    std::printf("ground truth %s: %zu poses; estimate %s: %zu poses; associated %zu (%s, max diff %g s)\n",
-                gt_path.c_str(), gt.size(), est_path.c_str(), est.size(), ev.pairs.size(),
-                to_string(opt.association), opt.max_diff);
+    std::printf(
+        "ground truth %s: %zu poses; estimate %s: %zu poses; associated %zu (%s, max diff %g s)\n",
+        gt_path.c_str(), gt.size(), est_path.c_str(), est.size(), ev.pairs.size(),
+        to_string(opt.association), opt.max_diff);
     std::printf("alignment %s, scale %.6f\n\n", to_string(opt.alignment), ev.alignment.s);
     std::printf("%-22s %10s %10s %10s %10s %10s %10s\n", "", "rmse", "mean", "median", "std", "min",
                 "max");

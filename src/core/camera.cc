@@ -45,7 +45,8 @@ void PinholeRgbd::validate() const {
   positive(depth_factor, "DepthMapFactor");
   positive(th_depth_m, "ThDepth");
   if (width <= 0 || height <= 0) throw Error(cat("Camera.width/height must be > 0"));
-  if (!(cx >= 0 && cx <= width)) throw Error(cat("Camera.cx ", cx, " is outside [0, width=", width, "]"));
+  if (!(cx >= 0 && cx <= width))
+    throw Error(cat("Camera.cx ", cx, " is outside [0, width=", width, "]"));
   if (!(cy >= 0 && cy <= height))
     throw Error(cat("Camera.cy ", cy, " is outside [0, height=", height, "]"));
   for (double d : {k1, k2, p1, p2, k3})
@@ -56,6 +57,8 @@ cv::Mat PinholeRgbd::K() const {
   return (cv::Mat_<double>(3, 3) << fx, 0, cx, 0, fy, cy, 0, 0, 1);
 }
 
-cv::Mat PinholeRgbd::dist_coeffs() const { return (cv::Mat_<double>(1, 5) << k1, k2, p1, p2, k3); }
+cv::Mat PinholeRgbd::dist_coeffs() const {
+  return (cv::Mat_<double>(1, 5) << k1, k2, p1, p2, k3);
+}
 
 }  // namespace motionslam

@@ -71,7 +71,9 @@ bool ArgParser::parse(int argc, char** argv) {
   return true;
 }
 
-bool ArgParser::has(const std::string& name) const { return values_.count(name) > 0; }
+bool ArgParser::has(const std::string& name) const {
+  return values_.count(name) > 0;
+}
 
 std::string ArgParser::get(const std::string& name) const {
   auto it = values_.find(name);
@@ -130,8 +132,10 @@ std::string ArgParser::help() const {
   for (const auto& name : order_) {
     const Spec& s = specs_.at(name);
     std::string left = "  --" + name + (s.takes_value ? " " + s.value_name : "");
-    if (left.size() < 28) left.resize(28, ' ');
-    else left += "\n" + std::string(28, ' ');
+    if (left.size() < 28)
+      left.resize(28, ' ');
+    else
+      left += "\n" + std::string(28, ' ');
     out += left + s.help;
     if (!s.def.empty()) out += " (default " + s.def + ")";
     if (s.repeated) out += " (repeatable)";

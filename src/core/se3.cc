@@ -90,7 +90,9 @@ SE3 SE3::inverse() const {
   return SE3(qi, -(qi * t_));
 }
 
-SE3 SE3::operator*(const SE3& other) const { return SE3(q_ * other.q_, q_ * other.t_ + t_); }
+SE3 SE3::operator*(const SE3& other) const {
+  return SE3(q_ * other.q_, q_ * other.t_ + t_);
+}
 
 Mat4 SE3::matrix() const {
   Mat4 T = Mat4::Identity();
@@ -103,6 +105,8 @@ double SE3::angle() const {
   return 2.0 * std::atan2(q_.vec().norm(), std::abs(q_.w()));
 }
 
-bool SE3::is_finite() const { return q_.coeffs().allFinite() && t_.allFinite(); }
+bool SE3::is_finite() const {
+  return q_.coeffs().allFinite() && t_.allFinite();
+}
 
 }  // namespace motionslam

@@ -16,12 +16,18 @@ namespace {
 
 std::string kind_name(ValueKind k) {
   switch (k) {
-    case ValueKind::Int: return "an integer";
-    case ValueKind::Real: return "a number";
-    case ValueKind::Bool: return "0 or 1";
-    case ValueKind::String: return "a string";
-    case ValueKind::RealList: return "a list of numbers";
-    case ValueKind::StringList: return "a list of strings";
+    case ValueKind::Int:
+      return "an integer";
+    case ValueKind::Real:
+      return "a number";
+    case ValueKind::Bool:
+      return "0 or 1";
+    case ValueKind::String:
+      return "a string";
+    case ValueKind::RealList:
+      return "a list of numbers";
+    case ValueKind::StringList:
+      return "a list of strings";
   }
   return "?";
 }
@@ -47,7 +53,9 @@ std::string range_text(const KeySpec& s) {
   return cat(s.kind == ValueKind::Int ? "an integer in [" : "a number in [", lo, ", ", hi, "]");
 }
 
-std::string section_of(const std::string& key) { return key.substr(0, key.find('.')); }
+std::string section_of(const std::string& key) {
+  return key.substr(0, key.find('.'));
+}
 
 bool is_own_section(const std::string& key) {
   const auto& s = own_sections();
@@ -95,7 +103,8 @@ bool parse_double(const std::string& text, double& out) {
 std::vector<std::string> split_list(std::string text) {
   text.erase(0, text.find_first_not_of(" \t"));
   text.erase(text.find_last_not_of(" \t") + 1);
-  if (!text.empty() && text.front() == '[' && text.back() == ']') text = text.substr(1, text.size() - 2);
+  if (!text.empty() && text.front() == '[' && text.back() == ']')
+    text = text.substr(1, text.size() - 2);
   std::vector<std::string> items;
   std::stringstream ss(text);
   std::string item;
@@ -158,7 +167,9 @@ Settings::Settings() {
         [[maybe_unused]] bool ok = parse_double(spec.default_value, v.number);
         break;
       }
-      case ValueKind::String: v.text = spec.default_value; break;
+      case ValueKind::String:
+        v.text = spec.default_value;
+        break;
       case ValueKind::RealList:
         for (const auto& item : split_list(spec.default_value)) {
           double d = 0;
@@ -166,7 +177,9 @@ Settings::Settings() {
           v.numbers.push_back(d);
         }
         break;
-      case ValueKind::StringList: v.texts = split_list(spec.default_value); break;
+      case ValueKind::StringList:
+        v.texts = split_list(spec.default_value);
+        break;
     }
     values_[spec.key] = v;
   }
@@ -185,12 +198,17 @@ void Settings::store(const KeySpec& spec, Value v) {
   };
   switch (spec.kind) {
     case ValueKind::Int:
-    case ValueKind::Real: check_number(v.number, format_number(v.number)); break;
+    case ValueKind::Real:
+      check_number(v.number, format_number(v.number));
+      break;
     case ValueKind::Bool:
       if (v.number != 0.0 && v.number != 1.0)
-        throw key_error(source_, spec.key, cat("value ", format_number(v.number), " is not 0 or 1"));
+        throw key_error(source_, spec.key,
+                        cat("value ", format_number(v.number), " is not 0 or 1"));
       break;
-    case ValueKind::String: check_choice(v.text); break;
+    case ValueKind::String:
+      check_choice(v.text);
+      break;
     case ValueKind::RealList:
       for (double d : v.numbers) check_number(d, format_number(d));
       break;
@@ -252,8 +270,7 @@ Settings Settings::load(const std::string& path) {
         case ValueKind::Int:
         case ValueKind::Real:
           if (!sc.is_number)
-            throw key_error(path, key,
-                            cat("value '", sc.text, "' is not ", kind_name(spec->kind)));
+            throw key_error(path, key, cat("value '", sc.text, "' is not ", kind_name(spec->kind)));
           v.number = sc.number;
           break;
         case ValueKind::Bool:
@@ -297,7 +314,9 @@ void Settings::set(const std::string& key, const std::string& value_text) {
         throw bad();
       }
       break;
-    case ValueKind::String: v.text = value_text; break;
+    case ValueKind::String:
+      v.text = value_text;
+      break;
     case ValueKind::RealList:
       for (const auto& item : split_list(value_text)) {
         double d = 0;
@@ -305,7 +324,9 @@ void Settings::set(const std::string& key, const std::string& value_text) {
         v.numbers.push_back(d);
       }
       break;
-    case ValueKind::StringList: v.texts = split_list(value_text); break;
+    case ValueKind::StringList:
+      v.texts = split_list(value_text);
+      break;
   }
   const std::string saved = source_;
   source_ = "--set " + key + "=" + value_text;
@@ -338,7 +359,8 @@ const Settings::Value& Settings::value_of(const std::string& key, ValueKind want
                           (want == ValueKind::Int && spec->kind == ValueKind::Bool);
   if (!compatible) throw Error(cat("internal: settings key ", key, " read as the wrong type"));
   auto it = values_.find(key);
-  if (it == values_.end()) throw Error::at(source_, 0, cat("missing required key ", key, " (", spec->doc, ")"));
+  if (it == values_.end())
+    throw Error::at(source_, 0, cat("missing required key ", key, " (", spec->doc, ")"));
   return it->second;
 }
 
@@ -371,23 +393,29 @@ std::string Settings::to_yaml() const {
     os << spec.key << ": ";
     switch (spec.kind) {
       case ValueKind::Int:
-      case ValueKind::Bool: os << static_cast<long long>(v.number); break;
+      case ValueKind::Bool:
+        os << static_cast<long long>(v.number);
+        break;
       case ValueKind::Real: {
         std::string t = format_number(v.number);
         if (t.find_first_of(".eE") == std::string::npos) t += ".0";  // keep it a real in YAML
         os << t;
         break;
       }
-      case ValueKind::String: os << '"' << v.text << '"'; break;
+      case ValueKind::String:
+        os << '"' << v.text << '"';
+        break;
       case ValueKind::RealList: {
         os << "[";
-        for (size_t i = 0; i < v.numbers.size(); ++i) os << (i ? ", " : "") << format_number(v.numbers[i]);
+        for (size_t i = 0; i < v.numbers.size(); ++i)
+          os << (i ? ", " : "") << format_number(v.numbers[i]);
         os << "]";
         break;
       }
       case ValueKind::StringList: {
         os << "[";
-        for (size_t i = 0; i < v.texts.size(); ++i) os << (i ? ", " : "") << '"' << v.texts[i] << '"';
+        for (size_t i = 0; i < v.texts.size(); ++i)
+          os << (i ? ", " : "") << '"' << v.texts[i] << '"';
         os << "]";
         break;
       }

@@ -10,8 +10,8 @@ namespace motionslam {
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-KeySpec number(const std::string& key, ValueKind kind, const std::string& def, double lo,
-               double hi, const std::string& doc) {
+KeySpec number(const std::string& key, ValueKind kind, const std::string& def, double lo, double hi,
+               const std::string& doc) {
   return KeySpec{key, kind, def, false, lo, hi, {}, doc};
 }
 KeySpec required_real(const std::string& key, double lo, double hi, const std::string& doc) {

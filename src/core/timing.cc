@@ -6,9 +6,13 @@
 
 namespace motionslam {
 
-double TimingStats::total() const { return std::accumulate(samples_.begin(), samples_.end(), 0.0); }
+double TimingStats::total() const {
+  return std::accumulate(samples_.begin(), samples_.end(), 0.0);
+}
 
-double TimingStats::mean() const { return samples_.empty() ? 0.0 : total() / samples_.size(); }
+double TimingStats::mean() const {
+  return samples_.empty() ? 0.0 : total() / samples_.size();
+}
 
 double TimingStats::percentile(double p) const {
   if (samples_.empty()) return 0.0;

@@ -45,9 +45,9 @@ std::string num(double v) {
 }
 
 std::string stats_json(const ErrorStats& s) {
-  return cat("{\"rmse\": ", num(s.rmse), ", \"mean\": ", num(s.mean), ", \"median\": ",
-             num(s.median), ", \"std\": ", num(s.std), ", \"min\": ", num(s.min), ", \"max\": ",
-             num(s.max), ", \"sse\": ", num(s.sse), ", \"count\": ", s.count, "}");
+  return cat("{\"rmse\": ", num(s.rmse), ", \"mean\": ", num(s.mean),
+             ", \"median\": ", num(s.median), ", \"std\": ", num(s.std), ", \"min\": ", num(s.min),
+             ", \"max\": ", num(s.max), ", \"sse\": ", num(s.sse), ", \"count\": ", s.count, "}");
 }
 
 double rotation_angle_deg(const Mat3& R) {
@@ -61,13 +61,18 @@ const char* to_string(AssociationMethod m) {
 }
 const char* to_string(Alignment a) {
   switch (a) {
-    case Alignment::None: return "none";
-    case Alignment::SE3: return "se3";
-    case Alignment::Sim3: return "sim3";
+    case Alignment::None:
+      return "none";
+    case Alignment::SE3:
+      return "se3";
+    case Alignment::Sim3:
+      return "sim3";
   }
   return "?";
 }
-const char* to_string(DeltaUnit u) { return u == DeltaUnit::Seconds ? "s" : "frames"; }
+const char* to_string(DeltaUnit u) {
+  return u == DeltaUnit::Seconds ? "s" : "frames";
+}
 
 PosePairs associate_trajectories(const std::vector<double>& gt_stamps,
                                  const std::vector<double>& est_stamps, double max_diff,
@@ -96,7 +101,8 @@ PosePairs associate_trajectories(const std::vector<double>& gt_stamps,
   const bool est_longer = est_stamps.size() > gt_stamps.size();
   if (est_longer) return nearest_pairs(gt_stamps, est_stamps, max_diff);
   PosePairs pairs;
-  for (const auto& [e, g] : nearest_pairs(est_stamps, gt_stamps, max_diff)) pairs.emplace_back(g, e);
+  for (const auto& [e, g] : nearest_pairs(est_stamps, gt_stamps, max_diff))
+    pairs.emplace_back(g, e);
   return pairs;
 }
 
@@ -182,7 +188,8 @@ RpeResult relative_pose_error(const std::vector<double>& stamps, const std::vect
     for (size_t i = 0; i < n; ++i) {
       const double target = stamps[i] + opt.delta;
       size_t j = std::lower_bound(stamps.begin(), stamps.end(), target) - stamps.begin();
-      if (j > 0 && (j == n || std::abs(stamps[j - 1] - target) <= std::abs(stamps[j] - target))) --j;
+      if (j > 0 && (j == n || std::abs(stamps[j - 1] - target) <= std::abs(stamps[j] - target)))
+        --j;
       if (j < n && j > i && std::abs(stamps[j] - target) <= opt.max_diff) ids.emplace_back(i, j);
     }
   }
@@ -210,8 +217,9 @@ TrajectoryEvaluation evaluate_trajectory(const Trajectory& gt, const Trajectory&
   ev.est_poses = est.size();
   ev.pairs = associate_trajectories(gt.stamps, est.stamps, opt.max_diff, opt.association);
   if (ev.pairs.size() < 3)
-    throw Error(cat("only ", ev.pairs.size(), " poses of the estimate have a ground-truth pose within ",
-                    opt.max_diff, " s; check the timestamps (same clock?) or --max-diff"));
+    throw Error(cat("only ", ev.pairs.size(),
+                    " poses of the estimate have a ground-truth pose within ", opt.max_diff,
+                    " s; check the timestamps (same clock?) or --max-diff"));
   std::vector<Vec3> p_est, p_gt;
   std::vector<SE3> T_gt, T_est;
   std::vector<double> stamps;
@@ -228,7 +236,8 @@ TrajectoryEvaluation evaluate_trajectory(const Trajectory& gt, const Trajectory&
     const SE3 aligned = ev.alignment.apply(est.poses[ev.pairs[k].second]);
     T_est.push_back(aligned);
     et.push_back((T_gt[k].translation() - aligned.translation()).norm());
-    er.push_back(rotation_angle_deg(T_gt[k].rotation_matrix().transpose() * aligned.rotation_matrix()));
+    er.push_back(
+        rotation_angle_deg(T_gt[k].rotation_matrix().transpose() * aligned.rotation_matrix()));
   }
   ev.ate.errors = et;
   ev.ate.trans = ErrorStats::of(et);
@@ -240,13 +249,15 @@ TrajectoryEvaluation evaluate_trajectory(const Trajectory& gt, const Trajectory&
 std::string to_json(const TrajectoryEvaluation& e) {
   std::ostringstream os;
   const auto& a = e.alignment;
-  os << "{\n  \"ate\": " << stats_json(e.ate.trans) << ",\n  \"ate_rot\": "
-     << stats_json(e.ate.rot_deg) << ",\n  \"rpe\": {\"delta\": " << num(e.options.delta)
-     << ", \"delta_unit\": \"" << to_string(e.options.delta_unit) << "\", \"all_pairs\": "
+  os << "{\n  \"ate\": " << stats_json(e.ate.trans)
+     << ",\n  \"ate_rot\": " << stats_json(e.ate.rot_deg)
+     << ",\n  \"rpe\": {\"delta\": " << num(e.options.delta) << ", \"delta_unit\": \""
+     << to_string(e.options.delta_unit) << "\", \"all_pairs\": "
      << (e.options.delta_unit == DeltaUnit::Seconds || e.options.all_pairs ? "true" : "false")
      << ", \"pairs\": " << e.rpe.pairs << ",\n          \"trans\": " << stats_json(e.rpe.trans)
-     << ",\n          \"rot\": " << stats_json(e.rpe.rot_deg) << "},\n  \"alignment\": {\"type\": \""
-     << to_string(e.options.alignment) << "\", \"scale\": " << num(a.s) << ", \"rotation\": [";
+     << ",\n          \"rot\": " << stats_json(e.rpe.rot_deg)
+     << "},\n  \"alignment\": {\"type\": \"" << to_string(e.options.alignment)
+     << "\", \"scale\": " << num(a.s) << ", \"rotation\": [";
   for (int r = 0; r < 3; ++r)
     for (int c = 0; c < 3; ++c) os << (r || c ? ", " : "") << num(a.R(r, c));
   os << "], \"translation\": [" << num(a.t.x()) << ", " << num(a.t.y()) << ", " << num(a.t.z())

@@ -13,8 +13,8 @@
 namespace motionslam {
 namespace {
 
-const cv::Scalar kGt(60, 60, 60);      // dark grey (BGR)
-const cv::Scalar kEst(200, 110, 20);   // blue
+const cv::Scalar kGt(60, 60, 60);     // dark grey (BGR)
+const cv::Scalar kEst(200, 110, 20);  // blue
 const cv::Scalar kAxis(0, 0, 0);
 const cv::Scalar kGrid(225, 225, 225);
 
@@ -112,10 +112,10 @@ void write_trajectory_plot(const std::string& png_path, const Trajectory& gt, co
   cv::Mat img(900, 1500, CV_8UC3, cv::Scalar(255, 255, 255));
   const auto font = cv::FONT_HERSHEY_SIMPLEX;
   char head[256];
-  std::snprintf(head, sizeof head, "%s  ATE RMSE %.4f m (%s, %zu poses)  RPE %.4f m, %.3f deg per %g %s",
-                title.c_str(), ev.ate.trans.rmse, to_string(ev.options.alignment), n,
-                ev.rpe.trans.rmse, ev.rpe.rot_deg.rmse, ev.options.delta,
-                to_string(ev.options.delta_unit));
+  std::snprintf(
+      head, sizeof head, "%s  ATE RMSE %.4f m (%s, %zu poses)  RPE %.4f m, %.3f deg per %g %s",
+      title.c_str(), ev.ate.trans.rmse, to_string(ev.options.alignment), n, ev.rpe.trans.rmse,
+      ev.rpe.rot_deg.rmse, ev.options.delta, to_string(ev.options.delta_unit));
   cv::putText(img, head, {20, 30}, font, 0.6, kAxis, 1, cv::LINE_AA);
   cv::line(img, {20, 52}, {50, 52}, kGt, 2);
   cv::putText(img, "ground truth", {56, 57}, font, 0.5, kAxis, 1, cv::LINE_AA);

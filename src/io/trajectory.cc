@@ -30,30 +30,33 @@ Trajectory read_tum_trajectory(const std::string& path, const TrajectoryReadOpti
     double v[8];
     for (int i = 0; i < 8; ++i)
       if (!parse_finite(l.fields[i], v[i]))
-        throw Error::at(path, l.number, cat("field ", i + 1, " '", l.fields[i],
-                                            "' is not a finite number"));
+        throw Error::at(path, l.number,
+                        cat("field ", i + 1, " '", l.fields[i], "' is not a finite number"));
     const Eigen::Quaterniond q(v[7], v[4], v[5], v[6]);
     const double n = q.norm();
     if (!(n > 1e-6))
       throw Error::at(path, l.number, "quaternion has zero length (qx qy qz qw all ~0)");
     if (std::abs(n - 1.0) > 0.1)
-      throw Error::at(path, l.number, cat("quaternion is far from unit length (|q| = ", n,
-                                          "); are the columns in the order tx ty tz qx qy qz qw?"));
+      throw Error::at(path, l.number,
+                      cat("quaternion is far from unit length (|q| = ", n,
+                          "); are the columns in the order tx ty tz qx qy qz qw?"));
     rows.push_back({v[0], SE3(q, Vec3(v[1], v[2], v[3])), l.number});
   }
   if (opt.allow_unsorted)
-    std::stable_sort(rows.begin(), rows.end(), [](const Row& a, const Row& b) { return a.t < b.t; });
+    std::stable_sort(rows.begin(), rows.end(),
+                     [](const Row& a, const Row& b) { return a.t < b.t; });
   for (size_t i = 1; i < rows.size(); ++i) {
     if (rows[i].t == rows[i - 1].t) {
       const std::string msg = cat("duplicate timestamp ", io_detail::exact_number(rows[i].t),
                                   " (also on line ", rows[i - 1].line, ")");
       if (!opt.allow_duplicates) throw Error::at(path, rows[i].line, msg);
-      if (opt.warnings) opt.warnings->push_back(cat(path, ":", rows[i].line, ": ", msg, ", both kept"));
+      if (opt.warnings)
+        opt.warnings->push_back(cat(path, ":", rows[i].line, ": ", msg, ", both kept"));
     } else if (rows[i].t < rows[i - 1].t) {
-      throw Error::at(path, rows[i].line,
-                      cat("timestamp ", io_detail::exact_number(rows[i].t),
-                          " is earlier than the one on line ", rows[i - 1].line,
-                          " (timestamps must increase)"));
+      throw Error::at(
+          path, rows[i].line,
+          cat("timestamp ", io_detail::exact_number(rows[i].t), " is earlier than the one on line ",
+              rows[i - 1].line, " (timestamps must increase)"));
     }
   }
   Trajectory traj;
@@ -83,8 +86,9 @@ void write_tum_trajectory(const std::string& path, const Trajectory& traj,
   os << "# timestamp tx ty tz qx qy qz qw\n";
   for (size_t i = 0; i < traj.size(); ++i) {
     if (!std::isfinite(traj.stamps[i]) || !traj.poses[i].is_finite())
-      throw Error::at(path, 0, cat("pose ", i, " (timestamp ", traj.stamps[i],
-                                   ") is not finite; nothing was written"));
+      throw Error::at(
+          path, 0,
+          cat("pose ", i, " (timestamp ", traj.stamps[i], ") is not finite; nothing was written"));
     os << format_tum_pose(traj.stamps[i], traj.poses[i]) << "\n";
   }
   write_text_atomically(path, os.str());

@@ -37,11 +37,13 @@ double stamp_field(const std::string& file, const io_detail::TextLine& l, size_t
 
 void check_increasing(const std::string& file, double prev, int prev_line, double t, int line) {
   if (t == prev)
-    throw Error::at(file, line, cat("duplicate timestamp ", exact_number(t), " (also on line ",
-                                    prev_line, ")"));
+    throw Error::at(
+        file, line,
+        cat("duplicate timestamp ", exact_number(t), " (also on line ", prev_line, ")"));
   if (t < prev)
-    throw Error::at(file, line, cat("timestamp ", exact_number(t), " is earlier than the one on line ",
-                                    prev_line, " (timestamps must increase)"));
+    throw Error::at(file, line,
+                    cat("timestamp ", exact_number(t), " is earlier than the one on line ",
+                        prev_line, " (timestamps must increase)"));
 }
 
 std::string resolve(const std::string& dir, const std::string& rel) {
@@ -63,7 +65,8 @@ ImageList read_image_list(const std::string& path) {
       throw Error::at(path, l.number,
                       cat("expected 'timestamp filename', found ", l.fields.size(), " fields"));
     const double t = stamp_field(path, l, 0);
-    if (!list.stamps.empty()) check_increasing(path, list.stamps.back(), list.lines.back(), t, l.number);
+    if (!list.stamps.empty())
+      check_increasing(path, list.stamps.back(), list.lines.back(), t, l.number);
     list.stamps.push_back(t);
     list.paths.push_back(l.fields[1]);
     list.lines.push_back(l.number);
@@ -129,8 +132,9 @@ cv::Mat read_depth_image(const std::string& path, double depth_factor) {
   }
   if (raw.empty()) throw Error::at(path, 0, "cannot read depth image (corrupt or unknown format)");
   if (raw.channels() != 1)
-    throw Error::at(path, 0, cat("depth image has ", raw.channels(),
-                                 " channels; expected a single-channel 16-bit PNG"));
+    throw Error::at(
+        path, 0,
+        cat("depth image has ", raw.channels(), " channels; expected a single-channel 16-bit PNG"));
   if (raw.depth() == CV_8U)
     throw Error::at(path, 0,
                     "depth image is 8-bit; expected 16-bit (uint16, DepthMapFactor units per "
@@ -154,8 +158,8 @@ TumSequence TumSequence::open(const std::string& dir, const TumSequenceOptions& 
     if (fs::is_regular_file(fs::path(dir) / "associations.txt"))
       assoc = (fs::path(dir) / "associations.txt").string();
   } else if (opt.associations != "none") {
-    assoc = fs::is_regular_file(opt.associations) ? opt.associations
-                                                  : resolve(dir, opt.associations);
+    assoc =
+        fs::is_regular_file(opt.associations) ? opt.associations : resolve(dir, opt.associations);
     if (!fs::is_regular_file(assoc))
       throw Error::at(opt.associations, 0, "associations file does not exist");
   }
@@ -164,8 +168,9 @@ TumSequence TumSequence::open(const std::string& dir, const TumSequenceOptions& 
     seq.association_source_ = assoc;
     for (const auto& l : io_detail::read_text_lines(assoc)) {
       if (l.fields.size() != 4)
-        throw Error::at(assoc, l.number, cat("expected 't_rgb rgb_file t_depth depth_file', found ",
-                                             l.fields.size(), " fields"));
+        throw Error::at(assoc, l.number,
+                        cat("expected 't_rgb rgb_file t_depth depth_file', found ", l.fields.size(),
+                            " fields"));
       SequenceEntry e;
       e.t_rgb = stamp_field(assoc, l, 0);
       e.t_depth = stamp_field(assoc, l, 2);
@@ -174,7 +179,8 @@ TumSequence TumSequence::open(const std::string& dir, const TumSequenceOptions& 
       e.list_file = assoc;
       e.line = l.number;
       if (!seq.entries_.empty())
-        check_increasing(assoc, seq.entries_.back().t_rgb, seq.entries_.back().line, e.t_rgb, l.number);
+        check_increasing(assoc, seq.entries_.back().t_rgb, seq.entries_.back().line, e.t_rgb,
+                         l.number);
       seq.entries_.push_back(e);
     }
     if (seq.entries_.empty()) throw Error::at(assoc, 0, "lists no frames");
@@ -195,8 +201,9 @@ TumSequence TumSequence::open(const std::string& dir, const TumSequenceOptions& 
       seq.entries_.push_back(e);
     }
     if (seq.entries_.empty())
-      throw Error::at(rgb_list, 0, cat("no colour image has a depth image within ",
-                                       opt.max_time_diff, " s (depth.txt)"));
+      throw Error::at(
+          rgb_list, 0,
+          cat("no colour image has a depth image within ", opt.max_time_diff, " s (depth.txt)"));
   }
   if (opt.check_files_exist) {
     for (const auto& e : seq.entries_) {
@@ -210,23 +217,24 @@ TumSequence TumSequence::open(const std::string& dir, const TumSequenceOptions& 
 }
 
 RgbdImage TumSequence::load(size_t i) const {
-  if (i >= entries_.size()) throw Error(cat("frame ", i, " is beyond the sequence (", size(), " frames)"));
+  if (i >= entries_.size())
+    throw Error(cat("frame ", i, " is beyond the sequence (", size(), " frames)"));
   const SequenceEntry& e = entries_[i];
   RgbdImage img;
   img.timestamp = e.t_rgb;
   img.color = read_color_image(e.rgb_path);
   img.depth_m = read_depth_image(e.depth_path, opt_.depth_factor);
   if (img.color.size() != img.depth_m.size())
-    throw Error::at(e.depth_path, 0,
-                    cat("depth image is ", img.depth_m.cols, "x", img.depth_m.rows,
-                        " but its colour image ", e.rgb_path, " is ", img.color.cols, "x",
-                        img.color.rows));
+    throw Error::at(
+        e.depth_path, 0,
+        cat("depth image is ", img.depth_m.cols, "x", img.depth_m.rows, " but its colour image ",
+            e.rgb_path, " is ", img.color.cols, "x", img.color.rows));
   if (opt_.expected_width > 0 &&
       (img.color.cols != opt_.expected_width || img.color.rows != opt_.expected_height))
-    throw Error::at(e.rgb_path, 0,
-                    cat("image is ", img.color.cols, "x", img.color.rows, " but the settings say ",
-                        opt_.expected_width, "x", opt_.expected_height,
-                        " (Camera.width/Camera.height)"));
+    throw Error::at(
+        e.rgb_path, 0,
+        cat("image is ", img.color.cols, "x", img.color.rows, " but the settings say ",
+            opt_.expected_width, "x", opt_.expected_height, " (Camera.width/Camera.height)"));
   return img;
 }
 

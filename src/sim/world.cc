@@ -371,12 +371,15 @@ void WorldImpl::posed_parts(double t, std::vector<PosedPart>& out) const {
     const double k = o.spec.height_m / 1.75;
     const double phase = 2 * M_PI * travelled(o, t) / (1.35 * k);
     const double leg = 22 * kDeg * std::sin(phase);
-    double arm = -18 * kDeg * std::sin(phase);
-    // Arms go forward to push, from 0.5 s before the contact until the release.
+    double arm_l = -18 * kDeg * std::sin(phase), arm_r = -arm_l;
+    // Both arms go forward to push, from 0.5 s before the contact until 0.5 s after the release.
     const double push_w = std::min(smoothstep((t - (o.push_t0 - 0.5)) / 0.5),
                                    1.0 - smoothstep((t - o.push_t1) / 0.5));
-    if (push_w > 0) arm = (1 - push_w) * arm + push_w * (-80 * kDeg);
-    const double angles[7] = {0, 0, 0, arm, -arm, leg, -leg};
+    if (push_w > 0) {
+      arm_l = (1 - push_w) * arm_l + push_w * (-55 * kDeg);
+      arm_r = (1 - push_w) * arm_r + push_w * (-55 * kDeg);
+    }
+    const double angles[7] = {0, 0, 0, arm_l, arm_r, leg, -leg};
     for (size_t i = 0; i < o.parts.size(); ++i)
       out.push_back({&o.parts[i], st.T_wo * SE3(rot_y(angles[i]), o.joints[i])});
   }

@@ -10,7 +10,8 @@ namespace {
 
 PinholeRgbd make_camera() {
   PinholeRgbd c;
-  c.fx = 525, c.fy = 520, c.cx = 319.5, c.cy = 239.5, c.bf = 40, c.th_depth_m = 3, c.depth_factor = 5000;
+  c.fx = 525, c.fy = 520, c.cx = 319.5, c.cy = 239.5, c.bf = 40, c.th_depth_m = 3,
+  c.depth_factor = 5000;
   return c;
 }
 

@@ -30,7 +30,8 @@ ArgParser make_parser() {
 
 TEST(ArgParser, ParsesAllForms) {
   ArgParser a = make_parser();
-  Argv v({"prog", "--delta", "2.5", "--mode=sim3", "--set", "A=1", "--set", "B=2", "--all", "in.txt"});
+  Argv v(
+      {"prog", "--delta", "2.5", "--mode=sim3", "--set", "A=1", "--set", "B=2", "--all", "in.txt"});
   ASSERT_TRUE(a.parse(v.argc(), v.argv()));
   EXPECT_DOUBLE_EQ(a.get_double("delta"), 2.5);
   EXPECT_EQ(a.get_choice("mode", {"se3", "sim3"}), "sim3");

@@ -173,10 +173,18 @@ TEST(Settings, ToYamlReadsBackTheSame) {
     if (spec.required && !s.has(spec.key)) continue;
     switch (spec.kind) {
       case ValueKind::Int:
-      case ValueKind::Real: EXPECT_EQ(back.get_real(spec.key), s.get_real(spec.key)) << spec.key; break;
-      case ValueKind::Bool: EXPECT_EQ(back.get_bool(spec.key), s.get_bool(spec.key)) << spec.key; break;
-      case ValueKind::String: EXPECT_EQ(back.get_string(spec.key), s.get_string(spec.key)) << spec.key; break;
-      case ValueKind::RealList: EXPECT_EQ(back.get_reals(spec.key), s.get_reals(spec.key)) << spec.key; break;
+      case ValueKind::Real:
+        EXPECT_EQ(back.get_real(spec.key), s.get_real(spec.key)) << spec.key;
+        break;
+      case ValueKind::Bool:
+        EXPECT_EQ(back.get_bool(spec.key), s.get_bool(spec.key)) << spec.key;
+        break;
+      case ValueKind::String:
+        EXPECT_EQ(back.get_string(spec.key), s.get_string(spec.key)) << spec.key;
+        break;
+      case ValueKind::RealList:
+        EXPECT_EQ(back.get_reals(spec.key), s.get_reals(spec.key)) << spec.key;
+        break;
       case ValueKind::StringList:
         EXPECT_EQ(back.get_strings(spec.key), s.get_strings(spec.key)) << spec.key;
         break;

@@ -59,12 +59,14 @@ TEST(EvaluateCli, BadInputIsOneClearLineAndNonZeroExit) {
   struct Case {
     std::string args, expect;
   } cases[] = {
-      {cat("--gt ", d, "/gt.txt --est ", d, "/nan.txt --json ", d, "/out.json"), "nan.txt:6: field 2"},
+      {cat("--gt ", d, "/gt.txt --est ", d, "/nan.txt --json ", d, "/out.json"),
+       "nan.txt:6: field 2"},
       {cat("--gt ", d, "/gt.txt --est ", d, "/missing.txt --json ", d, "/out.json"), "missing.txt"},
       {cat("--gt ", d, "/gt.txt --est ", d, "/far.txt --json ", d, "/out.json"), "only 0 poses"},
       {cat("--gt ", d, "/gt.txt"), "--est is required"},
       {cat("--gt ", d, "/gt.txt --est ", d, "/gt.txt --align affine"), "not one of se3|sim3|none"},
-      {cat("--gt ", d, "/gt.txt --est ", d, "/gt.txt --delta-unit frames --delta 1.5"), "whole number"},
+      {cat("--gt ", d, "/gt.txt --est ", d, "/gt.txt --delta-unit frames --delta 1.5"),
+       "whole number"},
       {"--bogus", "unknown option --bogus"},
   };
   for (const auto& c : cases) {

@@ -26,7 +26,8 @@ Trajectory transform(const Trajectory& t, const SE3& T, double scale = 1.0) {
   Trajectory out;
   for (size_t i = 0; i < t.size(); ++i) {
     const SE3& P = t.poses[i];
-    out.push_back(t.stamps[i], SE3(T.rotation() * P.rotation(), scale * (T.rotation() * P.translation()) + T.translation()));
+    out.push_back(t.stamps[i], SE3(T.rotation() * P.rotation(),
+                                   scale * (T.rotation() * P.translation()) + T.translation()));
   }
   return out;
 }
@@ -86,14 +87,16 @@ TEST(Association, NearestFollowsEvoUniqueFollowsTum) {
   EXPECT_EQ(unique[0], (std::pair<size_t, size_t>{0, 0}));
   EXPECT_EQ(unique[1], (std::pair<size_t, size_t>{2, 2}));
   // Ties go to the earlier pose (evo), and the window is inclusive.
-  const PosePairs tie = associate_trajectories({1.0, 2.0, 3.0}, {1.5}, 0.5, AssociationMethod::Nearest);
+  const PosePairs tie =
+      associate_trajectories({1.0, 2.0, 3.0}, {1.5}, 0.5, AssociationMethod::Nearest);
   ASSERT_EQ(tie.size(), 1u);
   EXPECT_EQ(tie[0].first, 0u);
 }
 
 TEST(Ate, InvariantToRigidMotionUnderSe3AlignmentOnly) {
   const Trajectory gt = make_gt(300);
-  const SE3 T(Eigen::Quaterniond(Eigen::AngleAxisd(0.8, Vec3(0, 1, 1).normalized())), Vec3(3, -1, 2));
+  const SE3 T(Eigen::Quaterniond(Eigen::AngleAxisd(0.8, Vec3(0, 1, 1).normalized())),
+              Vec3(3, -1, 2));
   const Trajectory est = transform(gt, T);
   TrajectoryEvalOptions opt;
   const TrajectoryEvaluation ev = evaluate_trajectory(gt, est, opt);
@@ -118,7 +121,8 @@ TEST(Ate, ConstantOffsetGivesThatError) {
   const Trajectory gt = make_gt(90);
   Trajectory est = gt;
   for (size_t i = 0; i < est.size(); ++i)
-    est.poses[i] = SE3(est.poses[i].rotation(), est.poses[i].translation() + Vec3(0, 0, (i % 2 ? 0.01 : -0.01)));
+    est.poses[i] = SE3(est.poses[i].rotation(),
+                       est.poses[i].translation() + Vec3(0, 0, (i % 2 ? 0.01 : -0.01)));
   TrajectoryEvalOptions opt;
   opt.alignment = Alignment::None;
   const TrajectoryEvaluation ev = evaluate_trajectory(gt, est, opt);
@@ -156,7 +160,9 @@ TEST(Rpe, RotationErrorInDegrees) {
   Trajectory gt, est;
   for (int i = 0; i < 61; ++i) {
     gt.push_back(i / 30.0, SE3());
-    est.push_back(i / 30.0, SE3(Eigen::Quaterniond(Eigen::AngleAxisd(i * M_PI / 180.0, Vec3::UnitY())), Vec3::Zero()));
+    est.push_back(
+        i / 30.0,
+        SE3(Eigen::Quaterniond(Eigen::AngleAxisd(i * M_PI / 180.0, Vec3::UnitY())), Vec3::Zero()));
   }
   TrajectoryEvalOptions opt;
   opt.alignment = Alignment::None;

@@ -82,7 +82,8 @@ TEST(TumTrajectory, BadInputNamesFileAndLine) {
   for (const auto& c : cases) {
     write_file(dir + "/t.txt", c.content);
     const std::string msg = error_of([&] { read_tum_trajectory(dir + "/t.txt"); });
-    EXPECT_NE(msg.find(c.expect), std::string::npos) << "content: " << c.content << "\nmsg: " << msg;
+    EXPECT_NE(msg.find(c.expect), std::string::npos)
+        << "content: " << c.content << "\nmsg: " << msg;
   }
   EXPECT_NE(error_of([&] { read_tum_trajectory(dir + "/missing.txt"); }).find("missing.txt"),
             std::string::npos);
@@ -90,7 +91,8 @@ TEST(TumTrajectory, BadInputNamesFileAndLine) {
 
 TEST(TumTrajectory, OptionsForUnsortedAndDuplicates) {
   const std::string dir = scratch_dir("traj_options");
-  write_file(dir + "/t.txt", "3 0 0 0 0 0 0 1\n1 1 0 0 0 0 0 1\n2 2 0 0 0 0 0 1\n2 3 0 0 0 0 0 1\n");
+  write_file(dir + "/t.txt",
+             "3 0 0 0 0 0 0 1\n1 1 0 0 0 0 0 1\n2 2 0 0 0 0 0 1\n2 3 0 0 0 0 0 1\n");
   TrajectoryReadOptions opt;
   opt.allow_unsorted = true;
   EXPECT_NE(error_of([&] { read_tum_trajectory(dir + "/t.txt", opt); }).find("duplicate"),

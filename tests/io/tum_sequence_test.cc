@@ -117,8 +117,11 @@ TEST(TumSequence, ListErrorsNameFileAndLine) {
 
 TEST(TumSequence, AssociationFileErrors) {
   TinySequence s("seq_assoc_bad", 2, true);
-  write_file(s.dir + "/associations.txt", "10 rgb/0.png 10 depth/0.png\n9 rgb/1.png 9 depth/1.png\n");
-  EXPECT_NE(error_of([&] { TumSequence::open(s.dir); }).find("associations.txt:2: timestamp 9 is earlier"),
+  write_file(s.dir + "/associations.txt",
+             "10 rgb/0.png 10 depth/0.png\n9 rgb/1.png 9 depth/1.png\n");
+  EXPECT_NE(error_of([&] {
+              TumSequence::open(s.dir);
+            }).find("associations.txt:2: timestamp 9 is earlier"),
             std::string::npos);
   write_file(s.dir + "/associations.txt", "10 rgb/0.png 10\n");
   EXPECT_NE(error_of([&] { TumSequence::open(s.dir); }).find("associations.txt:1: expected"),

@@ -17,8 +17,12 @@ std::string env_or(const char* name, const std::string& fallback) {
 }
 }  // namespace
 
-std::string source_dir() { return env_or("MOTIONSLAM_SOURCE_DIR", MOTIONSLAM_TEST_SOURCE_DIR); }
-std::string binary_dir() { return env_or("MOTIONSLAM_BINARY_DIR", MOTIONSLAM_TEST_BINARY_DIR); }
+std::string source_dir() {
+  return env_or("MOTIONSLAM_SOURCE_DIR", MOTIONSLAM_TEST_SOURCE_DIR);
+}
+std::string binary_dir() {
+  return env_or("MOTIONSLAM_BINARY_DIR", MOTIONSLAM_TEST_BINARY_DIR);
+}
 
 std::string shared_dir() {
   const std::string dir = env_or("MOTIONSLAM_SHARED_DIR", MOTIONSLAM_TEST_SHARED_DIR);

@@ -30,7 +30,7 @@ class ArgParser {
   /// Returns false when --help was given (the help text is then on stdout).
   bool parse(int argc, char** argv);
 
-  bool has(const std::string& name) const;  ///< given on the command line
+  bool has(const std::string& name) const;         ///< given on the command line
   std::string get(const std::string& name) const;  ///< value, or the default
   /// The value as a number; Error naming the option when it is not one (or outside [lo, hi]).
   double get_double(const std::string& name, double lo = -1e300, double hi = 1e300) const;

@@ -2,7 +2,8 @@
 #pragma once
 /// \file
 /// Trajectories in the TUM format: one pose per line, `timestamp tx ty tz qx qy qz qw`
-/// (seconds; metres; unit quaternion of the rotation), camera-to-world (T_wc). '#' starts a comment.
+/// (seconds; metres; unit quaternion of the rotation), camera-to-world (T_wc). '#' starts a
+/// comment.
 
 #include <string>
 #include <vector>
