@@ -1,0 +1,71 @@
+// Copyright (c) 2026, the motionslam developers. BSD-3-Clause.
+#pragma once
+/// \file
+/// ORB features as ORB-SLAM extracts them: a scale pyramid, FAST corners per grid cell with a
+/// fallback threshold, a quadtree that spreads each level's budget over the image, orientation by
+/// intensity centroid, and 256-bit steered BRIEF descriptors computed on the smoothed level image.
+/// Keypoint coordinates are in level-0 pixels; `octave` is the pyramid level, `angle` degrees.
+
+#include <cstdint>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+namespace motionslam {
+
+class Settings;
+
+struct OrbOptions {
+  int n_features = 1000;      ///< total features over all levels (ORBextractor.nFeatures)
+  double scale_factor = 1.2;  ///< pyramid scale between levels (ORBextractor.scaleFactor)
+  int n_levels = 8;           ///< pyramid levels (ORBextractor.nLevels)
+  int ini_th_fast = 20;       ///< FAST threshold tried first in a cell (ORBextractor.iniThFAST)
+  int min_th_fast = 7;  ///< FAST threshold when the first finds nothing (ORBextractor.minThFAST)
+  int cell_size = 30;   ///< FAST grid cell side, level pixels
+  uint64_t pattern_seed = 0;  ///< seed of the BRIEF test pattern (fixed; part of the descriptor)
+
+  static OrbOptions from_settings(const Settings& s);
+  /// Throws Error for a value out of range (e.g. min_th_fast > ini_th_fast).
+  void validate() const;
+};
+
+/// The extracted features of one image.
+struct OrbFeatures {
+  std::vector<cv::KeyPoint> keypoints;  ///< level-0 pixel coordinates (distorted, as detected)
+  cv::Mat descriptors;                  ///< one row of 32 bytes (CV_8U) per keypoint
+};
+
+class OrbExtractor {
+ public:
+  explicit OrbExtractor(const OrbOptions& opt = {});
+
+  /// Extracts features from an 8-bit grey or BGR image. Deterministic.
+  OrbFeatures extract(const cv::Mat& image) const;
+
+  const OrbOptions& options() const { return opt_; }
+  /// Scale of level i relative to level 0 (scale_factor^i).
+  const std::vector<double>& scales() const { return scales_; }
+  /// Feature budget of each level (proportional to the level's area; sums to n_features).
+  const std::vector<int>& features_per_level() const { return per_level_; }
+  /// The pyramid of the last extract() call is not kept; this builds one (level 0 = image).
+  std::vector<cv::Mat> build_pyramid(const cv::Mat& gray) const;
+
+  /// Hamming distance of two 32-byte descriptors.
+  static int distance(const uint8_t* a, const uint8_t* b);
+  static int distance(const cv::Mat& a, int row_a, const cv::Mat& b, int row_b) {
+    return distance(a.ptr<uint8_t>(row_a), b.ptr<uint8_t>(row_b));
+  }
+
+ private:
+  OrbOptions opt_;
+  std::vector<double> scales_;
+  std::vector<int> per_level_;
+  std::vector<int> umax_;           // half-width of the circular patch per row
+  std::vector<cv::Point> pattern_;  // 256 test pairs (512 points) in a 31x31 patch
+};
+
+/// Undistorted pixel coordinates of keypoints (identity when the camera has no distortion).
+std::vector<cv::Point2f> undistort_keypoints(const std::vector<cv::KeyPoint>& kps, const cv::Mat& K,
+                                             const cv::Mat& dist_coeffs);
+
+}  // namespace motionslam

@@ -1,0 +1,4 @@
+motionslam_add_module(feature
+  SOURCES orb_extractor.cc
+  PUBLIC motionslam::core opencv_core opencv_features2d
+  PRIVATE opencv_imgproc opencv_calib3d)

@@ -1,0 +1,348 @@
+// Copyright (c) 2026, the motionslam developers. BSD-3-Clause.
+#include "motionslam/feature/orb_extractor.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+#include <opencv2/calib3d.hpp>
+#include <opencv2/features2d.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "motionslam/core/error.h"
+#include "motionslam/core/random.h"
+#include "motionslam/core/settings.h"
+
+namespace motionslam {
+namespace {
+
+constexpr int kPatchSize = 31;
+constexpr int kHalfPatch = 15;
+// Keypoints keep this far from the level border: the FAST circle (3 px) plus the radius-15
+// orientation patch and descriptor pattern (pattern points lie inside the same circle, so a
+// rotation keeps them inside).
+constexpr int kEdge = 19;
+constexpr int kFastMargin = 3;
+
+// A quadtree node: a rectangle of the level image and the keypoints inside it.
+struct Node {
+  float x0, y0, x1, y1;
+  std::vector<int> kps;
+};
+
+void split(const Node& n, const std::vector<cv::KeyPoint>& kps, std::vector<Node>& out) {
+  const float xm = 0.5f * (n.x0 + n.x1), ym = 0.5f * (n.y0 + n.y1);
+  Node c[4] = {{n.x0, n.y0, xm, ym, {}},
+               {xm, n.y0, n.x1, ym, {}},
+               {n.x0, ym, xm, n.y1, {}},
+               {xm, ym, n.x1, n.y1, {}}};
+  for (int i : n.kps) {
+    const cv::Point2f& p = kps[i].pt;
+    c[(p.x >= xm ? 1 : 0) + (p.y >= ym ? 2 : 0)].kps.push_back(i);
+  }
+  for (auto& child : c)
+    if (!child.kps.empty()) out.push_back(std::move(child));
+}
+
+bool splittable(const Node& n) {
+  return n.kps.size() > 1 && (n.x1 - n.x0) > 1.0f && (n.y1 - n.y0) > 1.0f;
+}
+
+// Spreads `target` keypoints over the rectangle: split nodes until there are enough, then keep
+// the strongest keypoint of each node.
+std::vector<cv::KeyPoint> distribute(const std::vector<cv::KeyPoint>& kps, float x0, float y0,
+                                     float x1, float y1, int target) {
+  if (kps.empty() || target <= 0) return {};
+  const int n_roots = std::max(1, static_cast<int>(std::lround((x1 - x0) / (y1 - y0))));
+  const float w = (x1 - x0) / n_roots;
+  std::vector<Node> nodes;
+  for (int r = 0; r < n_roots; ++r) nodes.push_back({x0 + r * w, y0, x0 + (r + 1) * w, y1, {}});
+  for (int i = 0; i < static_cast<int>(kps.size()); ++i) {
+    const int r = std::clamp(static_cast<int>((kps[i].pt.x - x0) / w), 0, n_roots - 1);
+    nodes[r].kps.push_back(i);
+  }
+  nodes.erase(
+      std::remove_if(nodes.begin(), nodes.end(), [](const Node& n) { return n.kps.empty(); }),
+      nodes.end());
+
+  while (static_cast<int>(nodes.size()) < target) {
+    std::vector<size_t> expandable;
+    for (size_t i = 0; i < nodes.size(); ++i)
+      if (splittable(nodes[i])) expandable.push_back(i);
+    if (expandable.empty()) break;
+    if (static_cast<int>(nodes.size() + 3 * expandable.size()) > target) {
+      // Near the target: split the most populated nodes first, one at a time.
+      std::stable_sort(expandable.begin(), expandable.end(), [&](size_t a, size_t b) {
+        return nodes[a].kps.size() > nodes[b].kps.size();
+      });
+      std::vector<char> gone(nodes.size(), 0);
+      std::vector<Node> added;
+      size_t count = nodes.size();
+      for (size_t idx : expandable) {
+        if (static_cast<int>(count) >= target) break;
+        const size_t before = added.size();
+        split(nodes[idx], kps, added);
+        gone[idx] = 1;
+        count += (added.size() - before) - 1;
+      }
+      std::vector<Node> next;
+      for (size_t i = 0; i < nodes.size(); ++i)
+        if (!gone[i]) next.push_back(std::move(nodes[i]));
+      for (auto& a : added) next.push_back(std::move(a));
+      nodes = std::move(next);
+      break;
+    }
+    std::vector<Node> next;
+    for (auto& n : nodes) {
+      if (splittable(n)) {
+        split(n, kps, next);
+      } else {
+        next.push_back(std::move(n));
+      }
+    }
+    nodes = std::move(next);
+  }
+
+  std::vector<cv::KeyPoint> out;
+  out.reserve(nodes.size());
+  for (const auto& n : nodes) {
+    int best = n.kps.front();
+    for (int i : n.kps)
+      if (kps[i].response > kps[best].response) best = i;
+    out.push_back(kps[best]);
+  }
+  // Strongest first, position as the tie-break: the order is deterministic.
+  std::sort(out.begin(), out.end(), [](const cv::KeyPoint& a, const cv::KeyPoint& b) {
+    if (a.response != b.response) return a.response > b.response;
+    if (a.pt.y != b.pt.y) return a.pt.y < b.pt.y;
+    return a.pt.x < b.pt.x;
+  });
+  if (static_cast<int>(out.size()) > target) out.resize(target);
+  return out;
+}
+
+float intensity_centroid_angle(const cv::Mat& img, cv::Point2f pt, const std::vector<int>& umax) {
+  const int cx = cvRound(pt.x), cy = cvRound(pt.y);
+  const int step = static_cast<int>(img.step1());
+  const uint8_t* center = img.ptr<uint8_t>(cy) + cx;
+  int m10 = 0, m01 = 0;
+  for (int u = -kHalfPatch; u <= kHalfPatch; ++u) m10 += u * center[u];
+  for (int v = 1; v <= kHalfPatch; ++v) {
+    int v_sum = 0;
+    const int d = umax[v];
+    for (int u = -d; u <= d; ++u) {
+      const int below = center[u + v * step], above = center[u - v * step];
+      v_sum += below - above;
+      m10 += u * (below + above);
+    }
+    m01 += v * v_sum;
+  }
+  float a = cv::fastAtan2(static_cast<float>(m01), static_cast<float>(m10));
+  return a >= 360.f ? 0.f : a;
+}
+
+void describe(const cv::Mat& smooth, const cv::KeyPoint& kp_level,
+              const std::vector<cv::Point>& pattern, uint8_t* desc) {
+  const float a = kp_level.angle * static_cast<float>(CV_PI / 180.0);
+  const float c = std::cos(a), s = std::sin(a);
+  const int cx = cvRound(kp_level.pt.x), cy = cvRound(kp_level.pt.y);
+  auto value = [&](const cv::Point& p) {
+    const int x = cx + cvRound(p.x * c - p.y * s);
+    const int y = cy + cvRound(p.x * s + p.y * c);
+    return smooth.at<uint8_t>(y, x);
+  };
+  for (int byte = 0; byte < 32; ++byte) {
+    uint8_t v = 0;
+    for (int bit = 0; bit < 8; ++bit) {
+      const int k = 2 * (byte * 8 + bit);
+      v |= static_cast<uint8_t>((value(pattern[k]) < value(pattern[k + 1])) << bit);
+    }
+    desc[byte] = v;
+  }
+}
+
+}  // namespace
+
+OrbOptions OrbOptions::from_settings(const Settings& s) {
+  OrbOptions o;
+  o.n_features = s.get_int("ORBextractor.nFeatures");
+  o.scale_factor = s.get_real("ORBextractor.scaleFactor");
+  o.n_levels = s.get_int("ORBextractor.nLevels");
+  o.ini_th_fast = s.get_int("ORBextractor.iniThFAST");
+  o.min_th_fast = s.get_int("ORBextractor.minThFAST");
+  try {
+    o.validate();
+  } catch (const Error& e) {
+    throw Error::at(s.source(), 0, e.what());
+  }
+  return o;
+}
+
+void OrbOptions::validate() const {
+  if (n_features < 1) throw Error(cat("ORBextractor.nFeatures must be >= 1, got ", n_features));
+  if (!(scale_factor > 1.0 && scale_factor <= 4.0))
+    throw Error(cat("ORBextractor.scaleFactor must be in (1, 4], got ", scale_factor));
+  if (n_levels < 1 || n_levels > 32)
+    throw Error(cat("ORBextractor.nLevels must be in [1, 32], got ", n_levels));
+  if (ini_th_fast < 1 || ini_th_fast > 255 || min_th_fast < 1 || min_th_fast > 255)
+    throw Error("ORBextractor.iniThFAST/minThFAST must be in [1, 255]");
+  if (min_th_fast > ini_th_fast)
+    throw Error(cat("ORBextractor.minThFAST (", min_th_fast, ") must not exceed iniThFAST (",
+                    ini_th_fast, ")"));
+  if (cell_size < 8 || cell_size > 200)
+    throw Error(cat("ORB cell size must be in [8, 200], got ", cell_size));
+}
+
+OrbExtractor::OrbExtractor(const OrbOptions& opt) : opt_(opt) {
+  opt_.validate();
+  scales_.resize(opt_.n_levels);
+  scales_[0] = 1.0;
+  for (int i = 1; i < opt_.n_levels; ++i) scales_[i] = scales_[i - 1] * opt_.scale_factor;
+
+  // Budget proportional to level area: a geometric series with ratio 1 / scale^2.
+  const double f = 1.0 / (opt_.scale_factor * opt_.scale_factor);
+  const double first = opt_.n_features * (1.0 - f) / (1.0 - std::pow(f, opt_.n_levels));
+  per_level_.resize(opt_.n_levels);
+  int assigned = 0;
+  for (int i = 0; i + 1 < opt_.n_levels; ++i) {
+    per_level_[i] = static_cast<int>(std::lround(first * std::pow(f, i)));
+    assigned += per_level_[i];
+  }
+  per_level_.back() = std::max(0, opt_.n_features - assigned);
+
+  umax_.resize(kHalfPatch + 1);
+  for (int v = 0; v <= kHalfPatch; ++v)
+    umax_[v] = static_cast<int>(std::floor(std::sqrt(kHalfPatch * kHalfPatch - v * v) + 0.5));
+
+  // BRIEF test pairs: isotropic Gaussian around the centre (sigma = patch / 5, as in the BRIEF
+  // paper's best layout), kept inside the radius-15 circle so that any rotation stays in the patch.
+  Rng rng(opt_.pattern_seed ^ 0x6F7262ULL);
+  const double sigma = kPatchSize / 5.0;
+  auto sample = [&]() {
+    for (;;) {
+      const cv::Point p(static_cast<int>(std::lround(rng.normal(0, sigma))),
+                        static_cast<int>(std::lround(rng.normal(0, sigma))));
+      if (p.x * p.x + p.y * p.y <= kHalfPatch * kHalfPatch) return p;
+    }
+  };
+  while (pattern_.size() < 512) {
+    const cv::Point a = sample(), b = sample();
+    if (a == b) continue;
+    pattern_.push_back(a);
+    pattern_.push_back(b);
+  }
+}
+
+std::vector<cv::Mat> OrbExtractor::build_pyramid(const cv::Mat& gray) const {
+  std::vector<cv::Mat> pyr(opt_.n_levels);
+  pyr[0] = gray;
+  for (int i = 1; i < opt_.n_levels; ++i) {
+    const cv::Size sz(static_cast<int>(std::lround(gray.cols / scales_[i])),
+                      static_cast<int>(std::lround(gray.rows / scales_[i])));
+    if (sz.width < 2 * kEdge + 2 || sz.height < 2 * kEdge + 2) {
+      pyr.resize(i);
+      break;
+    }
+    cv::resize(pyr[i - 1], pyr[i], sz, 0, 0, cv::INTER_LINEAR);
+  }
+  return pyr;
+}
+
+OrbFeatures OrbExtractor::extract(const cv::Mat& image) const {
+  if (image.empty() || image.depth() != CV_8U || (image.channels() != 1 && image.channels() != 3))
+    throw Error("ORB extraction needs an 8-bit grey or BGR image");
+  cv::Mat gray;
+  if (image.channels() == 3) {
+    cv::cvtColor(image, gray, cv::COLOR_BGR2GRAY);
+  } else {
+    gray = image;
+  }
+  const std::vector<cv::Mat> pyr = build_pyramid(gray);
+  OrbFeatures out;
+  std::vector<cv::Mat> level_desc;
+  for (size_t level = 0; level < pyr.size(); ++level) {
+    const cv::Mat& img = pyr[level];
+    const int min_x = kEdge - kFastMargin, min_y = kEdge - kFastMargin;
+    const int max_x = img.cols - kEdge + kFastMargin, max_y = img.rows - kEdge + kFastMargin;
+    const int w = max_x - min_x, h = max_y - min_y;
+    if (w <= 0 || h <= 0) continue;
+    const int n_cols = std::max(1, w / opt_.cell_size), n_rows = std::max(1, h / opt_.cell_size);
+    const int cw = static_cast<int>(std::ceil(double(w) / n_cols)),
+              ch = static_cast<int>(std::ceil(double(h) / n_rows));
+
+    // FAST once per level at the fallback threshold; OpenCV's score of a corner is the largest
+    // threshold at which it is still a corner, so a cell that has corners scoring >= iniThFAST
+    // keeps only those (what detecting at iniThFAST would give), and a cell without keeps the
+    // ones found at minThFAST: ORB-SLAM's per-cell fallback at a fraction of the cost.
+    std::vector<cv::KeyPoint> all;
+    cv::FAST(img(cv::Range(min_y, max_y), cv::Range(min_x, max_x)), all, opt_.min_th_fast, true);
+    std::vector<std::vector<int>> cell_of(static_cast<size_t>(n_rows * n_cols));
+    for (int i = 0; i < static_cast<int>(all.size()); ++i) {
+      cv::KeyPoint& k = all[i];
+      k.pt.x += min_x;
+      k.pt.y += min_y;
+      if (k.pt.x < kEdge || k.pt.y < kEdge || k.pt.x >= img.cols - kEdge ||
+          k.pt.y >= img.rows - kEdge)
+        continue;
+      const int c = std::min(n_cols - 1, static_cast<int>((k.pt.x - min_x) / cw));
+      const int r = std::min(n_rows - 1, static_cast<int>((k.pt.y - min_y) / ch));
+      cell_of[r * n_cols + c].push_back(i);
+    }
+    std::vector<cv::KeyPoint> candidates;
+    candidates.reserve(all.size());
+    for (const auto& cell : cell_of) {
+      bool strong = false;
+      for (int i : cell) strong |= all[i].response >= opt_.ini_th_fast;
+      for (int i : cell)
+        if (!strong || all[i].response >= opt_.ini_th_fast) candidates.push_back(all[i]);
+    }
+    std::vector<cv::KeyPoint> kept =
+        distribute(candidates, static_cast<float>(min_x), static_cast<float>(min_y),
+                   static_cast<float>(max_x), static_cast<float>(max_y), per_level_[level]);
+    if (kept.empty()) continue;
+
+    cv::Mat smooth;
+    cv::GaussianBlur(img, smooth, cv::Size(7, 7), 2.0, 2.0, cv::BORDER_REFLECT_101);
+    cv::Mat desc(static_cast<int>(kept.size()), 32, CV_8U);
+    const float scale = static_cast<float>(scales_[level]);
+    for (size_t i = 0; i < kept.size(); ++i) {
+      cv::KeyPoint& k = kept[i];
+      k.angle = intensity_centroid_angle(img, k.pt, umax_);
+      k.octave = static_cast<int>(level);
+      describe(smooth, k, pattern_, desc.ptr<uint8_t>(static_cast<int>(i)));
+      k.pt *= scale;
+      k.size = kPatchSize * scale;
+    }
+    out.keypoints.insert(out.keypoints.end(), kept.begin(), kept.end());
+    level_desc.push_back(desc);
+  }
+  if (!level_desc.empty()) {
+    cv::vconcat(level_desc, out.descriptors);
+  } else {
+    out.descriptors.create(0, 32, CV_8U);
+  }
+  return out;
+}
+
+int OrbExtractor::distance(const uint8_t* a, const uint8_t* b) {
+  int d = 0;
+  for (int i = 0; i < 32; i += 8) {
+    uint64_t x, y;
+    std::memcpy(&x, a + i, 8);
+    std::memcpy(&y, b + i, 8);
+    d += __builtin_popcountll(x ^ y);
+  }
+  return d;
+}
+
+std::vector<cv::Point2f> undistort_keypoints(const std::vector<cv::KeyPoint>& kps, const cv::Mat& K,
+                                             const cv::Mat& dist_coeffs) {
+  std::vector<cv::Point2f> pts(kps.size());
+  for (size_t i = 0; i < kps.size(); ++i) pts[i] = kps[i].pt;
+  if (pts.empty() || cv::countNonZero(dist_coeffs) == 0) return pts;
+  std::vector<cv::Point2f> out;
+  cv::undistortPoints(pts, out, K, dist_coeffs, cv::noArray(), K);
+  return out;
+}
+
+}  // namespace motionslam

@@ -1,0 +1,1 @@
+motionslam_add_test(feature orb_extractor LABEL unit LIBS motionslam::feature opencv_imgproc opencv_imgcodecs)
