@@ -22,13 +22,13 @@ sensor:
   depth_noise: 1.0           # scale of the Kinect sigma(z); 0 = exact depth
   edge_dropout: 0.3          # probability of no reading at a depth discontinuity
 objects:
-  # id 1: crosses the view from left to right and back
+  # id 1: crosses the view, turns at the side walls and crosses back
   - kind: person             # person | box | pushed_box
     height_m: 1.78           # person height (m)
     motion: waypoints        # static | linear | waypoints | crossing
-    waypoints: [[0.1, 1.9], [0.1, -1.9]]   # [x, y] on the floor (m)
+    waypoints: [[0.0, 0.8], [0.0, -1.9], [0.05, 1.9]]  # [x, y] on the floor (m)
     speed_mps: 0.9           # walking speed (m/s)
-    repeat: pingpong         # none | loop | pingpong
+    repeat: loop             # none | loop | pingpong
   # id 2: walks towards the camera and back, slightly off-centre
   - kind: person
     height_m: 1.68

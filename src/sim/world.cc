@@ -508,7 +508,7 @@ SE3 World::camera_pose(double t) const {
 }
 
 double World::frame_time(int i) const {
-  return static_cast<double>(std::llround(i * 1e6 / impl_->scenario.fps)) * 1e-6;
+  return static_cast<double>(std::llround(i * 1e6 / impl_->scenario.fps)) / 1e6;
 }
 
 }  // namespace motionslam::sim

@@ -186,10 +186,14 @@ size_t edit_distance(const std::string& a, const std::string& b) {
 }
 
 std::string did_you_mean(const std::string& key, const std::vector<std::string>& candidates) {
+  // Compare with each candidate and with its stem without a unit suffix ("speed" of
+  // "speed_mps"), so that a short misspelling still finds its key.
   const std::string* best = nullptr;
   size_t best_d = std::max<size_t>(3, key.size() / 3) + 1;
   for (const auto& c : candidates) {
-    const size_t d = edit_distance(key, c);
+    size_t d = edit_distance(key, c);
+    const auto us = c.rfind('_');
+    if (us != std::string::npos && us > 0) d = std::min(d, edit_distance(key, c.substr(0, us)));
     if (d < best_d) best_d = d, best = &c;
   }
   return best ? cat(" (did you mean ", *best, "?)") : std::string();

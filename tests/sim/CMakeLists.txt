@@ -1,0 +1,13 @@
+# Tests of the sim module (synthetic worlds, renderer, scenarios, sequence writer, make_sequence).
+if(TARGET motionslam::sim)
+  motionslam_add_test(sim scenario LABEL unit LIBS motionslam::sim)
+  motionslam_add_test(sim renderer LABEL unit LIBS motionslam::sim opencv_imgproc)
+  motionslam_add_test(sim world LABEL unit LIBS motionslam::sim)
+  motionslam_add_test(sim perception LABEL unit LIBS motionslam::sim opencv_imgproc)
+  motionslam_add_test(sim coverage LABEL integration LIBS motionslam::sim)
+  motionslam_add_test(sim sequence LABEL integration LIBS motionslam::sim opencv_imgcodecs)
+  motionslam_add_test(sim make_sequence LABEL integration LIBS motionslam::sim)
+  if(TARGET make_sequence)
+    add_dependencies(test_sim_make_sequence make_sequence)
+  endif()
+endif()
