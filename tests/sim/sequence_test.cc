@@ -285,7 +285,9 @@ TEST(SequenceDeterminism, SameSeedSameBytesOtherSeedDiffers) {
   const std::string d = scratch_dir("sim_det_d");
   write_sequence(load_scenario(a + "/scenario.yaml"), d);
   for (const auto& [name, bytes] : files_of(d))
-    if (name != "summary.json") EXPECT_TRUE(bytes == fa.at(name)) << name;
+    if (name != "summary.json") {
+      EXPECT_TRUE(bytes == fa.at(name)) << name;
+    }
 }
 
 TEST(SequenceOutput, ReplacesAnEarlierSequenceAndRefusesOtherFolders) {
