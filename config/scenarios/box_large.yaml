@@ -23,7 +23,7 @@ objects:
     class: box               # semantic class (one word)
     size: [0.6, 0.6, 0.9]    # extent along its own x (direction of motion), y, z (m)
     motion: crossing         # static | linear | waypoints | crossing
-    distance_m: 1.45         # from the camera centre to the box centre (m)
+    distance_m: 1.55         # from the camera centre to the box centre (m)
     speed_mps: 0.05          # crossing speed (m/s)
     cross_time_s: -1         # on the optical axis at this time (s); -1 = middle of the sequence
     direction: left_to_right # left_to_right | right_to_left (in the image)

@@ -540,6 +540,12 @@ void Scenario::validate() {
   auto fail = [](const std::string& key, const std::string& what) {
     return Error(cat("key ", key, ": ", what));
   };
+  if (!(camera.cx >= 0 && camera.cx <= camera.width))
+    throw fail("camera.cx", cat("value ", format_number(camera.cx), " is outside the image [0, camera.width = ",
+                                camera.width, "]"));
+  if (!(camera.cy >= 0 && camera.cy <= camera.height))
+    throw fail("camera.cy", cat("value ", format_number(camera.cy), " is outside the image [0, camera.height = ",
+                                camera.height, "]"));
   try {
     pinhole().validate();
   } catch (const Error& e) {

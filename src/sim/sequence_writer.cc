@@ -200,7 +200,6 @@ std::string SequenceSummary::to_text() const {
 
 SequenceSummary write_sequence(const Scenario& scenario_in, const std::string& out_dir,
                                const ProgressFn& progress) {
-  Stopwatch total;
   Scenario scenario = scenario_in;
   scenario.validate();
   Stopwatch setup;
@@ -211,6 +210,7 @@ SequenceSummary write_sequence(const Scenario& scenario_in, const std::string& o
   SequenceSummary sum;
   sum.setup_ms = setup.elapsed_ms();
   prepare_out_dir(out_dir);
+  const Stopwatch frames_clock;  // frames/s counts from here: rendering, perception and files
   const fs::path out(out_dir);
   // Z_RLE: on these images as small as the default strategy and faster.
   const std::vector<int> png = {cv::IMWRITE_PNG_COMPRESSION, s.png_compression,
@@ -298,7 +298,7 @@ SequenceSummary write_sequence(const Scenario& scenario_in, const std::string& o
     sum.camera_max_rotation_deg =
         std::max(sum.camera_max_rotation_deg, (T_first.inverse() * T_wc).angle() * 180.0 / M_PI);
     T_prev = T_wc;
-    if (progress) progress(i + 1, s.frames, total.elapsed_ms() / 1000.0);
+    if (progress) progress(i + 1, s.frames, frames_clock.elapsed_ms() / 1000.0);
   }
 
   images.finish();
@@ -332,7 +332,7 @@ SequenceSummary write_sequence(const Scenario& scenario_in, const std::string& o
   sum.dynamic_pixel_fraction = fraction_of(dyn);
   sum.person_pixel_fraction = fraction_of(ppl);
   sum.render_ms = render_ms.mean();
-  sum.total_fps = s.frames / (total.elapsed_ms() / 1000.0);
+  sum.total_fps = s.frames / (frames_clock.elapsed_ms() / 1000.0);
   write_text_atomically((out / "summary.json").string(), sum.to_json());
   return sum;
 }

@@ -27,13 +27,13 @@ struct Style {
 };
 
 Style style_of(Material m) {
-  const Layer speckle{70, 0.01, 0.035, 15, 40, 0.0};
+  const Layer speckle{150, 0.008, 0.03, 20, 50, 0.0};
   switch (m) {
     case Material::Wall:
       return {{175, 185, 190},
               {225, 230, 235},
               14,
-              {{0.35, 0.30, 0.90, 40, 110, 0.6, true}, {22, 0.02, 0.12, 30, 90, 0.3}, speckle}};
+              {{0.45, 0.30, 0.90, 40, 110, 0.6, true}, {40, 0.02, 0.12, 30, 90, 0.3}, speckle}};
     case Material::Floor:
       return {{60, 80, 100},
               {110, 130, 150},
