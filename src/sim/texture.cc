@@ -130,16 +130,27 @@ cv::Vec3d soft_base(cv::Mat& img, Rng& rng, const Style& st, double ppm) {
   const double cell_m = 0.35;
   const int gw = std::max(2, static_cast<int>(img.cols / (cell_m * ppm)) + 2);
   const int gh = std::max(2, static_cast<int>(img.rows / (cell_m * ppm)) + 2);
-  cv::Mat grid(gh, gw, CV_32F);
-  for (int y = 0; y < gh; ++y)
-    for (int x = 0; x < gw; ++x) grid.at<float>(y, x) = static_cast<float>(rng.uniform(-1, 1));
-  cv::Mat smooth;
-  cv::resize(grid, smooth, img.size(), 0, 0, cv::INTER_CUBIC);
+  std::vector<double> grid(static_cast<size_t>(gw) * gh);
+  for (auto& g : grid) g = rng.uniform(-1, 1);
+  // Smooth interpolation of the grid (our own arithmetic, so that the bytes do not depend on
+  // which SIMD path an OpenCV build takes).
+  const double sx = static_cast<double>(gw - 1) / img.cols,
+               sy = static_cast<double>(gh - 1) / img.rows;
+  auto smooth = [](double a) { return a * a * (3 - 2 * a); };
   for (int y = 0; y < img.rows; ++y) {
+    const double gy = (y + 0.5) * sy;
+    const int y0 = std::min(gh - 2, static_cast<int>(gy));
+    const double wy = smooth(gy - y0);
     auto* row = img.ptr<cv::Vec3b>(y);
-    const float* s = smooth.ptr<float>(y);
     for (int x = 0; x < img.cols; ++x) {
-      const double d = s[x] * st.base_variation;
+      const double gx = (x + 0.5) * sx;
+      const int x0 = std::min(gw - 2, static_cast<int>(gx));
+      const double wx = smooth(gx - x0);
+      const double* g0 = &grid[static_cast<size_t>(y0) * gw + x0];
+      const double* g1 = g0 + gw;
+      const double v =
+          (1 - wy) * ((1 - wx) * g0[0] + wx * g0[1]) + wy * ((1 - wx) * g1[0] + wx * g1[1]);
+      const double d = v * st.base_variation;
       for (int c = 0; c < 3; ++c) row[x][c] = cv::saturate_cast<uchar>(row[x][c] + d);
     }
   }
@@ -274,6 +285,21 @@ void draw_face_features(cv::Mat& img, Rng& rng, double ppm) {
                 cv::Scalar(60, 60, 140), cv::FILLED);
 }
 
+// The next mip level: each texel the rounded mean of a 2 x 2 block (integer arithmetic).
+cv::Mat half_size(const cv::Mat& src) {
+  cv::Mat dst(src.rows / 2, src.cols / 2, CV_8UC3);
+  for (int y = 0; y < dst.rows; ++y) {
+    const auto* a = src.ptr<cv::Vec3b>(2 * y);
+    const auto* b = src.ptr<cv::Vec3b>(2 * y + 1);
+    auto* d = dst.ptr<cv::Vec3b>(y);
+    for (int x = 0; x < dst.cols; ++x)
+      for (int c = 0; c < 3; ++c)
+        d[x][c] = static_cast<uchar>(
+            (a[2 * x][c] + a[2 * x + 1][c] + b[2 * x][c] + b[2 * x + 1][c] + 2) / 4);
+  }
+  return dst;
+}
+
 }  // namespace
 
 uint64_t mix_seed(uint64_t a, uint64_t b) {
@@ -299,10 +325,7 @@ Texture make_texture(Material m, double width_m, double height_m, double texels_
   if (m == Material::Face) draw_face_features(img, rng, texels_per_m);
   t.levels.push_back(img);
   while (t.levels.size() < 4 && t.levels.back().cols >= 8 && t.levels.back().rows >= 8) {
-    cv::Mat half;
-    cv::resize(t.levels.back(), half, cv::Size(t.levels.back().cols / 2, t.levels.back().rows / 2),
-               0, 0, cv::INTER_AREA);
-    t.levels.push_back(half);
+    t.levels.push_back(half_size(t.levels.back()));
   }
   // Four bytes per texel: the renderer reads a texel with one 32-bit load.
   for (auto& level : t.levels) cv::cvtColor(level, level, cv::COLOR_BGR2BGRA);
