@@ -104,32 +104,44 @@ TEST(Renderer, BoxCornersProjectWherePinholeSays) {
 }
 
 TEST(Renderer, InstanceMaskAndDepthMatchRayCasting) {
-  // A rotated box seen from above and aside, several faces visible.
-  Scenario s = empty_room(Vec3(-1.8, 0.7, 1.5), Vec3(1.0, -0.2, 0.3));
-  s.objects.push_back(static_box(Vec3(0.6, -0.1, 0.0), Vec3(0.7, 0.5, 0.9), 33.0));
-  const World w(s);
-  Renderer r(w);
-  const SE3 T_wc = w.camera_pose(0);
-  const RenderedFrame f = r.render(w, 0, T_wc);
-  const ObjectState box = w.object_state(1, 0);
-  const PinholeRgbd cam = s.pinhole();
-  int expected = 0, mismatched = 0, depth_bad = 0;
-  for (int v = 0; v < cam.height; ++v)
-    for (int u = 0; u < cam.width; ++u) {
-      const Vec3 ray_c = cam.unproject(u, v, 1.0);
-      const Vec3 d_w = (T_wc.rotation() * ray_c).normalized();
-      const double t = ray_box(T_wc.translation(), d_w, box.T_wo, s.objects[0].size);
-      const bool hit = std::isfinite(t);
-      expected += hit;
-      mismatched += hit != (f.instances.at<uint8_t>(v, u) == 1);
-      if (hit) {
-        const double z = t / ray_c.norm();  // depth along the optical axis
-        depth_bad += std::abs(f.depth_true_m.at<float>(v, u) - z) > 1e-4;
+  // Rotated boxes seen from above and aside (several faces visible), one partly out of view, one
+  // close enough to be cut by the image border.
+  struct Case {
+    Vec3 cam, look, box, size;
+    double yaw;
+  };
+  const Case cases[] = {
+      {{-1.8, 0.7, 1.5}, {1.0, -0.2, 0.3}, {0.6, -0.1, 0.0}, {0.7, 0.5, 0.9}, 33.0},
+      {{-2.0, -1.0, 0.6}, {2.0, 1.5, 0.9}, {0.2, 1.4, 0.0}, {0.5, 1.2, 1.6}, -71.0},
+      {{0.0, 0.0, 1.0}, {2.0, 0.3, 0.2}, {0.8, -0.2, 0.0}, {0.4, 0.4, 0.7}, 12.0},
+  };
+  for (const Case& c : cases) {
+    Scenario s = empty_room(c.cam, c.look);
+    s.objects.push_back(static_box(c.box, c.size, c.yaw));
+    const World w(s);
+    Renderer r(w);
+    const SE3 T_wc = w.camera_pose(0);
+    const RenderedFrame f = r.render(w, 0, T_wc);
+    const ObjectState box = w.object_state(1, 0);
+    const PinholeRgbd cam = s.pinhole();
+    int expected = 0, mismatched = 0, depth_bad = 0;
+    for (int v = 0; v < cam.height; ++v)
+      for (int u = 0; u < cam.width; ++u) {
+        const Vec3 ray_c = cam.unproject(u, v, 1.0);
+        const Vec3 d_w = (T_wc.rotation() * ray_c).normalized();
+        const double t = ray_box(T_wc.translation(), d_w, box.T_wo, c.size);
+        const bool hit = std::isfinite(t);
+        expected += hit;
+        mismatched += hit != (f.instances.at<uint8_t>(v, u) == 1);
+        if (hit) {
+          const double z = t / ray_c.norm();  // depth along the optical axis
+          depth_bad += std::abs(f.depth_true_m.at<float>(v, u) - z) > 1e-4;
+        }
       }
-    }
-  EXPECT_GT(expected, 10000);
-  EXPECT_LE(mismatched, 2) << "of " << expected << " box pixels";
-  EXPECT_EQ(depth_bad, 0);
+    EXPECT_GT(expected, 5000);
+    EXPECT_EQ(mismatched, 0) << "of " << expected << " box pixels";
+    EXPECT_EQ(depth_bad, 0);
+  }
 }
 
 TEST(Renderer, DepthNoiseGrowsWithZSquared) {
