@@ -43,7 +43,7 @@ options:
   --scenario NAME|FILE  a scenario file, or the name of one in config/scenarios (see --list)
   --out DIR             output folder: new, empty, or an earlier sequence (replaced)
   --frames N            number of frames (1..100000; default: the scenario's)
-  --seed S              seed of all noise (0..4294967295; default: the scenario's)
+  --seed S              seed of all noise (0..2147483647; default: the scenario's)
   --set KEY=VALUE       override a scenario key before it is checked, e.g.
                         --set objects.0.speed_mps=0.05 --set camera_path.type=still
                         (dotted path; numbers index lists; repeatable)
@@ -51,7 +51,30 @@ options:
   --list                names and descriptions of the shipped scenarios
   --help                this text
 
-Scenario keys are documented in include/motionslam/sim/scenario.h and in each shipped file.
+Scenario file (OpenCV YAML, "%YAML:1.0"; every key optional unless noted; unknown keys and
+values out of range are errors; full ranges in include/motionslam/sim/scenario.h):
+  name, description, frames, fps, seed (noise only), t0, png_compression
+  camera:      fx fy cx cy width height bf th_depth depth_factor   (default: config/synthetic.yaml)
+  sensor:      depth_noise (x Kinect sigma(z) = 0.0012 + 0.0019 (z-0.4)^2 m; 0 = exact),
+               depth_min_m depth_max_m max_incidence_deg edge_dropout edge_jump_m
+               color_noise motion_blur_samples exposure_s
+  room:        size [x y z], furniture standard|none, boxes [{position, size, yaw_deg}],
+               texture_seed (all textures), texels_per_m
+  camera_path: type still|static|xyz|rpy|halfsphere|loop|robot|follow, and per type:
+               position look_at (still static xyz rpy halfsphere); jitter_m jitter_deg (static);
+               amplitude_m period_s (xyz); amplitude_deg period_s (rpy); radius_m sweep_deg
+               sweep_period_s (halfsphere); center radii_m height_m lap_s phase_deg pitch_deg
+               look (loop); waypoints speed_mps repeat height_m pitch_deg start_time_s (robot);
+               target distance_m height_m pitch_deg (follow: a ground robot behind a person)
+  objects:     list; kind person|box|pushed_box (required), class, texture_seed, height_m
+               (person) or size (boxes), motion static|linear|waypoints|crossing and per motion:
+               position yaw_deg (static, linear); velocity yaw_rate_dps start_time_s duration_s
+               (linear); waypoints speed_mps repeat start_time_s elevation_m (waypoints);
+               distance_m speed_mps cross_time_s direction elevation_m (crossing);
+               pushed_by push_distance_m contact_m (pushed_box)
+  perception:  miss_prob box_jitter_px confidence_min confidence_max false_positives_per_frame
+               min_visible_px contour_px segmentation_miss_prob
+
 Exit status: 0 on success, 1 on an error (one line on stderr), 2 on a usage error.
 )";
 
@@ -113,7 +136,7 @@ int run(int argc, char** argv) {
     } else if (a == "--frames") {
       frames = parse_integer(a, value(), 1, 100000);
     } else if (a == "--seed") {
-      seed = parse_integer(a, value(), 0, 4294967295LL);
+      seed = parse_integer(a, value(), 0, 2147483647LL);
     } else if (a == "--set") {
       overrides.push_back(value());
     } else if (a == "--quiet") {

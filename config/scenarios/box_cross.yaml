@@ -8,7 +8,7 @@ name: box_cross
 description: "still camera, one textured box crossing the view at a set speed and distance"
 frames: 300                  # number of frames [1, 100000]
 fps: 30                      # frame rate [1, 120]
-seed: 0                      # seed of all noise [0, 4294967295]
+seed: 0                      # seed of all noise [0, 2147483647]
 room:
   size: [6.0, 5.0, 2.8]      # x y z extent (m); centred on x = y = 0, floor at z = 0
   furniture: standard        # standard | none

@@ -6,7 +6,7 @@ name: loop
 description: "camera goes once round the room looking at the walls and returns to its start"
 frames: 901                  # one lap of 30 s at 30 fps, plus the frame back at the start
 fps: 30                      # frame rate [1, 120]
-seed: 0                      # seed of all noise [0, 4294967295]
+seed: 0                      # seed of all noise [0, 2147483647]
 room:
   size: [6.0, 5.0, 2.8]      # x y z extent (m); centred on x = y = 0, floor at z = 0
   furniture: standard        # standard | none

@@ -6,7 +6,7 @@ name: robot_follow
 description: "ground-robot camera (0.2 m high, planar) following a walking person"
 frames: 600                  # number of frames [1, 100000]
 fps: 30                      # frame rate [1, 120]
-seed: 0                      # seed of all noise [0, 4294967295]
+seed: 0                      # seed of all noise [0, 2147483647]
 room:
   size: [6.0, 5.0, 2.8]      # x y z extent (m); centred on x = y = 0, floor at z = 0
   furniture: standard        # standard | none

@@ -6,7 +6,7 @@ name: walking_static
 description: "three people walking in front of an almost still camera (TUM walking_static)"
 frames: 300                  # number of frames [1, 100000]
 fps: 30                      # frame rate [1, 120]
-seed: 0                      # seed of all noise [0, 4294967295]
+seed: 0                      # seed of all noise [0, 2147483647]
 room:
   size: [6.0, 5.0, 2.8]      # x y z extent (m); centred on x = y = 0, floor at z = 0
   furniture: standard        # standard | none

@@ -7,7 +7,7 @@ name: walking_xyz
 description: "two people walking in front of a camera moving along x, y, z (TUM walking_xyz)"
 frames: 300                  # number of frames [1, 100000]
 fps: 30                      # frame rate [1, 120]
-seed: 0                      # seed of all noise [0, 4294967295]
+seed: 0                      # seed of all noise [0, 2147483647]
 room:
   size: [6.0, 5.0, 2.8]      # x y z extent (m); centred on x = y = 0, floor at z = 0
   furniture: standard        # standard | none

@@ -27,7 +27,8 @@ using detail::YNode;
 using Choices = std::vector<std::string>;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr double kMaxSeed = 4294967295.0;
+// OpenCV reads YAML integers as 32-bit ints (larger ones wrap), so seeds stay below 2^31.
+constexpr double kMaxSeed = 2147483647.0;
 
 std::string join(const Choices& c, const char* sep) {
   std::string out;
@@ -239,7 +240,7 @@ class Parser {
     if (const YNode* n = get(key)) {
       const double d = number_of(*n, key);
       if (d != std::floor(d) || d < 0 || d > kMaxSeed)
-        throw fail(key, cat("value ", n->describe(), " is not an integer in [0, 4294967295]"));
+        throw fail(key, cat("value ", n->describe(), " is not an integer in [0, 2147483647]"));
       v = static_cast<uint64_t>(d);
     }
   }
@@ -382,11 +383,11 @@ class Checker {
   }
   void seed(const char* key, uint64_t& v) {
     if (static_cast<double>(v) > kMaxSeed)
-      throw fail(key, cat("value ", v, " is outside the allowed range [0, 4294967295]"));
+      throw fail(key, cat("value ", v, " is outside the allowed range [0, 2147483647]"));
   }
   void text(const char* key, std::string& v) {
-    if (v.find_first_of("\n\r\"") != std::string::npos)
-      throw fail(key, "must be one line without double quotes");
+    if (v.find_first_of("\n\r\"#") != std::string::npos)
+      throw fail(key, "must be one line without double quotes or '#'");
   }
   void choice(const char* key, std::string& v, const Choices& choices, bool required = false) {
     if (v.empty() && required)
@@ -541,11 +542,11 @@ void Scenario::validate() {
     return Error(cat("key ", key, ": ", what));
   };
   if (!(camera.cx >= 0 && camera.cx <= camera.width))
-    throw fail("camera.cx", cat("value ", format_number(camera.cx), " is outside the image [0, camera.width = ",
-                                camera.width, "]"));
+    throw fail("camera.cx", cat("value ", format_number(camera.cx),
+                                " is outside the image [0, camera.width = ", camera.width, "]"));
   if (!(camera.cy >= 0 && camera.cy <= camera.height))
-    throw fail("camera.cy", cat("value ", format_number(camera.cy), " is outside the image [0, camera.height = ",
-                                camera.height, "]"));
+    throw fail("camera.cy", cat("value ", format_number(camera.cy),
+                                " is outside the image [0, camera.height = ", camera.height, "]"));
   try {
     pinhole().validate();
   } catch (const Error& e) {

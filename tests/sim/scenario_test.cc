@@ -209,6 +209,19 @@ TEST(Scenario, OverridesPatchTheFile) {
   EXPECT_NE(error_of([&] { load_scenario(f, {"fps=500"}); }).find("[1, 120]"), std::string::npos);
 }
 
+TEST(Scenario, SeedsRoundTripUpToTheirLimit) {
+  Scenario s = testing::empty_room();
+  s.seed = 2147483647;
+  s.room.texture_seed = 123456789;
+  const Scenario back = parse_scenario(scenario_to_yaml(s), "t");
+  EXPECT_EQ(back.seed, 2147483647u);
+  EXPECT_EQ(back.room.texture_seed, 123456789u);
+  s.seed = 2147483648u;
+  EXPECT_NE(error_of([&] { s.validate(); }).find("[0, 2147483647]"), std::string::npos);
+  EXPECT_NE(error_of([] { parse_scenario(minimal("seed: -4\n"), "t"); }).find("seed"),
+            std::string::npos);
+}
+
 TEST(Scenario, ValidateCatchesProgrammaticMistakes) {
   Scenario s = testing::empty_room();
   s.sensor.max_incidence_deg = 120;

@@ -13,7 +13,7 @@
 ///   description: text              one line shown by make_sequence --list
 ///   frames: int [1, 100000]        number of frames (300)
 ///   fps: real [1, 120]             frame rate (30)
-///   seed: int [0, 2^32-1]          seed of all noise: sensor, perception (0)
+///   seed: int [0, 2^31-1]          seed of all noise: sensor, perception (0)
 ///   t0: real [0, 4e9]              timestamp of frame 0, seconds (1700000000)
 ///   png_compression: int [0, 9]    PNG compression level of the images written (1)
 /// camera:        intrinsics (defaults = config/synthetic.yaml)
@@ -33,7 +33,7 @@
 ///   size: [x, y, z] real [1, 50]      room extent (6, 5, 2.8)
 ///   furniture: standard|none         built-in furniture along the walls (standard)
 ///   boxes: list of static boxes, each {position: [x, y, z_bottom], size: [sx, sy, sz], yaw_deg}
-///   texture_seed: int [0, 2^32-1]    seed of every texture (walls, furniture, objects) (1)
+///   texture_seed: int [0, 2^31-1]    seed of every texture (walls, furniture, objects) (1)
 ///   texels_per_m: real [20, 2000]    texture resolution of walls, floor and ceiling (200)
 /// camera_path:   T_wc over time; `type` decides which other keys apply
 ///   type: still|static|xyz|rpy|halfsphere|loop|robot|follow (still)
@@ -59,7 +59,7 @@
 ///               person's path `distance_m` behind and looks at the person
 /// objects:       list of moving objects; ids 1..N in file order (instance mask values)
 ///   kind: person|box|pushed_box (required)
-///   class: text                      semantic class (person / box / chair by kind)
+///   class: text                      semantic class, one word (default person / box / chair)
 ///   texture_seed: int                texture of this object (0 = from room.texture_seed and id)
 ///   height_m: real [0.5, 2.5]        person height (1.75)
 ///   size: [sx, sy, sz] [0.02, 20]    box extent in its own frame, x forward (0.5, 0.4, 0.6)
