@@ -1,0 +1,69 @@
+// Copyright (c) 2026, the motionslam developers. BSD-3-Clause.
+#pragma once
+/// \file
+/// Descriptor matching for tracking. Projection search: each query (a map point projected into the
+/// current frame, with its descriptor, predicted pyramid level and the orientation it had where it
+/// was last seen) is matched to the best keypoint in a level-scaled window, with absolute distance
+/// thresholds and a ratio test. A rotation-consistency histogram (30 bins of the orientation
+/// change, ORB-SLAM's rule: keep the three dominant bins) then rejects matches whose rotation
+/// disagrees with the rest: those are the frame's **rotation outliers**, reported, not erased.
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "motionslam/feature/keypoint_grid.h"
+
+namespace motionslam {
+
+/// Hamming distance thresholds of ORB-SLAM: 50 (strict) and 100 (lax) of 256 bits.
+constexpr int kOrbThLow = 50;
+constexpr int kOrbThHigh = 100;
+
+struct ProjectionQuery {
+  cv::Point2f uv;                       ///< predicted position, level-0 undistorted pixels
+  int level = 0;                        ///< predicted pyramid level
+  const uint8_t* descriptor = nullptr;  ///< 32 bytes
+  float ref_angle = -1.0f;    ///< orientation (deg) where last matched; < 0: no rotation check
+  float radius_scale = 1.0f;  ///< extra window factor (e.g. larger right after relocalisation)
+};
+
+struct ProjectionMatchOptions {
+  float radius_px = 7.0f;  ///< window half-size at level 0; scaled by scale_factor^level
+  int level_slack = 1;     ///< candidates may be up to this many levels from the predicted one
+  int max_distance = kOrbThHigh;  ///< accept a match only at or below this Hamming distance
+  float ratio = 0.9f;             ///< best < ratio * second best, unless both lie on the same level
+  bool check_orientation = true;
+  int histogram_bins = 30;
+  /// Each keypoint is matched at most once: the query with the lower distance keeps it.
+  bool unique_keypoints = true;
+  void validate() const;
+};
+
+struct ProjectionMatchResult {
+  std::vector<int> keypoint;  ///< per query: matched keypoint index, or -1
+  std::vector<int> distance;  ///< per query: Hamming distance of the match (or -1)
+  std::vector<int>
+      rotation_outliers;  ///< queries matched by descriptor but rejected by the histogram
+  int matches = 0;        ///< queries with a keypoint after all checks
+};
+
+/// The three dominant bins of an orientation-change histogram, ORB-SLAM's rule: the 2nd and 3rd
+/// count only when they hold at least 10 % of the largest. Returns bin indices (-1 if absent).
+std::array<int, 3> dominant_rotation_bins(const std::vector<std::vector<int>>& histogram);
+
+/// Orientation change `to - from` (deg) as a histogram bin in [0, bins).
+int rotation_bin(float from_deg, float to_deg, int bins);
+
+/// Projection search of `queries` against a frame's keypoints (grid over undistorted positions,
+/// their angles, levels and descriptors). `scale_factors[l]` is the pyramid scale of level l.
+ProjectionMatchResult match_by_projection(const std::vector<ProjectionQuery>& queries,
+                                          const KeypointGrid& grid,
+                                          const std::vector<cv::KeyPoint>& keypoints,
+                                          const cv::Mat& descriptors,
+                                          const std::vector<double>& scale_factors,
+                                          const ProjectionMatchOptions& opt = {});
+
+}  // namespace motionslam

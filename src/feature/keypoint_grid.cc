@@ -1,0 +1,47 @@
+// Copyright (c) 2026, the motionslam developers. BSD-3-Clause.
+#include "motionslam/feature/keypoint_grid.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace motionslam {
+
+KeypointGrid::KeypointGrid(const std::vector<cv::Point2f>& points, const std::vector<int>& levels,
+                           float x0, float y0, float x1, float y1, float cell_px)
+    : points_(points), levels_(levels), x0_(x0), y0_(y0) {
+  cols_ = std::max(1, static_cast<int>(std::ceil((x1 - x0) / cell_px)));
+  rows_ = std::max(1, static_cast<int>(std::ceil((y1 - y0) / cell_px)));
+  inv_cell_w_ = cols_ / std::max(1e-6f, x1 - x0);
+  inv_cell_h_ = rows_ / std::max(1e-6f, y1 - y0);
+  cells_.assign(static_cast<size_t>(cols_ * rows_), {});
+  for (int i = 0; i < static_cast<int>(points_.size()); ++i) {
+    const int c = static_cast<int>(std::floor((points_[i].x - x0_) * inv_cell_w_));
+    const int r = static_cast<int>(std::floor((points_[i].y - y0_) * inv_cell_h_));
+    if (c < 0 || r < 0 || c >= cols_ || r >= rows_) continue;
+    cells_[r * cols_ + c].push_back(i);
+  }
+}
+
+std::vector<int> KeypointGrid::in_area(float u, float v, float radius, int min_level,
+                                       int max_level) const {
+  std::vector<int> out;
+  if (cells_.empty() || !std::isfinite(u) || !std::isfinite(v) || !(radius >= 0)) return out;
+  const int c0 = std::max(0, static_cast<int>(std::floor((u - radius - x0_) * inv_cell_w_)));
+  const int c1 =
+      std::min(cols_ - 1, static_cast<int>(std::floor((u + radius - x0_) * inv_cell_w_)));
+  const int r0 = std::max(0, static_cast<int>(std::floor((v - radius - y0_) * inv_cell_h_)));
+  const int r1 =
+      std::min(rows_ - 1, static_cast<int>(std::floor((v + radius - y0_) * inv_cell_h_)));
+  for (int r = r0; r <= r1; ++r)
+    for (int c = c0; c <= c1; ++c)
+      for (int i : cells_[r * cols_ + c]) {
+        const int level = levels_[i];
+        if (level < min_level || (max_level >= 0 && level > max_level)) continue;
+        if (std::abs(points_[i].x - u) <= radius && std::abs(points_[i].y - v) <= radius)
+          out.push_back(i);
+      }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+}  // namespace motionslam

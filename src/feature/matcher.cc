@@ -1,0 +1,122 @@
+// Copyright (c) 2026, the motionslam developers. BSD-3-Clause.
+#include "motionslam/feature/matcher.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+#include "motionslam/core/error.h"
+#include "motionslam/feature/orb_extractor.h"
+
+namespace motionslam {
+
+void ProjectionMatchOptions::validate() const {
+  if (!(radius_px > 0)) throw Error(cat("projection search radius must be > 0, got ", radius_px));
+  if (level_slack < 0) throw Error("projection search level slack must be >= 0");
+  if (max_distance < 0 || max_distance > 256) throw Error("Hamming threshold must be in [0, 256]");
+  if (!(ratio > 0 && ratio <= 1))
+    throw Error(cat("ratio test factor must be in (0, 1], got ", ratio));
+  if (histogram_bins < 1 || histogram_bins > 360) throw Error("histogram bins must be in [1, 360]");
+}
+
+int rotation_bin(float from_deg, float to_deg, int bins) {
+  float rot = to_deg - from_deg;
+  rot = std::fmod(rot, 360.0f);
+  if (rot < 0) rot += 360.0f;
+  const int bin = static_cast<int>(std::lround(rot * bins / 360.0f));
+  return bin >= bins ? bin - bins : bin;
+}
+
+std::array<int, 3> dominant_rotation_bins(const std::vector<std::vector<int>>& histogram) {
+  std::array<int, 3> top = {-1, -1, -1};
+  std::array<size_t, 3> count = {0, 0, 0};
+  for (int b = 0; b < static_cast<int>(histogram.size()); ++b) {
+    const size_t n = histogram[b].size();
+    if (n == 0) continue;
+    if (n > count[0]) {
+      top = {b, top[0], top[1]};
+      count = {n, count[0], count[1]};
+    } else if (n > count[1]) {
+      top = {top[0], b, top[1]};
+      count = {count[0], n, count[1]};
+    } else if (n > count[2]) {
+      top[2] = b;
+      count[2] = n;
+    }
+  }
+  for (int i = 1; i < 3; ++i)
+    if (top[i] >= 0 && count[i] < 0.1 * count[0]) top[i] = -1;
+  return top;
+}
+
+ProjectionMatchResult match_by_projection(const std::vector<ProjectionQuery>& queries,
+                                          const KeypointGrid& grid,
+                                          const std::vector<cv::KeyPoint>& keypoints,
+                                          const cv::Mat& descriptors,
+                                          const std::vector<double>& scale_factors,
+                                          const ProjectionMatchOptions& opt) {
+  opt.validate();
+  if (descriptors.rows != static_cast<int>(keypoints.size()) ||
+      (descriptors.rows > 0 && descriptors.cols != 32))
+    throw Error("projection search: descriptors must be one 32-byte row per keypoint");
+  const int n_levels = static_cast<int>(scale_factors.size());
+  ProjectionMatchResult res;
+  res.keypoint.assign(queries.size(), -1);
+  res.distance.assign(queries.size(), -1);
+  std::vector<int> owner(keypoints.size(), -1);  // query currently holding each keypoint
+
+  for (int q = 0; q < static_cast<int>(queries.size()); ++q) {
+    const ProjectionQuery& query = queries[q];
+    if (!query.descriptor || n_levels == 0) continue;
+    const int level = std::clamp(query.level, 0, n_levels - 1);
+    const float r = opt.radius_px * static_cast<float>(scale_factors[level]) * query.radius_scale;
+    const std::vector<int> cands =
+        grid.in_area(query.uv.x, query.uv.y, r, level - opt.level_slack, level + opt.level_slack);
+    int best = 257, best2 = 257, best_idx = -1, best_level = -1, best_level2 = -1;
+    for (int c : cands) {
+      const int d = OrbExtractor::distance(query.descriptor, descriptors.ptr<uint8_t>(c));
+      if (d < best) {
+        best2 = best, best_level2 = best_level;
+        best = d, best_idx = c, best_level = keypoints[c].octave;
+      } else if (d < best2) {
+        best2 = d, best_level2 = keypoints[c].octave;
+      }
+    }
+    if (best_idx < 0 || best > opt.max_distance) continue;
+    if (best_level == best_level2 && best > opt.ratio * best2) continue;
+    if (opt.unique_keypoints) {
+      const int holder = owner[best_idx];
+      if (holder >= 0) {
+        if (res.distance[holder] <= best) continue;
+        res.keypoint[holder] = -1;
+        res.distance[holder] = -1;
+      }
+      owner[best_idx] = q;
+    }
+    res.keypoint[q] = best_idx;
+    res.distance[q] = best;
+  }
+
+  if (opt.check_orientation) {
+    std::vector<std::vector<int>> hist(opt.histogram_bins);
+    for (int q = 0; q < static_cast<int>(queries.size()); ++q)
+      if (res.keypoint[q] >= 0 && queries[q].ref_angle >= 0)
+        hist[rotation_bin(queries[q].ref_angle, keypoints[res.keypoint[q]].angle,
+                          opt.histogram_bins)]
+            .push_back(q);
+    const auto top = dominant_rotation_bins(hist);
+    for (int b = 0; b < opt.histogram_bins; ++b) {
+      if (b == top[0] || b == top[1] || b == top[2]) continue;
+      for (int q : hist[b]) {
+        res.rotation_outliers.push_back(q);
+        res.keypoint[q] = -1;
+        res.distance[q] = -1;
+      }
+    }
+    std::sort(res.rotation_outliers.begin(), res.rotation_outliers.end());
+  }
+  for (int k : res.keypoint) res.matches += k >= 0;
+  return res;
+}
+
+}  // namespace motionslam
