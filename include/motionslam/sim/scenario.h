@@ -21,14 +21,16 @@
 ///   width, height: int [16, 8192] (640, 480)   bf: real [1e-3, 1e6] (40)
 ///   th_depth: real [1e-3, 1e4] (40)   depth_factor: real [1, 65535] (5000 units per metre)
 /// sensor:        Kinect-like depth model and image effects
-///   depth_noise: real [0, 20]        scale of sigma(z) = 0.0012 + 0.0019 (z - 0.4)^2 m; 0 = exact
-///   (1) depth_min_m: real [0, 10]        no reading nearer than this (0.4) depth_max_m: real [0.1,
-///   13]      no reading beyond this (5.0) max_incidence_deg: real [1, 90]  no reading where ray
-///   and surface normal differ more (78) edge_dropout: real [0, 1]        probability of no reading
-///   at a depth discontinuity (0) edge_jump_m: real [0.001, 10]    depth step between neighbours
-///   that counts as one (0.1) color_noise: real [0, 50]        sigma of Gaussian colour noise, grey
-///   levels (0) motion_blur_samples: int [1, 32] colour sub-frames averaged over the exposure; 1 =
-///   off (1) exposure_s: real [0, 0.5]        exposure time for motion blur (0.02)
+///   depth_noise: real [0, 20]          scale of sigma(z) = 0.0012 + 0.0019 (z - 0.4)^2 m;
+///                                      0 = exact depth (1)
+///   depth_min_m: real [0, 10]          no reading nearer than this (0.4)
+///   depth_max_m: real [0.1, 13]        no reading beyond this (5.0)
+///   max_incidence_deg: real [1, 90]    no reading where ray and surface normal differ more (78)
+///   edge_dropout: real [0, 1]          chance of no reading at a depth discontinuity (0)
+///   edge_jump_m: real [0.001, 10]      depth step to a neighbour that counts as one (0.1)
+///   color_noise: real [0, 50]          sigma of Gaussian colour noise, grey levels (0)
+///   motion_blur_samples: int [1, 32]   colour sub-frames averaged over the exposure; 1 = off (1)
+///   exposure_s: real [0, 0.5]          exposure time for motion blur (0.02)
 /// room:
 ///   size: [x, y, z] real [1, 50]      room extent (6, 5, 2.8)
 ///   furniture: standard|none         built-in furniture along the walls (standard)

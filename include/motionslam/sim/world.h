@@ -34,7 +34,9 @@ struct ObjectState {
 
 class World {
  public:
-  /// Builds the room, furniture, textures and objects of a scenario (validated here).
+  /// Builds the room, furniture, textures and objects of a scenario (validated here; the
+  /// camera path must stay inside the room over the scenario's frames). Throws Error naming the
+  /// key. Takes about 0.1-0.3 s (textures); then everything is const and thread-safe.
   explicit World(Scenario scenario);
   ~World();
   World(World&&) noexcept;
