@@ -35,6 +35,7 @@ struct RenderedFrame {
 /// (Nguyen, Izadi and Lovell 2012), before SensorSpec::depth_noise scales it.
 double kinect_depth_sigma(double z_m);
 
+/// Owns its scratch buffers: use one Renderer per thread (the World may be shared).
 class Renderer {
  public:
   /// `camera`: intrinsics and image size (distortion is ignored: ideal pinhole); `sensor`: depth
