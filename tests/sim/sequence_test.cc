@@ -16,6 +16,7 @@
 #include "motionslam/core/error.h"
 #include "motionslam/core/settings.h"
 #include "motionslam/io/trajectory.h"
+#include "motionslam/io/tum_sequence.h"
 #include "motionslam/sim/sequence_writer.h"
 #include "motionslam/sim/world.h"
 #include "sim_test_util.h"
@@ -125,6 +126,20 @@ TEST_F(Sequence, LayoutAndTimestamps) {
   // No temporary files are left behind.
   for (const auto& [name, bytes] : files_of(d))
     EXPECT_EQ(name.find(".tmp"), std::string::npos) << name;
+}
+
+TEST_F(Sequence, ReadsBackWithTheTumSequenceReader) {
+  TumSequenceOptions opt;
+  opt.expected_width = 640;
+  opt.expected_height = 480;
+  const TumSequence seq = TumSequence::open(*dir_, opt);
+  ASSERT_EQ(seq.size(), 12u);
+  EXPECT_TRUE(seq.has_groundtruth());
+  EXPECT_EQ(seq.groundtruth().size(), 12u);
+  const RgbdImage im = seq.load(5);
+  EXPECT_DOUBLE_EQ(im.timestamp, seq.groundtruth().stamps[5]);
+  const cv::Mat raw = cv::imread(seq.entry(5).depth_path, cv::IMREAD_UNCHANGED);
+  EXPECT_NEAR(im.depth_m.at<float>(240, 320), raw.at<uint16_t>(240, 320) / 5000.0, 1e-6);
 }
 
 TEST_F(Sequence, GroundTruthTrajectoryIsTheCameraPath) {
