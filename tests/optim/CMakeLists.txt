@@ -1,0 +1,1 @@
+motionslam_add_test(optim pose_optimizer LABEL unit LIBS motionslam::optim)
