@@ -1,5 +1,5 @@
 motionslam_add_module(core
   SOURCES error.cc se3.cc random.cc timing.cc atomic_file.cc settings.cc settings_schema.cc
-          camera.cc cli.cc
+          camera.cc cli.cc text.cc
   PUBLIC Eigen3::Eigen opencv_core
   PRIVATE opencv_imgcodecs)

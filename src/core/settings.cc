@@ -10,6 +10,7 @@
 #include <opencv2/core.hpp>
 
 #include "motionslam/core/error.h"
+#include "motionslam/core/text.h"
 
 namespace motionslam {
 namespace {
@@ -30,14 +31,6 @@ std::string kind_name(ValueKind k) {
       return "a list of strings";
   }
   return "?";
-}
-
-std::string format_number(double v) {
-  if (std::isfinite(v) && v == std::floor(v) && std::abs(v) < 1e15)
-    return std::to_string(static_cast<long long>(v));
-  char buf[64];
-  auto res = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, res.ptr);
 }
 
 std::string range_text(const KeySpec& s) {
@@ -62,28 +55,10 @@ bool is_own_section(const std::string& key) {
   return std::find(s.begin(), s.end(), section_of(key)) != s.end();
 }
 
-size_t edit_distance(const std::string& a, const std::string& b) {
-  std::vector<size_t> prev(b.size() + 1), cur(b.size() + 1);
-  for (size_t j = 0; j <= b.size(); ++j) prev[j] = j;
-  for (size_t i = 1; i <= a.size(); ++i) {
-    cur[0] = i;
-    for (size_t j = 1; j <= b.size(); ++j) {
-      const size_t sub = prev[j - 1] + (std::tolower(a[i - 1]) == std::tolower(b[j - 1]) ? 0 : 1);
-      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, sub});
-    }
-    std::swap(prev, cur);
-  }
-  return prev[b.size()];
-}
-
 std::string suggestion_for(const std::string& key) {
-  const KeySpec* best = nullptr;
-  size_t best_d = 4;  // suggest only close names
-  for (const auto& s : settings_schema()) {
-    const size_t d = edit_distance(key, s.key);
-    if (d < best_d) best_d = d, best = &s;
-  }
-  return best ? cat(" (did you mean ", best->key, "?)") : std::string();
+  std::vector<std::string> keys;
+  for (const auto& s : settings_schema()) keys.push_back(s.key);
+  return did_you_mean(key, keys);
 }
 
 Error key_error(const std::string& source, const std::string& key, const std::string& what) {

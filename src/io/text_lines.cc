@@ -1,7 +1,6 @@
 // Copyright (c) 2026, the motionslam developers. BSD-3-Clause.
 #include "text_lines.h"
 
-#include <charconv>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -42,12 +41,6 @@ bool parse_finite(const std::string& field, double& out) {
   char* end = nullptr;
   out = std::strtod(field.c_str(), &end);
   return end == field.c_str() + field.size() && std::isfinite(out);
-}
-
-std::string exact_number(double v) {
-  char buf[64];
-  const auto res = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, res.ptr);
 }
 
 }  // namespace motionslam::io_detail

@@ -18,7 +18,4 @@ std::vector<TextLine> read_text_lines(const std::string& path);
 /// Parses a whole field as a finite double; false otherwise.
 bool parse_finite(const std::string& field, double& out);
 
-/// Shortest text that reads back to exactly `v`.
-std::string exact_number(double v);
-
 }  // namespace motionslam::io_detail

@@ -7,6 +7,7 @@
 
 #include "motionslam/core/atomic_file.h"
 #include "motionslam/core/error.h"
+#include "motionslam/core/text.h"
 #include "text_lines.h"
 
 namespace motionslam {
@@ -47,7 +48,7 @@ Trajectory read_tum_trajectory(const std::string& path, const TrajectoryReadOpti
                      [](const Row& a, const Row& b) { return a.t < b.t; });
   for (size_t i = 1; i < rows.size(); ++i) {
     if (rows[i].t == rows[i - 1].t) {
-      const std::string msg = cat("duplicate timestamp ", io_detail::exact_number(rows[i].t),
+      const std::string msg = cat("duplicate timestamp ", format_number(rows[i].t),
                                   " (also on line ", rows[i - 1].line, ")");
       if (!opt.allow_duplicates) throw Error::at(path, rows[i].line, msg);
       if (opt.warnings)
@@ -55,7 +56,7 @@ Trajectory read_tum_trajectory(const std::string& path, const TrajectoryReadOpti
     } else if (rows[i].t < rows[i - 1].t) {
       throw Error::at(
           path, rows[i].line,
-          cat("timestamp ", io_detail::exact_number(rows[i].t), " is earlier than the one on line ",
+          cat("timestamp ", format_number(rows[i].t), " is earlier than the one on line ",
               rows[i - 1].line, " (timestamps must increase)"));
     }
   }
@@ -65,11 +66,10 @@ Trajectory read_tum_trajectory(const std::string& path, const TrajectoryReadOpti
 }
 
 std::string format_tum_pose(double t, const SE3& T) {
-  using io_detail::exact_number;
   const auto& q = T.rotation();
   const auto& p = T.translation();
-  std::string s = exact_number(t);
-  for (double v : {p.x(), p.y(), p.z(), q.x(), q.y(), q.z(), q.w()}) s += " " + exact_number(v);
+  std::string s = format_number(t);
+  for (double v : {p.x(), p.y(), p.z(), q.x(), q.y(), q.z(), q.w()}) s += " " + format_number(v);
   return s;
 }
 

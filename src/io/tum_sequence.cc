@@ -10,11 +10,11 @@
 #include <opencv2/imgproc.hpp>
 
 #include "motionslam/core/error.h"
+#include "motionslam/core/text.h"
 #include "text_lines.h"
 
 namespace motionslam {
 namespace fs = std::filesystem;
-using io_detail::exact_number;
 using io_detail::parse_finite;
 
 void TumSequenceOptions::validate() const {
@@ -39,10 +39,10 @@ void check_increasing(const std::string& file, double prev, int prev_line, doubl
   if (t == prev)
     throw Error::at(
         file, line,
-        cat("duplicate timestamp ", exact_number(t), " (also on line ", prev_line, ")"));
+        cat("duplicate timestamp ", format_number(t), " (also on line ", prev_line, ")"));
   if (t < prev)
     throw Error::at(file, line,
-                    cat("timestamp ", exact_number(t), " is earlier than the one on line ",
+                    cat("timestamp ", format_number(t), " is earlier than the one on line ",
                         prev_line, " (timestamps must increase)"));
 }
 

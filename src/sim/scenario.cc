@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "motionslam/core/error.h"
+#include "motionslam/core/text.h"
 #include "yaml_tree.h"
 
 #ifndef MOTIONSLAM_SOURCE_SCENARIO_DIR
@@ -22,7 +23,6 @@
 
 namespace motionslam::sim {
 namespace {
-using detail::format_number;
 using detail::YNode;
 using Choices = std::vector<std::string>;
 
@@ -265,7 +265,7 @@ class Parser {
         throw fail(key, cat("expected one of ", join(choices, ", "), "; got ", n->describe()));
       if (std::find(choices.begin(), choices.end(), n->text) == choices.end())
         throw fail(key, cat("value '", n->text, "' is not one of ", join(choices, ", "),
-                            detail::did_you_mean(n->text, choices)));
+                            did_you_mean(n->text, choices)));
       v = n->text;
     }
   }
@@ -356,7 +356,7 @@ class Parser {
       if (std::find(f.asked.begin(), f.asked.end(), k) != f.asked.end()) continue;
       const std::string p = f.path.empty() ? k : f.path + "." + k;
       throw Error::at(origin_, 0,
-                      cat("key ", p, ": unknown key", detail::did_you_mean(k, f.asked),
+                      cat("key ", p, ": unknown key", did_you_mean(k, f.asked),
                           "; allowed here: ", join(f.asked, ", ")));
     }
     stack_.pop_back();

@@ -16,6 +16,7 @@
 #include "motionslam/core/atomic_file.h"
 #include "motionslam/core/error.h"
 #include "motionslam/core/settings.h"
+#include "motionslam/core/text.h"
 #include "motionslam/core/timing.h"
 #include "motionslam/io/trajectory.h"
 #include "motionslam/sim/perception_sim.h"
@@ -25,7 +26,6 @@
 
 namespace motionslam::sim {
 namespace fs = std::filesystem;
-using detail::format_number;
 
 namespace {
 

@@ -12,6 +12,7 @@
 #include <opencv2/core.hpp>
 
 #include "motionslam/core/error.h"
+#include "motionslam/core/text.h"
 
 namespace motionslam::sim::detail {
 namespace {
@@ -168,41 +169,6 @@ void set_yaml_path(YNode& root, const std::string& dotted_path, const YNode& val
     walked += (walked.empty() ? "" : ".") + p;
     if (last) *node = value;
   }
-}
-
-size_t edit_distance(const std::string& a, const std::string& b) {
-  std::vector<size_t> prev(b.size() + 1), cur(b.size() + 1);
-  for (size_t j = 0; j <= b.size(); ++j) prev[j] = j;
-  for (size_t i = 1; i <= a.size(); ++i) {
-    cur[0] = i;
-    for (size_t j = 1; j <= b.size(); ++j) {
-      const bool same = std::tolower(static_cast<unsigned char>(a[i - 1])) ==
-                        std::tolower(static_cast<unsigned char>(b[j - 1]));
-      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (same ? 0 : 1)});
-    }
-    std::swap(prev, cur);
-  }
-  return prev[b.size()];
-}
-
-std::string did_you_mean(const std::string& key, const std::vector<std::string>& candidates) {
-  // Compare with each candidate and with its stem without a unit suffix ("speed" of
-  // "speed_mps"), so that a short misspelling still finds its key.
-  const std::string* best = nullptr;
-  size_t best_d = std::max<size_t>(3, key.size() / 3) + 1;
-  for (const auto& c : candidates) {
-    size_t d = edit_distance(key, c);
-    const auto us = c.rfind('_');
-    if (us != std::string::npos && us > 0) d = std::min(d, edit_distance(key, c.substr(0, us)));
-    if (d < best_d) best_d = d, best = &c;
-  }
-  return best ? cat(" (did you mean ", *best, "?)") : std::string();
-}
-
-std::string format_number(double v) {
-  char buf[64];
-  auto res = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, res.ptr);
 }
 
 }  // namespace motionslam::sim::detail

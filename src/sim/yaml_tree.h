@@ -41,12 +41,4 @@ YNode parse_yaml_value(const std::string& text, const std::string& origin);
 void set_yaml_path(YNode& root, const std::string& dotted_path, const YNode& value,
                    const std::string& origin);
 
-/// Levenshtein distance (case-insensitive), for "did you mean" suggestions.
-size_t edit_distance(const std::string& a, const std::string& b);
-/// " (did you mean X?)" for the closest candidate within a small distance, else "".
-std::string did_you_mean(const std::string& key, const std::vector<std::string>& candidates);
-
-/// Shortest text that reads back as exactly `v` ("0.5", "1700000000", "1e-05").
-std::string format_number(double v);
-
 }  // namespace motionslam::sim::detail

@@ -9,18 +9,10 @@
 
 namespace motionslam {
 namespace {
+using testing::error_of;
 using testing::scratch_dir;
 using testing::source_dir;
 using testing::write_file;
-
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
-}
 
 // The head of ORB-SLAM2's own TUM1.yaml layout, Viewer section included.
 const char* kOrbSlam2File = R"(%YAML:1.0

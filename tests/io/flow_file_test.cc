@@ -8,18 +8,10 @@
 
 namespace motionslam {
 namespace {
+using testing::error_of;
 using testing::read_file;
 using testing::scratch_dir;
 using testing::write_file;
-
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
-}
 
 TEST(FloFile, RoundTripAndUnknownFlow) {
   cv::Mat flow(48, 64, CV_32FC2);

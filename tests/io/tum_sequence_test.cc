@@ -12,18 +12,10 @@
 namespace motionslam {
 namespace {
 namespace fs = std::filesystem;
+using testing::error_of;
 using testing::scratch_dir;
 using testing::shared_dir;
 using testing::write_file;
-
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
-}
 
 // A small sequence folder: n frames, colour 64x48 PNG, depth uint16 = 5000 * (1 + i) (i m).
 struct TinySequence {

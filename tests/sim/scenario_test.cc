@@ -16,6 +16,7 @@
 namespace motionslam::sim {
 namespace {
 namespace fs = std::filesystem;
+using motionslam::testing::error_of;
 using motionslam::testing::scratch_dir;
 using motionslam::testing::source_dir;
 using motionslam::testing::write_file;
@@ -23,17 +24,6 @@ using motionslam::testing::write_file;
 const char* const kShipped[] = {
     "static_room", "walking_xyz", "walking_static", "walking_rpy", "walking_halfsphere",
     "box_push",    "loop",        "robot_follow",   "box_cross",   "box_large"};
-
-// The message of the Error that `f` throws ("" when it throws none).
-template <class F>
-std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
-}
 
 std::string minimal(const std::string& extra) {
   return "%YAML:1.0\nframes: 10\n" + extra;

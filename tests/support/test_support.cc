@@ -7,6 +7,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "motionslam/core/error.h"
+
 namespace motionslam::testing {
 namespace fs = std::filesystem;
 
@@ -49,6 +51,15 @@ void write_file(const std::string& path, const std::string& content) {
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
   out << content;
   if (!out) throw std::runtime_error("cannot write " + path);
+}
+
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
 }
 
 }  // namespace motionslam::testing

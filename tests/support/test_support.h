@@ -2,6 +2,7 @@
 #pragma once
 // Helpers shared by the tests: where the source tree and ../shared are, scratch folders.
 
+#include <functional>
 #include <string>
 
 namespace motionslam::testing {
@@ -19,5 +20,7 @@ std::string scratch_dir(const std::string& name);
 std::string read_file(const std::string& path);
 /// Writes bytes to a file (creating parent folders); throws on failure.
 void write_file(const std::string& path, const std::string& content);
+/// The message of the motionslam::Error that `f` throws, or "" when it throws none.
+std::string error_of(const std::function<void()>& f);
 
 }  // namespace motionslam::testing
