@@ -16,6 +16,7 @@ option(MOTIONSLAM_BUILD_APPS "Build the programs in apps/" ON)
 option(MOTIONSLAM_BUILD_TESTS "Build the gtest suite and register it with ctest" ON)
 option(MOTIONSLAM_BUILD_BENCHMARKS "Build the Google Benchmark programs in tests/bench" ON)
 option(MOTIONSLAM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(MOTIONSLAM_UNIT_TESTS_ONLY "Build only the tests labelled unit (the sanitizer run)" OFF)
 
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 include(GNUInstallDirs)

@@ -1,4 +1,5 @@
 motionslam_add_test(eval trajectory_eval LABEL unit LIBS motionslam::eval)
+if(TARGET evaluate AND NOT MOTIONSLAM_UNIT_TESTS_ONLY)
 motionslam_add_test(eval evaluate_cli LABEL integration LIBS motionslam::eval)
 add_dependencies(test_eval_evaluate_cli evaluate)
 
@@ -9,3 +10,4 @@ add_test(NAME eval/evo_agreement
           ${CMAKE_CURRENT_SOURCE_DIR}/evo_agreement.py --evaluate $<TARGET_FILE:evaluate>
           --data ${MOTIONSLAM_SHARED_DIR}/data/trajectories --out ${PROJECT_BINARY_DIR}/evo_agreement.json)
 set_tests_properties(eval/evo_agreement PROPERTIES LABELS integration SKIP_RETURN_CODE 77 TIMEOUT 600)
+endif()

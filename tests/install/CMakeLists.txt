@@ -1,5 +1,8 @@
 # Installs the build into a scratch prefix and builds a tiny outside project against it with
 # find_package(motionslam), as a robot program would.
+if(MOTIONSLAM_UNIT_TESTS_ONLY)
+  return()
+endif()
 add_test(NAME install/find_package
   COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}/external
           -DWORK=${PROJECT_BINARY_DIR}/test_scratch/install -DGENERATOR=${CMAKE_GENERATOR}
