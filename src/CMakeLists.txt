@@ -1,6 +1,6 @@
 # One folder per module; each folder's CMakeLists.txt calls motionslam_add_module().
 # Order follows the dependency table of DESIGN.md (a module never reaches "up").
-foreach(module core io eval sim feature optim)
+foreach(module core io eval sim feature map optim)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()

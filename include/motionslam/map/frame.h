@@ -1,0 +1,90 @@
+// Copyright (c) 2026, the motionslam developers. BSD-3-Clause.
+#pragma once
+/// \file
+/// One RGB-D frame ready for tracking: ORB keypoints (as detected and undistorted), descriptors,
+/// the depth of each keypoint, the virtual-stereo right coordinate u_r = u - bf / z, close/far
+/// flags, a grid for "keypoints near (u, v)" and the per-keypoint static/dynamic verdict that the
+/// keypoint filters write (1 = static; filters mark, they never erase).
+
+#include <cstdint>
+#include <vector>
+
+#include "motionslam/core/camera.h"
+#include "motionslam/core/rgbd_image.h"
+#include "motionslam/core/se3.h"
+#include "motionslam/feature/keypoint_grid.h"
+#include "motionslam/feature/orb_extractor.h"
+
+namespace motionslam {
+
+class Frame {
+ public:
+  /// Extracts features from `img` and reads each keypoint's depth. Throws Error when the colour
+  /// or depth image is missing, of the wrong type, or the two sizes differ.
+  Frame(const RgbdImage& img, const PinholeRgbd& cam, const OrbExtractor& orb, uint64_t id);
+
+  uint64_t id() const { return id_; }
+  double timestamp() const { return timestamp_; }  ///< seconds
+  size_t size() const { return keypoints_.size(); }
+
+  const std::vector<cv::KeyPoint>& keypoints() const { return keypoints_; }     ///< as detected
+  const std::vector<cv::Point2f>& undistorted() const { return undistorted_; }  ///< px
+  const cv::Mat& descriptors() const { return descriptors_; }  ///< 32 bytes per keypoint
+  /// Depth of keypoint i (m), read at the detected position; 0 = no reading.
+  float depth(size_t i) const { return depth_[i]; }
+  /// Virtual right coordinate of keypoint i (px), < 0 when it has no depth.
+  float u_right(size_t i) const { return u_right_[i]; }
+  /// Depth below ThDepth (close points are created directly from depth).
+  bool is_close(size_t i) const { return depth_[i] > 0 && depth_[i] < th_depth_m_; }
+  /// Camera-frame point of keypoint i (needs depth > 0), metres.
+  Vec3 unproject(size_t i) const;
+  /// Indices of keypoints within `radius` px of (u, v) in undistorted coordinates, levels in
+  /// [min_level, max_level] (max_level < 0: any).
+  std::vector<int> in_area(float u, float v, float radius, int min_level = 0,
+                           int max_level = -1) const {
+    return grid_.in_area(u, v, radius, min_level, max_level);
+  }
+  /// Whether an undistorted position lies inside the image (its undistorted bounds).
+  bool in_image(float u, float v) const {
+    return u >= min_x_ && u < max_x_ && v >= min_y_ && v < max_y_;
+  }
+
+  /// Pyramid scale of each level and 1 / sigma^2 (sigma = scale) for the optimisers.
+  const std::vector<double>& scales() const { return scales_; }
+  double inv_sigma2(size_t i) const;
+
+  /// Keypoint filters' verdicts: 1 static (default), 0 dynamic.
+  std::vector<uint8_t>& is_static() { return is_static_; }
+  const std::vector<uint8_t>& is_static() const { return is_static_; }
+
+  const PinholeRgbd& camera() const { return cam_; }
+  /// Grey image (kept for the filters and optical flow; shares data with no caller).
+  const cv::Mat& gray() const { return gray_; }
+
+  /// World-to-camera pose, once tracking has set it.
+  bool has_pose() const { return has_pose_; }
+  const SE3& T_cw() const { return T_cw_; }
+  void set_pose(const SE3& T_cw) {
+    T_cw_ = T_cw;
+    has_pose_ = true;
+  }
+
+ private:
+  uint64_t id_;
+  double timestamp_;
+  PinholeRgbd cam_;
+  float th_depth_m_;
+  std::vector<cv::KeyPoint> keypoints_;
+  std::vector<cv::Point2f> undistorted_;
+  cv::Mat descriptors_;
+  std::vector<float> depth_, u_right_;
+  std::vector<uint8_t> is_static_;
+  KeypointGrid grid_;
+  float min_x_ = 0, max_x_ = 0, min_y_ = 0, max_y_ = 0;
+  std::vector<double> scales_;
+  cv::Mat gray_;
+  SE3 T_cw_;
+  bool has_pose_ = false;
+};
+
+}  // namespace motionslam

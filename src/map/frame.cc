@@ -1,0 +1,87 @@
+// Copyright (c) 2026, the motionslam developers. BSD-3-Clause.
+#include "motionslam/map/frame.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <opencv2/calib3d.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "motionslam/core/error.h"
+
+namespace motionslam {
+namespace {
+
+// Undistorted bounds of the image: the extreme undistorted positions of its four corners.
+void image_bounds(const PinholeRgbd& cam, float& x0, float& x1, float& y0, float& y1) {
+  if (!cam.has_distortion()) {
+    x0 = 0, y0 = 0, x1 = static_cast<float>(cam.width), y1 = static_cast<float>(cam.height);
+    return;
+  }
+  std::vector<cv::Point2f> c = {{0, 0},
+                                {static_cast<float>(cam.width), 0},
+                                {0, static_cast<float>(cam.height)},
+                                {static_cast<float>(cam.width), static_cast<float>(cam.height)}};
+  std::vector<cv::Point2f> u;
+  cv::undistortPoints(c, u, cam.K(), cam.dist_coeffs(), cv::noArray(), cam.K());
+  x0 = std::min(u[0].x, u[2].x), x1 = std::max(u[1].x, u[3].x);
+  y0 = std::min(u[0].y, u[1].y), y1 = std::max(u[2].y, u[3].y);
+}
+
+}  // namespace
+
+Frame::Frame(const RgbdImage& img, const PinholeRgbd& cam, const OrbExtractor& orb, uint64_t id)
+    : id_(id),
+      timestamp_(img.timestamp),
+      cam_(cam),
+      th_depth_m_(static_cast<float>(cam.th_depth_m)),
+      scales_(orb.scales()) {
+  if (img.color.empty() || img.color.depth() != CV_8U ||
+      (img.color.channels() != 3 && img.color.channels() != 1))
+    throw Error(cat("frame ", id, ": colour image must be 8-bit grey or BGR"));
+  if (img.depth_m.type() != CV_32FC1)
+    throw Error(cat("frame ", id, ": depth must be CV_32FC1 metres"));
+  if (img.depth_m.size() != img.color.size())
+    throw Error(cat("frame ", id, ": depth is ", img.depth_m.cols, "x", img.depth_m.rows,
+                    " but colour is ", img.color.cols, "x", img.color.rows));
+  if (img.color.channels() == 3) {
+    cv::cvtColor(img.color, gray_, cam.rgb ? cv::COLOR_RGB2GRAY : cv::COLOR_BGR2GRAY);
+  } else {
+    gray_ = img.color.clone();
+  }
+  OrbFeatures f = orb.extract(gray_);
+  keypoints_ = std::move(f.keypoints);
+  descriptors_ = std::move(f.descriptors);
+  undistorted_ = undistort_keypoints(keypoints_, cam.K(), cam.dist_coeffs());
+
+  const size_t n = keypoints_.size();
+  depth_.assign(n, 0.0f);
+  u_right_.assign(n, -1.0f);
+  is_static_.assign(n, 1);
+  std::vector<int> levels(n);
+  for (size_t i = 0; i < n; ++i) {
+    levels[i] = keypoints_[i].octave;
+    // Depth is registered to the colour image as recorded, so it is read at the detected
+    // (distorted) position; u_r uses the undistorted one.
+    const int x = std::clamp(cvRound(keypoints_[i].pt.x), 0, img.depth_m.cols - 1);
+    const int y = std::clamp(cvRound(keypoints_[i].pt.y), 0, img.depth_m.rows - 1);
+    const float d = img.depth_m.at<float>(y, x);
+    if (std::isfinite(d) && d > 0) {
+      depth_[i] = d;
+      u_right_[i] = undistorted_[i].x - static_cast<float>(cam.bf) / d;
+    }
+  }
+  image_bounds(cam, min_x_, max_x_, min_y_, max_y_);
+  grid_ = KeypointGrid(undistorted_, levels, min_x_, min_y_, max_x_, max_y_);
+}
+
+Vec3 Frame::unproject(size_t i) const {
+  return cam_.unproject(undistorted_[i].x, undistorted_[i].y, depth_[i]);
+}
+
+double Frame::inv_sigma2(size_t i) const {
+  const double s = scales_[keypoints_[i].octave];
+  return 1.0 / (s * s);
+}
+
+}  // namespace motionslam

@@ -1,0 +1,122 @@
+// Copyright (c) 2026, the motionslam developers. BSD-3-Clause.
+#include "motionslam/map/frame.h"
+
+#include <gtest/gtest.h>
+
+#include <opencv2/imgproc.hpp>
+
+#include "motionslam/core/error.h"
+#include "motionslam/core/random.h"
+
+namespace motionslam {
+namespace {
+
+PinholeRgbd camera() {
+  PinholeRgbd c;
+  c.fx = c.fy = 525, c.cx = 319.5, c.cy = 239.5, c.bf = 40, c.depth_factor = 5000;
+  c.th_depth_m = 40 * 40 / 525.0;  // ThDepth 40: about 3.05 m
+  c.rgb = false;
+  return c;
+}
+
+RgbdImage textured(uint64_t seed) {
+  Rng rng(seed);
+  RgbdImage img;
+  img.timestamp = 12.5;
+  img.color = cv::Mat(480, 640, CV_8UC3, cv::Scalar(120, 120, 120));
+  for (int i = 0; i < 900; ++i) {
+    const cv::Point p(int(rng.uniform_int(640)), int(rng.uniform_int(480)));
+    const cv::Scalar g(double(rng.uniform_int(256)), double(rng.uniform_int(256)),
+                       double(rng.uniform_int(256)));
+    if (i % 2) {
+      cv::rectangle(img.color,
+                    {p.x, p.y, 4 + int(rng.uniform_int(20)), 4 + int(rng.uniform_int(20))}, g,
+                    cv::FILLED);
+    } else {
+      cv::circle(img.color, p, 2 + int(rng.uniform_int(10)), g, cv::FILLED, cv::LINE_AA);
+    }
+  }
+  // Left half at 2 m, right half at 5 m (far), a hole with no reading.
+  img.depth_m = cv::Mat(480, 640, CV_32FC1, cv::Scalar(2.0f));
+  img.depth_m(cv::Rect(320, 0, 320, 480)).setTo(5.0f);
+  img.depth_m(cv::Rect(100, 100, 60, 60)).setTo(0.0f);
+  img.depth_m.at<float>(300, 50) = std::nanf("");
+  return img;
+}
+
+TEST(Frame, DepthRightCoordinateAndCloseFlags) {
+  const OrbExtractor orb;
+  const Frame f(textured(1), camera(), orb, 7);
+  EXPECT_EQ(f.id(), 7u);
+  EXPECT_EQ(f.timestamp(), 12.5);
+  ASSERT_GT(f.size(), 800u);
+  int close = 0, far = 0, none = 0;
+  for (size_t i = 0; i < f.size(); ++i) {
+    const cv::Point2f p = f.keypoints()[i].pt;
+    const bool in_hole = p.x >= 99.5f && p.x < 159.5f && p.y >= 99.5f && p.y < 159.5f;
+    if (in_hole) {
+      EXPECT_EQ(f.depth(i), 0.0f);
+      EXPECT_LT(f.u_right(i), 0.0f);
+      EXPECT_FALSE(f.is_close(i));
+      ++none;
+      continue;
+    }
+    const float want = std::lround(p.x) < 320 ? 2.0f : 5.0f;
+    ASSERT_EQ(f.depth(i), want) << p;
+    EXPECT_NEAR(f.u_right(i), f.undistorted()[i].x - 40.0f / want, 1e-4);
+    EXPECT_EQ(f.is_close(i), want < 3.0f);
+    (f.is_close(i) ? close : far)++;
+    const Vec3 pc = f.unproject(i);
+    EXPECT_NEAR(pc.z(), want, 1e-6);
+    EXPECT_NEAR(camera().project(pc).x(), f.undistorted()[i].x, 1e-3);
+  }
+  EXPECT_GT(close, 100);
+  EXPECT_GT(far, 100);
+  EXPECT_GT(none, 0);
+  for (uint8_t s : f.is_static()) EXPECT_EQ(s, 1);
+  EXPECT_DOUBLE_EQ(f.inv_sigma2(0), 1.0 / std::pow(f.scales()[f.keypoints()[0].octave], 2));
+}
+
+TEST(Frame, AreaSearchUsesUndistortedPositions) {
+  PinholeRgbd cam = camera();
+  cam.k1 = 0.2;
+  cam.k2 = -0.5;
+  const OrbExtractor orb;
+  const Frame f(textured(2), cam, orb, 0);
+  // Distortion moved the keypoints; the grid finds each at its undistorted position.
+  double moved = 0;
+  for (size_t i = 0; i < f.size(); i += 17) {
+    const cv::Point2f u = f.undistorted()[i];
+    moved = std::max(moved, double(cv::norm(u - f.keypoints()[i].pt)));
+    const auto near = f.in_area(u.x, u.y, 0.5f);
+    EXPECT_NE(std::find(near.begin(), near.end(), static_cast<int>(i)), near.end()) << i;
+    EXPECT_TRUE(f.in_image(u.x, u.y));
+  }
+  EXPECT_GT(moved, 1.0);
+  EXPECT_FALSE(f.in_image(-50, 10));
+}
+
+TEST(Frame, BadInput) {
+  const OrbExtractor orb;
+  RgbdImage img = textured(3);
+  RgbdImage no_depth = img;
+  no_depth.depth_m = cv::Mat();
+  EXPECT_THROW(Frame(no_depth, camera(), orb, 0), Error);
+  RgbdImage small_depth = img;
+  cv::resize(img.depth_m, small_depth.depth_m, cv::Size(320, 240));
+  EXPECT_THROW(Frame(small_depth, camera(), orb, 0), Error);
+  RgbdImage raw16 = img;
+  img.depth_m.convertTo(raw16.depth_m, CV_16U, 5000);
+  EXPECT_THROW(Frame(raw16, camera(), orb, 0), Error);
+  RgbdImage no_colour = img;
+  no_colour.color = cv::Mat();
+  EXPECT_THROW(Frame(no_colour, camera(), orb, 0), Error);
+  RgbdImage black = img;
+  black.color.setTo(0);
+  const Frame empty(black, camera(), orb, 1);
+  EXPECT_EQ(empty.size(), 0u);
+  EXPECT_TRUE(empty.in_area(100, 100, 50).empty());
+}
+
+}  // namespace
+}  // namespace motionslam
