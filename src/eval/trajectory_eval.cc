@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "motionslam/core/error.h"
+#include "motionslam/io/tum_sequence.h"
 
 namespace motionslam {
 namespace {
@@ -51,7 +52,7 @@ std::string stats_json(const ErrorStats& s) {
 }
 
 double rotation_angle_deg(const Mat3& R) {
-  // Angle from the trace, clamped; the quaternion form is used near 0 and pi for accuracy.
+  // The angle of the log map (evo: so3_log_angle), computed through the quaternion.
   return so3_log(R).norm() * kRadToDeg;
 }
 }  // namespace
@@ -77,26 +78,8 @@ const char* to_string(DeltaUnit u) {
 PosePairs associate_trajectories(const std::vector<double>& gt_stamps,
                                  const std::vector<double>& est_stamps, double max_diff,
                                  AssociationMethod method) {
-  if (method == AssociationMethod::Unique) {
-    PosePairs pairs;
-    // associate.py pairs (first, second) = (gt, est) one-to-one with |dt| < max_diff.
-    std::vector<std::tuple<double, size_t, size_t>> cand;
-    size_t lo = 0;
-    for (size_t i = 0; i < gt_stamps.size(); ++i) {
-      while (lo < est_stamps.size() && est_stamps[lo] <= gt_stamps[i] - max_diff) ++lo;
-      for (size_t j = lo; j < est_stamps.size() && est_stamps[j] < gt_stamps[i] + max_diff; ++j)
-        cand.emplace_back(std::abs(gt_stamps[i] - est_stamps[j]), i, j);
-    }
-    std::sort(cand.begin(), cand.end());
-    std::vector<char> ug(gt_stamps.size(), 0), ue(est_stamps.size(), 0);
-    for (const auto& [d, i, j] : cand) {
-      if (ug[i] || ue[j]) continue;
-      ug[i] = ue[j] = 1;
-      pairs.emplace_back(i, j);
-    }
-    std::sort(pairs.begin(), pairs.end());
-    return pairs;
-  }
+  // associate.py pairs (first, second) = (gt, est) one-to-one with |dt| < max_diff.
+  if (method == AssociationMethod::Unique) return associate_unique(gt_stamps, est_stamps, max_diff);
   // evo: start from the trajectory with fewer poses (the estimate on a tie).
   const bool est_longer = est_stamps.size() > gt_stamps.size();
   if (est_longer) return nearest_pairs(gt_stamps, est_stamps, max_diff);
