@@ -7,6 +7,7 @@
 #include <iostream>
 
 #include "motionslam/core/error.h"
+#include "motionslam/core/text.h"
 
 namespace motionslam {
 
@@ -89,10 +90,8 @@ std::string ArgParser::require(const std::string& name) const {
 
 double ArgParser::get_double(const std::string& name, double lo, double hi) const {
   const std::string v = get(name);
-  char* end = nullptr;
-  const double d = std::strtod(v.c_str(), &end);
-  if (v.empty() || end != v.c_str() + v.size() || !std::isfinite(d))
-    throw Error(cat("option --", name, ": '", v, "' is not a number"));
+  double d = 0;
+  if (!parse_number(v, d)) throw Error(cat("option --", name, ": '", v, "' is not a number"));
   if (d < lo || d > hi)
     throw Error(cat("option --", name, ": ", v, " is outside [", lo, ", ", hi, "]"));
   return d;

@@ -65,14 +65,11 @@ Error key_error(const std::string& source, const std::string& key, const std::st
   return Error::at(source, 0, cat("key ", key, ": ", what));
 }
 
-bool parse_double(const std::string& text, double& out) {
-  std::string t = text;
+// A number as written in YAML or --set, surrounding blanks allowed.
+bool parse_double(std::string t, double& out) {
   t.erase(0, t.find_first_not_of(" \t"));
   t.erase(t.find_last_not_of(" \t") + 1);
-  if (t.empty()) return false;
-  char* end = nullptr;
-  out = std::strtod(t.c_str(), &end);
-  return end == t.c_str() + t.size() && std::isfinite(out);
+  return parse_number(t, out);
 }
 
 std::vector<std::string> split_list(std::string text) {

@@ -5,6 +5,7 @@
 #include <cctype>
 #include <charconv>
 #include <cmath>
+#include <cstdlib>
 
 #include "motionslam/core/error.h"
 
@@ -37,6 +38,13 @@ std::string did_you_mean(const std::string& key, const std::vector<std::string>&
     if (d < best_d) best_d = d, best = &c;
   }
   return best ? cat(" (did you mean ", *best, "?)") : std::string();
+}
+
+bool parse_number(const std::string& text, double& out) {
+  if (text.empty()) return false;
+  char* end = nullptr;
+  out = std::strtod(text.c_str(), &end);
+  return end == text.c_str() + text.size() && std::isfinite(out);
 }
 
 std::string format_number(double v) {

@@ -1,8 +1,6 @@
 // Copyright (c) 2026, the motionslam developers. BSD-3-Clause.
 #include "text_lines.h"
 
-#include <cmath>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -34,13 +32,6 @@ std::vector<TextLine> read_text_lines(const std::string& path) {
   }
   if (in.bad()) throw Error::at(path, number, "read error");
   return lines;
-}
-
-bool parse_finite(const std::string& field, double& out) {
-  if (field.empty()) return false;
-  char* end = nullptr;
-  out = std::strtod(field.c_str(), &end);
-  return end == field.c_str() + field.size() && std::isfinite(out);
 }
 
 }  // namespace motionslam::io_detail

@@ -15,7 +15,4 @@ struct TextLine {
 /// Reads every non-empty, non-comment line. Throws Error when the file cannot be read.
 std::vector<TextLine> read_text_lines(const std::string& path);
 
-/// Parses a whole field as a finite double; false otherwise.
-bool parse_finite(const std::string& field, double& out);
-
 }  // namespace motionslam::io_detail

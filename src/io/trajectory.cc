@@ -11,7 +11,6 @@
 #include "text_lines.h"
 
 namespace motionslam {
-using io_detail::parse_finite;
 
 Trajectory read_tum_trajectory(const std::string& path, const TrajectoryReadOptions& opt) {
   const auto lines = io_detail::read_text_lines(path);
@@ -30,7 +29,7 @@ Trajectory read_tum_trajectory(const std::string& path, const TrajectoryReadOpti
                           l.fields.size(), " fields"));
     double v[8];
     for (int i = 0; i < 8; ++i)
-      if (!parse_finite(l.fields[i], v[i]))
+      if (!parse_number(l.fields[i], v[i]))
         throw Error::at(path, l.number,
                         cat("field ", i + 1, " '", l.fields[i], "' is not a finite number"));
     const Eigen::Quaterniond q(v[7], v[4], v[5], v[6]);

@@ -15,7 +15,6 @@
 
 namespace motionslam {
 namespace fs = std::filesystem;
-using io_detail::parse_finite;
 
 void TumSequenceOptions::validate() const {
   if (!(max_time_diff > 0 && std::isfinite(max_time_diff)))
@@ -30,7 +29,7 @@ namespace {
 
 double stamp_field(const std::string& file, const io_detail::TextLine& l, size_t i) {
   double t = 0;
-  if (!parse_finite(l.fields[i], t))
+  if (!parse_number(l.fields[i], t))
     throw Error::at(file, l.number, cat("'", l.fields[i], "' is not a timestamp"));
   return t;
 }

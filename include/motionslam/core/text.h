@@ -20,4 +20,8 @@ std::string did_you_mean(const std::string& key, const std::vector<std::string>&
 /// "inf", "-inf" for non-finite values.
 std::string format_number(double v);
 
+/// Parses the whole of `text` as a finite number (no surrounding spaces, no "nan"/"inf").
+/// Returns false, leaving `out` unspecified, otherwise.
+bool parse_number(const std::string& text, double& out);
+
 }  // namespace motionslam
