@@ -157,16 +157,16 @@ Settings::Settings() {
   }
 }
 
-void Settings::store(const KeySpec& spec, Value v) {
+void Settings::store(const KeySpec& spec, Value v, const std::string& origin) {
   auto check_number = [&](double d, const std::string& shown) {
     if (!std::isfinite(d) || d < spec.min || d > spec.max ||
         ((spec.kind == ValueKind::Int || spec.kind == ValueKind::Bool) && d != std::floor(d)))
-      throw key_error(source_, spec.key, cat("value ", shown, " is not ", range_text(spec)));
+      throw key_error(origin, spec.key, cat("value ", shown, " is not ", range_text(spec)));
   };
   auto check_choice = [&](const std::string& t) {
     if (!spec.choices.empty() &&
         std::find(spec.choices.begin(), spec.choices.end(), t) == spec.choices.end())
-      throw key_error(source_, spec.key, cat("value '", t, "' is not ", range_text(spec)));
+      throw key_error(origin, spec.key, cat("value '", t, "' is not ", range_text(spec)));
   };
   switch (spec.kind) {
     case ValueKind::Int:
@@ -175,8 +175,7 @@ void Settings::store(const KeySpec& spec, Value v) {
       break;
     case ValueKind::Bool:
       if (v.number != 0.0 && v.number != 1.0)
-        throw key_error(source_, spec.key,
-                        cat("value ", format_number(v.number), " is not 0 or 1"));
+        throw key_error(origin, spec.key, cat("value ", format_number(v.number), " is not 0 or 1"));
       break;
     case ValueKind::String:
       check_choice(v.text);
@@ -260,7 +259,7 @@ Settings Settings::load(const std::string& path) {
           break;
       }
     }
-    s.store(*spec, std::move(v));
+    s.store(*spec, std::move(v), path);
   }
   return s;
 }
@@ -300,15 +299,7 @@ void Settings::set(const std::string& key, const std::string& value_text) {
       v.texts = split_list(value_text);
       break;
   }
-  const std::string saved = source_;
-  source_ = "--set " + key + "=" + value_text;
-  try {
-    store(*spec, std::move(v));
-  } catch (...) {
-    source_ = saved;
-    throw;
-  }
-  source_ = saved;
+  store(*spec, std::move(v), "--set " + key + "=" + value_text);
 }
 
 void Settings::set_assignment(const std::string& assignment) {

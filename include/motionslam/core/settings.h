@@ -80,7 +80,8 @@ class Settings {
     bool given = false;
   };
   const Value& value_of(const std::string& key, ValueKind want) const;
-  void store(const KeySpec& spec, Value v);
+  /// Validates and stores a value; errors name `origin` (the file, or the --set assignment).
+  void store(const KeySpec& spec, Value v, const std::string& origin);
 
   std::string source_ = "<defaults>";
   std::map<std::string, Value> values_;
