@@ -1,17 +1,13 @@
 // Copyright (c) 2026, the motionslam developers. BSD-3-Clause.
 // make_sequence: writes one synthetic RGB-D dynamic sequence (TUM layout + ground truth +
 // simulated perception) from a scenario file.
-#include <cerrno>
 #include <cstdio>
-#include <cstdlib>
-#include <exception>
 #include <filesystem>
 #include <iostream>
 #include <string>
 #include <vector>
 
-#include <opencv2/core.hpp>
-
+#include "motionslam/core/cli.h"
 #include "motionslam/core/error.h"
 #include "motionslam/sim/scenario.h"
 #include "motionslam/sim/sequence_writer.h"
@@ -19,11 +15,8 @@
 namespace {
 using namespace motionslam;
 
-const char* const kUsage = R"(usage: make_sequence --scenario NAME|FILE --out DIR [options]
-       make_sequence --list
-       make_sequence --help
-
-Writes one synthetic RGB-D sequence of a dynamic scene, from a scenario file, in the TUM RGB-D
+const char* const kDescription =
+    R"(Writes one synthetic RGB-D sequence of a dynamic scene, from a scenario file, in the TUM RGB-D
 layout with ground truth and simulated perception beside it:
 
   DIR/rgb/<ts>.png        colour (BGR PNG)         DIR/depth/<ts>.png  uint16, DepthMapFactor/m
@@ -38,18 +31,6 @@ layout with ground truth and simulated perception beside it:
 
 Timestamps are t0 + i/fps rounded to microseconds ("1700000000.033333"). The output depends only
 on the scenario, the seed and the frame count (summary.json's timings aside).
-
-options:
-  --scenario NAME|FILE  a scenario file, or the name of one in config/scenarios (see --list)
-  --out DIR             output folder: new, empty, or an earlier sequence (replaced)
-  --frames N            number of frames (1..100000; default: the scenario's)
-  --seed S              seed of all noise (0..2147483647; default: the scenario's)
-  --set KEY=VALUE       override a scenario key before it is checked, e.g.
-                        --set objects.0.speed_mps=0.05 --set camera_path.type=still
-                        (dotted path; numbers index lists; repeatable)
-  --quiet               no progress lines (the summary is still printed)
-  --list                names and descriptions of the shipped scenarios
-  --help                this text
 
 Scenario file (OpenCV YAML, "%YAML:1.0"; every key optional unless noted; unknown keys and
 values out of range are errors; full ranges in include/motionslam/sim/scenario.h):
@@ -75,22 +56,7 @@ values out of range are errors; full ranges in include/motionslam/sim/scenario.h
   perception:  miss_prob box_jitter_px confidence_min confidence_max false_positives_per_frame
                min_visible_px contour_px segmentation_miss_prob
 
-Exit status: 0 on success, 1 on an error (one line on stderr), 2 on a usage error.
-)";
-
-struct UsageError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
-
-long long parse_integer(const std::string& opt, const std::string& text, long long lo,
-                        long long hi) {
-  errno = 0;
-  char* end = nullptr;
-  const long long v = std::strtoll(text.c_str(), &end, 10);
-  if (text.empty() || *end != '\0' || errno == ERANGE || v < lo || v > hi)
-    throw UsageError(cat(opt, " expects an integer in [", lo, ", ", hi, "], got '", text, "'"));
-  return v;
-}
+Exit status: 0 on success, 1 on an error (one line on stderr), 2 on a usage error.)";
 
 int list_scenarios() {
   bool any = false;
@@ -114,42 +80,27 @@ int list_scenarios() {
 }
 
 int run(int argc, char** argv) {
-  std::string scenario_arg, out;
-  std::vector<std::string> overrides;
-  long long frames = -1, seed = -1;
-  bool quiet = false;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) throw UsageError(a + " needs a value");
-      return argv[++i];
-    };
-    if (a == "--help" || a == "-h") {
-      std::cout << kUsage;
-      return 0;
-    } else if (a == "--list") {
-      return list_scenarios();
-    } else if (a == "--scenario") {
-      scenario_arg = value();
-    } else if (a == "--out") {
-      out = value();
-    } else if (a == "--frames") {
-      frames = parse_integer(a, value(), 1, 100000);
-    } else if (a == "--seed") {
-      seed = parse_integer(a, value(), 0, 2147483647LL);
-    } else if (a == "--set") {
-      overrides.push_back(value());
-    } else if (a == "--quiet") {
-      quiet = true;
-    } else {
-      throw UsageError(cat("unknown option '", a, "' (see --help)"));
-    }
-  }
-  if (scenario_arg.empty()) throw UsageError("--scenario is required (see --help)");
-  if (out.empty()) throw UsageError("--out is required (see --help)");
+  ArgParser args("make_sequence", "--scenario NAME|FILE --out DIR [options] | --list | --help",
+                 kDescription);
+  args.option("scenario", "NAME|FILE",
+              "a scenario file, or the name of one in config/scenarios (see --list)");
+  args.option("out", "DIR", "output folder: new, empty, or an earlier sequence (replaced)");
+  args.option("frames", "N", "number of frames (1..100000; default: the scenario's)");
+  args.option("seed", "S", "seed of all noise (0..2147483647; default: the scenario's)");
+  args.repeated("set", "KEY=VALUE",
+                "override a scenario key before it is checked, e.g. --set "
+                "objects.0.speed_mps=0.05 (dotted path; numbers index lists)");
+  args.flag("quiet", "no progress lines (the summary is still printed)");
+  args.flag("list", "names and descriptions of the shipped scenarios");
+  if (!args.parse(argc, argv)) return 0;
+  if (args.has("list")) return list_scenarios();
+  const std::string scenario_arg = args.require("scenario"), out = args.require("out");
+  const long long frames = args.has("frames") ? args.get_int("frames", 1, 100000) : -1;
+  const long long seed = args.has("seed") ? args.get_int("seed", 0, 2147483647LL) : -1;
+  const bool quiet = args.has("quiet");
 
   const std::string path = sim::resolve_scenario_path(scenario_arg);
-  sim::Scenario s = sim::load_scenario(path, overrides);
+  sim::Scenario s = sim::load_scenario(path, args.get_all("set"));
   if (frames > 0) s.frames = static_cast<int>(frames);
   if (seed >= 0) s.seed = static_cast<uint64_t>(seed);
   s.validate();
@@ -172,20 +123,8 @@ int run(int argc, char** argv) {
 
 }  // namespace
 
+// Exit status: 0 on success, 1 on an error, 2 on a usage error (one line on stderr).
 int main(int argc, char** argv) {
-  try {
-    return run(argc, argv);
-  } catch (const UsageError& e) {
-    std::cerr << "make_sequence: " << e.what() << "\n";
-    return 2;
-  } catch (const cv::Exception& e) {
-    std::cerr << "make_sequence: OpenCV error: " << e.msg << "\n";
-    return 1;
-  } catch (const std::exception& e) {
-    std::string msg = e.what();
-    for (char& c : msg)
-      if (c == '\n') c = ' ';
-    std::cerr << "make_sequence: " << msg << "\n";
-    return 1;
-  }
+  return run_main(
+      "make_sequence", [&] { return run(argc, argv); }, 2);
 }

@@ -38,7 +38,7 @@ bool ArgParser::parse(int argc, char** argv) {
     std::string a = argv[i];
     if (a.rfind("--", 0) != 0 || a == "--") {
       if (positional_.size() >= max_positionals_)
-        throw Error(cat("unexpected argument '", a, "' (see --help)"));
+        throw UsageError(cat("unexpected argument '", a, "' (see --help)"));
       positional_.push_back(a);
       continue;
     }
@@ -50,10 +50,10 @@ bool ArgParser::parse(int argc, char** argv) {
       inline_value = true;
     }
     auto it = specs_.find(name);
-    if (it == specs_.end()) throw Error(cat("unknown option --", name, " (see --help)"));
+    if (it == specs_.end()) throw UsageError(cat("unknown option --", name, " (see --help)"));
     const Spec& s = it->second;
     if (!s.takes_value) {
-      if (inline_value) throw Error(cat("option --", name, " takes no value"));
+      if (inline_value) throw UsageError(cat("option --", name, " takes no value"));
       values_[name].push_back("1");
       if (name == "help") {
         std::cout << help();
@@ -62,11 +62,12 @@ bool ArgParser::parse(int argc, char** argv) {
       continue;
     }
     if (!inline_value) {
-      if (i + 1 >= argc) throw Error(cat("option --", name, " needs a value (", s.value_name, ")"));
+      if (i + 1 >= argc)
+        throw UsageError(cat("option --", name, " needs a value (", s.value_name, ")"));
       value = argv[++i];
     }
     if (!s.repeated && values_.count(name))
-      throw Error(cat("option --", name, " given more than once"));
+      throw UsageError(cat("option --", name, " given more than once"));
     values_[name].push_back(value);
   }
   return true;
@@ -84,16 +85,16 @@ std::string ArgParser::get(const std::string& name) const {
 }
 
 std::string ArgParser::require(const std::string& name) const {
-  if (!has(name)) throw Error(cat("option --", name, " is required (see --help)"));
+  if (!has(name)) throw UsageError(cat("option --", name, " is required (see --help)"));
   return get(name);
 }
 
 double ArgParser::get_double(const std::string& name, double lo, double hi) const {
   const std::string v = get(name);
   double d = 0;
-  if (!parse_number(v, d)) throw Error(cat("option --", name, ": '", v, "' is not a number"));
+  if (!parse_number(v, d)) throw UsageError(cat("option --", name, ": '", v, "' is not a number"));
   if (d < lo || d > hi)
-    throw Error(cat("option --", name, ": ", v, " is outside [", lo, ", ", hi, "]"));
+    throw UsageError(cat("option --", name, ": ", v, " is outside [", lo, ", ", hi, "]"));
   return d;
 }
 
@@ -103,9 +104,9 @@ long long ArgParser::get_int(const std::string& name, long long lo, long long hi
   errno = 0;
   const long long n = std::strtoll(v.c_str(), &end, 10);
   if (v.empty() || end != v.c_str() + v.size() || errno == ERANGE)
-    throw Error(cat("option --", name, ": '", v, "' is not a whole number"));
+    throw UsageError(cat("option --", name, ": '", v, "' is not a whole number"));
   if (n < lo || n > hi)
-    throw Error(cat("option --", name, ": ", v, " is outside [", lo, ", ", hi, "]"));
+    throw UsageError(cat("option --", name, ": ", v, " is outside [", lo, ", ", hi, "]"));
   return n;
 }
 
@@ -115,7 +116,7 @@ std::string ArgParser::get_choice(const std::string& name,
   if (std::find(choices.begin(), choices.end(), v) == choices.end()) {
     std::string allowed;
     for (const auto& c : choices) allowed += (allowed.empty() ? "" : "|") + c;
-    throw Error(cat("option --", name, ": '", v, "' is not one of ", allowed));
+    throw UsageError(cat("option --", name, ": '", v, "' is not one of ", allowed));
   }
   return v;
 }
@@ -143,13 +144,20 @@ std::string ArgParser::help() const {
   return out;
 }
 
-int run_main(const std::string& program, const std::function<int()>& body) {
+int run_main(const std::string& program, const std::function<int()>& body, int usage_status) {
+  auto report = [&](std::string msg) {
+    for (char& c : msg)
+      if (c == '\n' || c == '\r') c = ' ';
+    while (!msg.empty() && msg.back() == ' ') msg.pop_back();
+    std::cerr << program << ": error: " << msg << std::endl;
+  };
   try {
     return body();
-  } catch (const Error& e) {
-    std::cerr << program << ": error: " << e.what() << std::endl;
+  } catch (const UsageError& e) {
+    report(e.what());
+    return usage_status;
   } catch (const std::exception& e) {
-    std::cerr << program << ": error: " << e.what() << std::endl;
+    report(e.what());
   }
   return 1;
 }
