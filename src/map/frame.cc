@@ -45,7 +45,9 @@ Frame::Frame(const RgbdImage& img, const PinholeRgbd& cam, const OrbExtractor& o
     throw Error(cat("frame ", id, ": depth is ", img.depth_m.cols, "x", img.depth_m.rows,
                     " but colour is ", img.color.cols, "x", img.color.rows));
   if (img.color.channels() == 3) {
-    cv::cvtColor(img.color, gray_, cam.rgb ? cv::COLOR_RGB2GRAY : cv::COLOR_BGR2GRAY);
+    // RgbdImage colour is BGR by contract; Camera.RGB concerns only images handed over through
+    // the API, which are reordered where they enter (System), never here.
+    cv::cvtColor(img.color, gray_, cv::COLOR_BGR2GRAY);
   } else {
     gray_ = img.color.clone();
   }

@@ -77,6 +77,21 @@ TEST(Frame, DepthRightCoordinateAndCloseFlags) {
   EXPECT_DOUBLE_EQ(f.inv_sigma2(0), 1.0 / std::pow(f.scales()[f.keypoints()[0].octave], 2));
 }
 
+TEST(Frame, ColourIsBgrWhateverCameraRgbSays) {
+  // An RgbdImage is BGR; Camera.RGB (1 in every TUM settings file) must not make the frame read
+  // it as RGB, which would give another grey image and other keypoints.
+  const OrbExtractor orb;
+  const RgbdImage img = textured(4);
+  PinholeRgbd rgb_cam = camera();
+  rgb_cam.rgb = true;
+  const Frame a(img, camera(), orb, 0), b(img, rgb_cam, orb, 0);
+  cv::Mat gray;
+  cv::cvtColor(img.color, gray, cv::COLOR_BGR2GRAY);
+  EXPECT_EQ(cv::norm(b.gray(), gray, cv::NORM_INF), 0);
+  ASSERT_EQ(a.size(), b.size());
+  for (size_t i = 0; i < a.size(); ++i) EXPECT_EQ(a.keypoints()[i].pt, b.keypoints()[i].pt);
+}
+
 TEST(Frame, AreaSearchUsesUndistortedPositions) {
   PinholeRgbd cam = camera();
   cam.k1 = 0.2;

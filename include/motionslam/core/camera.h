@@ -20,7 +20,9 @@ struct PinholeRgbd {
   double bf = 0;            ///< baseline (m) times fx: virtual right coordinate u_r = u - bf / z
   double th_depth_m = 0;    ///< close/far threshold in metres (ThDepth * bf / fx)
   double depth_factor = 1;  ///< raw depth units per metre (DepthMapFactor)
-  bool rgb = true;          ///< Camera.RGB: channel order of colour handed over through the API
+  /// Camera.RGB: channel order of colour handed over through the API (converted to BGR where it
+  /// enters); an RgbdImage is always BGR, whatever this says.
+  bool rgb = true;
 
   /// From Camera.*, ThDepth and DepthMapFactor; validated.
   static PinholeRgbd from_settings(const Settings& s);
