@@ -5,23 +5,17 @@
 #include <algorithm>
 
 #include "motionslam/core/settings.h"
+#include "settings_schema_parts.h"
 
 namespace motionslam {
+using schema_detail::kInf;
+using schema_detail::number;
+using schema_detail::required_real;
+
 namespace {
-constexpr double kInf = std::numeric_limits<double>::infinity();
-
-KeySpec number(const std::string& key, ValueKind kind, const std::string& def, double lo, double hi,
-               const std::string& doc) {
-  return KeySpec{key, kind, def, false, lo, hi, {}, doc};
-}
-KeySpec required_real(const std::string& key, double lo, double hi, const std::string& doc) {
-  return KeySpec{key, ValueKind::Real, "", true, lo, hi, {}, doc};
-}
-}  // namespace
-
-const std::vector<KeySpec>& settings_schema() {
+std::vector<KeySpec> base_schema() {
   using K = ValueKind;
-  static const std::vector<KeySpec> schema = {
+  return {
       // ---- ORB-SLAM2 keys (same names, same meaning) ----
       required_real("Camera.fx", 1e-6, 1e6, "focal length x (pixels)"),
       required_real("Camera.fy", 1e-6, 1e6, "focal length y (pixels)"),
@@ -55,6 +49,16 @@ const std::vector<KeySpec>& settings_schema() {
       number("System.Seed", K::Int, "0", 0, 4294967295.0,
              "seed of every random choice (RANSAC, sampling)"),
   };
+}
+}  // namespace
+
+const std::vector<KeySpec>& settings_schema() {
+  static const std::vector<KeySpec> schema = [] {
+    std::vector<KeySpec> all = base_schema();
+    for (const auto& part : {schema_part_tracking(), schema_part_planes(), schema_part_control()})
+      all.insert(all.end(), part.begin(), part.end());
+    return all;
+  }();
   return schema;
 }
 
@@ -66,7 +70,8 @@ const KeySpec* find_key_spec(const std::string& key) {
 
 const std::vector<std::string>& own_sections() {
   static const std::vector<std::string> sections = {
-      "System", "Filters", "Perception", "MobileObjects", "Planes", "Lcm", "Viz", "Loop"};
+      "System", "Filters", "Perception", "MobileObjects", "Planes",  "Lcm",
+      "Viz",    "Loop",    "Tracking",   "Mapping",       "Control", "MBot"};
   return sections;
 }
 
