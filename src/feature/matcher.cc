@@ -49,13 +49,39 @@ std::array<int, 3> dominant_rotation_bins(const std::vector<std::vector<int>>& h
   return top;
 }
 
+namespace {
+// Rotation-consistency check shared by both matchers: histogram of the orientation change of
+// every match (query angle -> keypoint angle), keep the three dominant bins, report the rest.
+template <typename QueryAngle, typename KeypointAngle>
+void reject_inconsistent_rotations(ProjectionMatchResult& res, QueryAngle query_angle,
+                                   KeypointAngle keypoint_angle, int bins) {
+  std::vector<std::vector<int>> hist(bins);
+  for (int q = 0; q < static_cast<int>(res.keypoint.size()); ++q)
+    if (res.keypoint[q] >= 0 && query_angle(q) >= 0)
+      hist[rotation_bin(query_angle(q), keypoint_angle(res.keypoint[q]), bins)].push_back(q);
+  const auto top = dominant_rotation_bins(hist);
+  for (int b = 0; b < bins; ++b) {
+    if (b == top[0] || b == top[1] || b == top[2]) continue;
+    for (int q : hist[b]) {
+      res.rotation_outliers.push_back(q);
+      res.keypoint[q] = -1;
+      res.distance[q] = -1;
+    }
+  }
+  std::sort(res.rotation_outliers.begin(), res.rotation_outliers.end());
+}
+}  // namespace
+
 ProjectionMatchResult match_by_projection(const std::vector<ProjectionQuery>& queries,
                                           const KeypointGrid& grid,
                                           const std::vector<cv::KeyPoint>& keypoints,
                                           const cv::Mat& descriptors,
                                           const std::vector<double>& scale_factors,
-                                          const ProjectionMatchOptions& opt) {
+                                          const ProjectionMatchOptions& opt,
+                                          const std::vector<uint8_t>* usable) {
   opt.validate();
+  if (usable && usable->size() != keypoints.size())
+    throw Error("projection search: the usable mask must have one entry per keypoint");
   if (descriptors.rows != static_cast<int>(keypoints.size()) ||
       (descriptors.rows > 0 && descriptors.cols != 32))
     throw Error("projection search: descriptors must be one 32-byte row per keypoint");
@@ -74,6 +100,7 @@ ProjectionMatchResult match_by_projection(const std::vector<ProjectionQuery>& qu
         grid.in_area(query.uv.x, query.uv.y, r, level - opt.level_slack, level + opt.level_slack);
     int best = 257, best2 = 257, best_idx = -1, best_level = -1, best_level2 = -1;
     for (int c : cands) {
+      if (usable && !(*usable)[c]) continue;
       const int d = OrbExtractor::distance(query.descriptor, descriptors.ptr<uint8_t>(c));
       if (d < best) {
         best2 = best, best_level2 = best_level;
@@ -97,24 +124,70 @@ ProjectionMatchResult match_by_projection(const std::vector<ProjectionQuery>& qu
     res.distance[q] = best;
   }
 
-  if (opt.check_orientation) {
-    std::vector<std::vector<int>> hist(opt.histogram_bins);
-    for (int q = 0; q < static_cast<int>(queries.size()); ++q)
-      if (res.keypoint[q] >= 0 && queries[q].ref_angle >= 0)
-        hist[rotation_bin(queries[q].ref_angle, keypoints[res.keypoint[q]].angle,
-                          opt.histogram_bins)]
-            .push_back(q);
-    const auto top = dominant_rotation_bins(hist);
-    for (int b = 0; b < opt.histogram_bins; ++b) {
-      if (b == top[0] || b == top[1] || b == top[2]) continue;
-      for (int q : hist[b]) {
-        res.rotation_outliers.push_back(q);
-        res.keypoint[q] = -1;
-        res.distance[q] = -1;
+  if (opt.check_orientation)
+    reject_inconsistent_rotations(
+        res, [&](int q) { return queries[q].ref_angle; }, [&](int k) { return keypoints[k].angle; },
+        opt.histogram_bins);
+  for (int k : res.keypoint) res.matches += k >= 0;
+  return res;
+}
+
+void DescriptorMatchOptions::validate() const {
+  if (max_distance < 0 || max_distance > 256)
+    throw Error(cat("descriptor matching: max_distance ", max_distance, " not in [0, 256]"));
+  if (!(ratio > 0 && ratio <= 1)) throw Error("descriptor matching: ratio must be in (0, 1]");
+  if (histogram_bins < 1) throw Error("descriptor matching: histogram_bins must be >= 1");
+}
+
+ProjectionMatchResult match_descriptors(const cv::Mat& query,
+                                        const std::vector<cv::KeyPoint>& query_kps,
+                                        const std::vector<uint8_t>* query_mask,
+                                        const cv::Mat& train,
+                                        const std::vector<cv::KeyPoint>& train_kps,
+                                        const std::vector<uint8_t>* train_mask,
+                                        const DescriptorMatchOptions& opt) {
+  opt.validate();
+  if (query.rows != static_cast<int>(query_kps.size()) ||
+      train.rows != static_cast<int>(train_kps.size()) || (query.rows > 0 && query.cols != 32) ||
+      (train.rows > 0 && train.cols != 32))
+    throw Error("descriptor matching: descriptors must be one 32-byte row per keypoint");
+  if ((query_mask && query_mask->size() != query_kps.size()) ||
+      (train_mask && train_mask->size() != train_kps.size()))
+    throw Error("descriptor matching: a mask must have one entry per keypoint");
+  ProjectionMatchResult res;
+  res.keypoint.assign(query.rows, -1);
+  res.distance.assign(query.rows, -1);
+  std::vector<int> owner(train.rows, -1);
+  std::vector<int> train_rows;
+  for (int t = 0; t < train.rows; ++t)
+    if (!train_mask || (*train_mask)[t]) train_rows.push_back(t);
+  for (int q = 0; q < query.rows; ++q) {
+    if (query_mask && !(*query_mask)[q]) continue;
+    const uint8_t* dq = query.ptr<uint8_t>(q);
+    int best = 257, best2 = 257, best_idx = -1;
+    for (int t : train_rows) {
+      const int d = OrbExtractor::distance(dq, train.ptr<uint8_t>(t));
+      if (d < best) {
+        best2 = best, best = d, best_idx = t;
+      } else if (d < best2) {
+        best2 = d;
       }
     }
-    std::sort(res.rotation_outliers.begin(), res.rotation_outliers.end());
+    if (best_idx < 0 || best > opt.max_distance || best >= opt.ratio * best2) continue;
+    const int holder = owner[best_idx];
+    if (holder >= 0) {
+      if (res.distance[holder] <= best) continue;
+      res.keypoint[holder] = -1;
+      res.distance[holder] = -1;
+    }
+    owner[best_idx] = q;
+    res.keypoint[q] = best_idx;
+    res.distance[q] = best;
   }
+  if (opt.check_orientation)
+    reject_inconsistent_rotations(
+        res, [&](int q) { return query_kps[q].angle; }, [&](int t) { return train_kps[t].angle; },
+        opt.histogram_bins);
   for (int k : res.keypoint) res.matches += k >= 0;
   return res;
 }

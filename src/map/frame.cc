@@ -60,6 +60,8 @@ Frame::Frame(const RgbdImage& img, const PinholeRgbd& cam, const OrbExtractor& o
   depth_.assign(n, 0.0f);
   u_right_.assign(n, -1.0f);
   is_static_.assign(n, 1);
+  map_points_.assign(n, nullptr);
+  outlier_.assign(n, 0);
   std::vector<int> levels(n);
   for (size_t i = 0; i < n; ++i) {
     levels[i] = keypoints_[i].octave;

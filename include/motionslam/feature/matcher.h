@@ -59,11 +59,34 @@ int rotation_bin(float from_deg, float to_deg, int bins);
 
 /// Projection search of `queries` against a frame's keypoints (grid over undistorted positions,
 /// their angles, levels and descriptors). `scale_factors[l]` is the pyramid scale of level l.
+/// `usable` (optional, one entry per keypoint): keypoints with 0 are never matched (e.g. already
+/// matched, or marked dynamic by a keypoint filter).
 ProjectionMatchResult match_by_projection(const std::vector<ProjectionQuery>& queries,
                                           const KeypointGrid& grid,
                                           const std::vector<cv::KeyPoint>& keypoints,
                                           const cv::Mat& descriptors,
                                           const std::vector<double>& scale_factors,
-                                          const ProjectionMatchOptions& opt = {});
+                                          const ProjectionMatchOptions& opt = {},
+                                          const std::vector<uint8_t>* usable = nullptr);
+
+struct DescriptorMatchOptions {
+  int max_distance = kOrbThLow;  ///< accept only at or below this Hamming distance
+  float ratio = 0.75f;           ///< best < ratio * second best
+  bool check_orientation = true;
+  int histogram_bins = 30;
+  void validate() const;
+};
+
+/// Matching without a pose (reference-keyframe tracking, relocalisation): brute force over the
+/// train descriptors for each query row, a ratio test, one query per train row (the closer one
+/// wins), then the rotation-consistency histogram. Rows whose mask entry is 0 take no part
+/// (masks optional). Result indexed by query row; rotation outliers are query rows.
+ProjectionMatchResult match_descriptors(const cv::Mat& query,
+                                        const std::vector<cv::KeyPoint>& query_kps,
+                                        const std::vector<uint8_t>* query_mask,
+                                        const cv::Mat& train,
+                                        const std::vector<cv::KeyPoint>& train_kps,
+                                        const std::vector<uint8_t>* train_mask,
+                                        const DescriptorMatchOptions& opt = {});
 
 }  // namespace motionslam

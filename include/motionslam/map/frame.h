@@ -14,6 +14,7 @@
 #include "motionslam/core/se3.h"
 #include "motionslam/feature/keypoint_grid.h"
 #include "motionslam/feature/orb_extractor.h"
+#include "motionslam/map/map_point.h"
 
 namespace motionslam {
 
@@ -44,6 +45,10 @@ class Frame {
                            int max_level = -1) const {
     return grid_.in_area(u, v, radius, min_level, max_level);
   }
+  const KeypointGrid& grid() const { return grid_; }
+  /// Undistorted image bounds [x0, x1) x [y0, y1), pixels.
+  cv::Rect2f bounds() const { return {min_x_, min_y_, max_x_ - min_x_, max_y_ - min_y_}; }
+  float th_depth_m() const { return th_depth_m_; }
   /// Whether an undistorted position lies inside the image (its undistorted bounds).
   bool in_image(float u, float v) const {
     return u >= min_x_ && u < max_x_ && v >= min_y_ && v < max_y_;
@@ -60,6 +65,13 @@ class Frame {
   const PinholeRgbd& camera() const { return cam_; }
   /// Grey image (kept for the filters and optical flow; shares data with no caller).
   const cv::Mat& gray() const { return gray_; }
+
+  /// Map point matched to each keypoint (null: none) and whether pose optimisation rejected the
+  /// match (1 = position outlier). Written by the tracker.
+  std::vector<MapPointPtr>& map_points() { return map_points_; }
+  const std::vector<MapPointPtr>& map_points() const { return map_points_; }
+  std::vector<uint8_t>& outlier() { return outlier_; }
+  const std::vector<uint8_t>& outlier() const { return outlier_; }
 
   /// World-to-camera pose, once tracking has set it.
   bool has_pose() const { return has_pose_; }
@@ -83,6 +95,8 @@ class Frame {
   float min_x_ = 0, max_x_ = 0, min_y_ = 0, max_y_ = 0;
   std::vector<double> scales_;
   cv::Mat gray_;
+  std::vector<MapPointPtr> map_points_;
+  std::vector<uint8_t> outlier_;
   SE3 T_cw_;
   bool has_pose_ = false;
 };
