@@ -17,6 +17,8 @@ option(MOTIONSLAM_BUILD_TESTS "Build the gtest suite and register it with ctest"
 option(MOTIONSLAM_BUILD_BENCHMARKS "Build the Google Benchmark programs in tests/bench" ON)
 option(MOTIONSLAM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(MOTIONSLAM_UNIT_TESTS_ONLY "Build only the tests labelled unit (the sanitizer run)" OFF)
+set(MOTIONSLAM_SKIP_DIRS "" CACHE STRING
+  "Developers only: folder names (e.g. plane;control) skipped in src/, apps/ and tests/ while someone else has them half-written")
 
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 include(GNUInstallDirs)

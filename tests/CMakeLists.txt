@@ -33,7 +33,8 @@ target_compile_definitions(motionslam_test_support PRIVATE
 
 file(GLOB test_dirs LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*)
 foreach(dir ${test_dirs})
-  if(IS_DIRECTORY ${dir} AND EXISTS ${dir}/CMakeLists.txt)
+  get_filename_component(dir_name ${dir} NAME)
+  if(IS_DIRECTORY ${dir} AND EXISTS ${dir}/CMakeLists.txt AND NOT dir_name IN_LIST MOTIONSLAM_SKIP_DIRS)
     add_subdirectory(${dir})
   endif()
 endforeach()

@@ -1,4 +1,4 @@
 motionslam_add_module(optim
-  SOURCES pose_optimizer.cc
+  SOURCES pose_optimizer.cc bundle_adjuster.cc
   PUBLIC motionslam::core
   PRIVATE Ceres::ceres)

@@ -7,44 +7,26 @@
 #include <limits>
 
 #include "motionslam/core/error.h"
+#include "rgbd_residual.h"
 
 namespace motionslam {
 namespace {
 
-// Residual of one observation; parameters: rotation (Eigen quaternion x y z w) and translation.
-struct RgbdReprojection {
-  RgbdReprojection(const PoseObservation& o, const PinholeRgbd& c)
-      : p(o.p_w),
-        uv(o.uv),
-        ur(o.u_right),
-        w(std::sqrt(o.inv_sigma2)),
-        fx(c.fx),
-        fy(c.fy),
-        cx(c.cx),
-        cy(c.cy),
-        bf(c.bf) {}
+// Residual of one observation with a fixed world point; parameters: rotation (Eigen quaternion
+// x y z w) and translation of T_cw.
+struct PoseResidual {
+  PoseResidual(const PoseObservation& o, const PinholeRgbd& c)
+      : p(o.p_w), m(o.uv.x(), o.uv.y(), o.u_right, o.inv_sigma2, c) {}
 
   template <typename T>
   bool operator()(const T* const q_raw, const T* const t_raw, T* r) const {
-    const Eigen::Map<const Eigen::Quaternion<T>> q(q_raw);
-    const Eigen::Map<const Eigen::Matrix<T, 3, 1>> t(t_raw);
-    const Eigen::Matrix<T, 3, 1> pc = q * p.cast<T>() + t;
-    if (pc.z() <= T(1e-6)) {  // behind the camera: a large constant residual, no gradient
-      r[0] = r[1] = T(1e3);
-      if (ur >= 0) r[2] = T(1e3);
-      return true;
-    }
-    const T iz = T(1) / pc.z();
-    const T u = T(fx) * pc.x() * iz + T(cx);
-    r[0] = T(w) * (u - T(uv.x()));
-    r[1] = T(w) * (T(fy) * pc.y() * iz + T(cy) - T(uv.y()));
-    if (ur >= 0) r[2] = T(w) * (u - T(bf) * iz - T(ur));
+    const T pw[3] = {T(p.x()), T(p.y()), T(p.z())};
+    m.residual(q_raw, t_raw, pw, r);
     return true;
   }
 
   Vec3 p;
-  Eigen::Vector2d uv;
-  double ur, w, fx, fy, cx, cy, bf;
+  optim_detail::RgbdMeasurement m;
 };
 
 }  // namespace
@@ -98,11 +80,11 @@ PoseOptimizationResult optimize_pose(const SE3& T_cw_init, const std::vector<Pos
       ceres::LossFunction* loss =
           round < opt.robust_rounds ? new ceres::HuberLoss(std::sqrt(threshold(o))) : nullptr;
       ceres::CostFunction* cost =
-          o.u_right >= 0 ? static_cast<ceres::CostFunction*>(
-                               new ceres::AutoDiffCostFunction<RgbdReprojection, 3, 4, 3>(
-                                   new RgbdReprojection(o, cam)))
-                         : new ceres::AutoDiffCostFunction<RgbdReprojection, 2, 4, 3>(
-                               new RgbdReprojection(o, cam));
+          o.u_right >= 0
+              ? static_cast<ceres::CostFunction*>(
+                    new ceres::AutoDiffCostFunction<PoseResidual, 3, 4, 3>(
+                        new PoseResidual(o, cam)))
+              : new ceres::AutoDiffCostFunction<PoseResidual, 2, 4, 3>(new PoseResidual(o, cam));
       problem.AddResidualBlock(cost, loss, q.coeffs().data(), t.data());
     }
     ceres::Solver::Options so;
