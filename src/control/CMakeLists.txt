@@ -1,0 +1,3 @@
+motionslam_add_module(control
+  SOURCES diff_drive.cc follow_controller.cc mbot_sim.cc
+  PUBLIC motionslam::core)
