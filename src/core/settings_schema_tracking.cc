@@ -5,7 +5,32 @@
 namespace motionslam {
 
 std::vector<KeySpec> schema_part_tracking() {
-  return {};
+  using K = ValueKind;
+  using schema_detail::number;
+  return {
+      number("Tracking.MinInitPoints", K::Int, "500", 10, 100000,
+             "static keypoints with depth the first frame needs to start the map"),
+      number("Tracking.MinInliers", K::Int, "30", 6, 100000,
+             "local-map inliers for a frame to count as tracked"),
+      number("Tracking.MinInliersAfterReloc", K::Int, "50", 6, 100000,
+             "the same, for one second after a relocalisation"),
+      number("Tracking.LocalKeyFrames", K::Int, "80", 1, 10000,
+             "keyframes in the local map that each frame is tracked against"),
+      number("Tracking.MaxFramesBetweenKeyFrames", K::Int, "0", 0, 100000,
+             "a keyframe at least this often when tracking is weak (frames; 0: Camera.fps)"),
+      number("Tracking.ClosePointsPerKeyFrame", K::Int, "100", 0, 100000,
+             "new map points from depth a keyframe creates at least (nearest first)"),
+      number("Tracking.VisualOdometryPoints", K::Int, "100", 0, 100000,
+             "temporary points from the last frame's depth for the motion-model search"),
+      number("Mapping.CovisibleKeyFrames", K::Int, "10", 1, 100,
+             "neighbours searched for new points (triangulation) and fusion"),
+      number("Mapping.LocalBundleAdjustment", K::Bool, "1", 0, 1,
+             "1: local bundle adjustment after each keyframe"),
+      number("Mapping.KeyFrameCulling", K::Bool, "1", 0, 1,
+             "1: cull keyframes whose points others see (the 90 % rule)"),
+      number("Mapping.RedundantRatio", K::Real, "0.9", 0.1, 1.0,
+             "fraction of a keyframe's points seen by 3 others that makes it redundant"),
+  };
 }
 
 }  // namespace motionslam

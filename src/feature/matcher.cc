@@ -60,15 +60,20 @@ void reject_inconsistent_rotations(ProjectionMatchResult& res, QueryAngle query_
     if (res.keypoint[q] >= 0 && query_angle(q) >= 0)
       hist[rotation_bin(query_angle(q), keypoint_angle(res.keypoint[q]), bins)].push_back(q);
   const auto top = dominant_rotation_bins(hist);
+  std::vector<std::pair<int, int>> rejected;  // (query, keypoint)
   for (int b = 0; b < bins; ++b) {
     if (b == top[0] || b == top[1] || b == top[2]) continue;
     for (int q : hist[b]) {
-      res.rotation_outliers.push_back(q);
+      rejected.push_back({q, res.keypoint[q]});
       res.keypoint[q] = -1;
       res.distance[q] = -1;
     }
   }
-  std::sort(res.rotation_outliers.begin(), res.rotation_outliers.end());
+  std::sort(rejected.begin(), rejected.end());
+  for (const auto& [q, k] : rejected) {
+    res.rotation_outliers.push_back(q);
+    res.rotation_outlier_keypoints.push_back(k);
+  }
 }
 }  // namespace
 
@@ -96,8 +101,10 @@ ProjectionMatchResult match_by_projection(const std::vector<ProjectionQuery>& qu
     if (!query.descriptor || n_levels == 0) continue;
     const int level = std::clamp(query.level, 0, n_levels - 1);
     const float r = opt.radius_px * static_cast<float>(scale_factors[level]) * query.radius_scale;
-    const std::vector<int> cands =
-        grid.in_area(query.uv.x, query.uv.y, r, level - opt.level_slack, level + opt.level_slack);
+    const bool own_range = query.min_level >= 0 && query.max_level >= 0;
+    const std::vector<int> cands = grid.in_area(
+        query.uv.x, query.uv.y, r, own_range ? query.min_level : level - opt.level_slack,
+        own_range ? query.max_level : level + opt.level_slack);
     int best = 257, best2 = 257, best_idx = -1, best_level = -1, best_level2 = -1;
     for (int c : cands) {
       if (usable && !(*usable)[c]) continue;

@@ -28,6 +28,9 @@ struct ProjectionQuery {
   const uint8_t* descriptor = nullptr;  ///< 32 bytes
   float ref_angle = -1.0f;    ///< orientation (deg) where last matched; < 0: no rotation check
   float radius_scale = 1.0f;  ///< extra window factor (e.g. larger right after relocalisation)
+  /// Candidate level range; both >= 0 replace level +- level_slack (e.g. a camera moving
+  /// forward sees points at the same or a finer level).
+  int min_level = -1, max_level = -1;
 };
 
 struct ProjectionMatchOptions {
@@ -47,7 +50,8 @@ struct ProjectionMatchResult {
   std::vector<int> distance;  ///< per query: Hamming distance of the match (or -1)
   std::vector<int>
       rotation_outliers;  ///< queries matched by descriptor but rejected by the histogram
-  int matches = 0;        ///< queries with a keypoint after all checks
+  std::vector<int> rotation_outlier_keypoints;  ///< the keypoint each of them had matched
+  int matches = 0;                              ///< queries with a keypoint after all checks
 };
 
 /// The three dominant bins of an orientation-change histogram, ORB-SLAM's rule: the 2nd and 3rd

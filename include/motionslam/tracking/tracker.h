@@ -1,0 +1,98 @@
+// Copyright (c) 2026, the motionslam developers. BSD-3-Clause.
+#pragma once
+/// \file
+/// ORB-SLAM's RGB-D tracking: initialise the map from the first frame with enough depth, then for
+/// each frame a pose from the constant-velocity motion model (projection search against the last
+/// frame), falling back to descriptor matching against the reference keyframe, and to
+/// relocalisation (PnP RANSAC over candidate keyframes) once lost; then local-map tracking
+/// (projection of the covisible keyframes' points), and the keyframe decision.
+///
+/// Every frame reports the matches it rejected: **rotation outliers** (descriptor matches whose
+/// orientation change disagrees with the frame's dominant ones) and **position outliers**
+/// (matches that pose optimisation rejected). Keypoints the filters marked dynamic
+/// (Frame::is_static() == 0) take no part in pose estimation or map creation.
+///
+/// The caller holds the map's mutex during track().
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "motionslam/core/se3.h"
+#include "motionslam/map/frame.h"
+#include "motionslam/map/map.h"
+#include "motionslam/optim/pose_optimizer.h"
+
+namespace motionslam {
+
+class Settings;
+
+enum class TrackingState { NotInitialized, Ok, Relocalized, Lost };
+const char* to_string(TrackingState s);
+
+struct TrackerOptions {
+  int min_init_points =
+      500;               ///< keypoints with depth needed to start the map (Tracking.MinInitPoints)
+  int min_inliers = 30;  ///< local-map inliers for a tracked frame (Tracking.MinInliers)
+  int min_inliers_after_reloc = 50;  ///< the same within max_frames of a relocalisation
+  int max_local_keyframes = 80;      ///< local map size (Tracking.LocalKeyFrames)
+  int max_frames = 30;  ///< keyframe at least every this many frames (default: Camera.fps)
+  int min_frames = 0;   ///< no keyframe sooner than this after the last
+  int close_points_per_keyframe = 100;  ///< new close points a keyframe creates at least
+  int vo_points = 100;  ///< temporary points from the last frame's depth (motion model)
+  uint64_t seed = 0;    ///< RANSAC seed (System.Seed)
+  PoseOptimizerOptions pose;
+  static TrackerOptions from_settings(const Settings& s);
+  void validate() const;
+};
+
+/// What the local mapper reports to the keyframe decision.
+struct MapperStatus {
+  bool idle = true;       ///< not processing a keyframe
+  size_t queued = 0;      ///< keyframes waiting
+  bool accepting = true;  ///< false while stopped (e.g. loop correction)
+};
+
+/// A rejected match, kept for the mobile-object tracker.
+struct OutlierMatch {
+  int keypoint = -1;        ///< index in the frame
+  uint64_t point_id = 0;    ///< map point it was matched to
+  Vec3 p_w = Vec3::Zero();  ///< that point's world position (m)
+  float depth_m = 0;        ///< keypoint depth (m), 0 = none
+};
+
+struct TrackOutput {
+  TrackingState state = TrackingState::NotInitialized;
+  bool has_pose = false;
+  SE3 T_cw;
+  int matches = 0;  ///< inlier map-point matches after local-map tracking
+  std::vector<OutlierMatch> rotation_outliers;
+  std::vector<OutlierMatch> position_outliers;
+  /// A keyframe made from this frame, for the local mapper (null: none).
+  KeyFramePtr new_keyframe;
+  KeyFramePtr reference;     ///< reference keyframe of this frame (trajectory bookkeeping)
+  double local_map_ms = 0;   ///< local-map tracking time
+  bool relocalized = false;  ///< the pose came from relocalisation
+};
+
+class Tracker {
+ public:
+  /// `scales`: pyramid scale of each level (OrbExtractor::scales()).
+  Tracker(Map& map, const PinholeRgbd& cam, const std::vector<double>& scales,
+          const TrackerOptions& opt);
+
+  /// Tracks one frame (its pose and matches are written into it). Never throws for bad
+  /// tracking: a failure is state Lost, and later frames try to relocalise.
+  TrackOutput track(const std::shared_ptr<Frame>& frame, const MapperStatus& mapper);
+
+  TrackingState state() const { return state_; }
+  /// Makes the next frame start a new map (the caller clears the map).
+  void reset();
+
+ private:
+  struct Impl;
+  std::shared_ptr<Impl> impl_;
+  TrackingState state_ = TrackingState::NotInitialized;
+};
+
+}  // namespace motionslam
