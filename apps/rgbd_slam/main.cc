@@ -1,0 +1,131 @@
+// Copyright (c) 2026, the motionslam developers. BSD-3-Clause.
+// rgbd_slam: RGB-D SLAM over a TUM-layout sequence; writes the trajectories, the map, timings
+// and (with ground truth) ATE / RPE and a plot.
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+
+#include "motionslam/core/atomic_file.h"
+#include "motionslam/core/cli.h"
+#include "motionslam/core/error.h"
+#include "motionslam/core/settings.h"
+#include "motionslam/core/text.h"
+#include "motionslam/eval/trajectory_eval.h"
+#include "motionslam/eval/trajectory_plot.h"
+#include "motionslam/system/sequence_run.h"
+#include "motionslam/system/system.h"
+
+using namespace motionslam;
+namespace fs = std::filesystem;
+
+namespace {
+
+// One status line: a bar on a terminal (rewritten in place), plain lines otherwise.
+class Progress {
+ public:
+  explicit Progress(bool quiet) : tty_(!quiet && isatty(STDERR_FILENO)), quiet_(quiet) {}
+  void update(size_t i, size_t n, const TrackResult& r) {
+    if (quiet_) return;
+    const double fps = (i + 1) / std::max(1e-9, clock_.elapsed_ms() / 1000.0);
+    const bool last = i + 1 == n;
+    if (tty_) {
+      const int width = 30, done = static_cast<int>(width * (i + 1) / std::max<size_t>(n, 1));
+      std::fprintf(stderr, "\r[%s%s] %zu/%zu  %5.1f fps  %-15s %4d points",
+                   std::string(done, '#').c_str(), std::string(width - done, '.').c_str(), i + 1, n,
+                   fps, to_string(r.state), r.matches);
+      if (last) std::fputc('\n', stderr);
+    } else if ((i + 1) % 100 == 0 || last || i == 0) {
+      std::fprintf(stderr, "frame %zu/%zu  %.1f fps  %s  %d points\n", i + 1, n, fps,
+                   to_string(r.state), r.matches);
+    }
+  }
+
+ private:
+  Stopwatch clock_;
+  bool tty_, quiet_;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return run_main("rgbd_slam", [&]() {
+    ArgParser args("rgbd_slam", "--settings FILE --sequence DIR [options]",
+                   "RGB-D SLAM over a TUM-layout sequence (rgb.txt, depth.txt, optional\n"
+                   "associations and groundtruth.txt). Writes CameraTrajectory.txt,\n"
+                   "KeyFrameTrajectory.txt (TUM format), map.ply and timings.json; with ground\n"
+                   "truth also ate.json and trajectory.png.");
+    args.option("settings", "FILE", "settings YAML (ORB-SLAM2 form, e.g. config/TUM3.yaml)");
+    args.option("sequence", "DIR", "sequence folder");
+    args.option("associations", "FILE",
+                "associations file (default: DIR/associations.txt when present, else by "
+                "timestamp; 'none' forces timestamps)");
+    args.option("out", "DIR", "output folder", "slam_out");
+    args.option("max-frames", "N", "track at most N frames (0: all)", "0");
+    args.flag("deterministic", "same as --set System.Deterministic=1");
+    args.flag("bench", "also time OpenCV's ORB on every frame (reference_orb in timings.json)");
+    args.repeated("set", "KEY=VALUE", "override a setting (repeatable)");
+    args.flag("quiet", "no progress output");
+    if (!args.parse(argc, argv)) return 0;
+
+    Settings settings = Settings::load(args.require("settings"));
+    for (const auto& kv : args.get_all("set")) settings.set_assignment(kv);
+    if (args.has("deterministic")) settings.set("System.Deterministic", "1");
+    const size_t max_frames = static_cast<size_t>(args.get_int("max-frames", 0, 1LL << 40));
+
+    TumSequenceOptions so;
+    if (args.has("associations")) so.associations = args.get("associations");
+    so.depth_factor = settings.get_real("DepthMapFactor");
+    so.expected_width = settings.get_int("Camera.width");
+    so.expected_height = settings.get_int("Camera.height");
+    const TumSequence seq = TumSequence::open(args.require("sequence"), so);
+    if (seq.size() == 0) throw Error(cat(args.get("sequence"), ": the sequence has no frames"));
+
+    const fs::path out = args.get("out");
+    std::error_code ec;
+    fs::create_directories(out, ec);
+    if (ec) throw Error(cat(out.string(), ": cannot create the output folder: ", ec.message()));
+    write_text_atomically((out / "settings_used.yaml").string(), settings.to_yaml());
+
+    System slam(settings);
+    Progress progress(args.has("quiet"));
+    SequenceRunOptions ro;
+    ro.max_frames = max_frames;
+    ro.bench = args.has("bench");
+    ro.on_frame = [&](size_t i, size_t n, const TrackResult& r) { progress.update(i, n, r); };
+    const SequenceRunReport rep = run_sequence(slam, seq, ro);
+
+    // Everything tracked so far is written, even when a bad frame stopped the run.
+    slam.save_camera_trajectory((out / "CameraTrajectory.txt").string());
+    slam.save_keyframe_trajectory((out / "KeyFrameTrajectory.txt").string());
+    slam.save_map_ply((out / "map.ply").string());
+    write_text_atomically((out / "timings.json").string(), timings_json(rep));
+
+    const MapSummary ms = slam.map_summary();
+    std::printf(
+        "frames %zu, tracked %zu, lost %zu, relocalisations %zu; keyframes %zu, map points %zu\n",
+        rep.frames, rep.tracked, rep.lost, rep.relocalizations, ms.keyframes, ms.points);
+    std::printf(
+        "tracking median %.2f ms (ORB extraction %.2f ms), local mapping median %.2f ms/keyframe",
+        rep.tracking.median(), rep.orb_extraction.median(),
+        rep.mapping.count() ? rep.mapping.median() : 0.0);
+    if (rep.reference_orb.count())
+      std::printf(", reference ORB %.2f ms (tracking / reference %.2f)", rep.reference_orb.median(),
+                  rep.tracking.median() / rep.reference_orb.median());
+    std::printf("; peak RSS %.0f MB\n", rep.peak_rss_mb);
+
+    if (seq.has_groundtruth() && rep.tracked >= 3) {
+      const Trajectory est = slam.camera_trajectory();
+      const TrajectoryEvaluation ev = evaluate_trajectory(seq.groundtruth(), est);
+      write_text_atomically((out / "ate.json").string(), to_json(ev));
+      write_trajectory_plot((out / "trajectory.png").string(), seq.groundtruth(), est, ev,
+                            "rgbd_slam");
+      std::printf("ATE RMSE %.4f m (%zu poses), RPE %.4f m / %.3f deg per second\n",
+                  ev.ate.trans.rmse, ev.pairs.size(), ev.rpe.trans.rmse, ev.rpe.rot_deg.rmse);
+    }
+    std::printf("results in %s\n", out.string().c_str());
+    if (!rep.error.empty()) throw Error(cat("stopped at frame ", rep.frames, ": ", rep.error));
+    return 0;
+  });
+}

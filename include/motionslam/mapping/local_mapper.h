@@ -1,0 +1,97 @@
+// Copyright (c) 2026, the motionslam developers. BSD-3-Clause.
+#pragma once
+/// \file
+/// ORB-SLAM's local mapping for RGB-D: for each new keyframe, add its observations to the map
+/// points it matched, cull young points that tracking rarely finds, triangulate new points with
+/// its covisible keyframes (epipolar, parallax, reprojection and scale checks; depth where it
+/// gives the better parallax), fuse duplicates with its neighbours, run local bundle adjustment
+/// (outer keyframes fixed, outlier observations removed) and cull keyframes whose points at
+/// least three others see at the same or a finer scale.
+///
+/// Runs on its own thread (start()), or in order on the caller's thread (process_all()) for
+/// deterministic runs.
+
+#include <atomic>
+#include <condition_variable>
+#include <deque>
+#include <mutex>
+#include <thread>
+
+#include "motionslam/core/timing.h"
+#include "motionslam/map/map.h"
+#include "motionslam/optim/bundle_adjuster.h"
+
+namespace motionslam {
+
+class Settings;
+
+struct LocalMapperOptions {
+  int covisible_keyframes =
+      10;                ///< neighbours for triangulation and fusion (Mapping.CovisibleKeyFrames)
+  bool local_ba = true;  ///< Mapping.LocalBundleAdjustment
+  bool keyframe_culling = true;  ///< Mapping.KeyFrameCulling
+  double redundant_ratio = 0.9;  ///< Mapping.RedundantRatio
+  BundleOptions ba;
+  static LocalMapperOptions from_settings(const Settings& s);
+  void validate() const;
+};
+
+/// Counters of what mapping did (for logs and tests).
+struct LocalMapperStats {
+  size_t keyframes = 0;       ///< keyframes processed
+  size_t points_created = 0;  ///< by triangulation or depth between keyframes
+  size_t points_culled = 0;   ///< young points removed
+  size_t points_fused = 0;    ///< duplicates merged
+  size_t keyframes_culled = 0;
+  size_t ba_runs = 0, ba_aborted = 0;
+  size_t ba_outliers_removed = 0;
+};
+
+class LocalMapper {
+ public:
+  LocalMapper(Map& map, const LocalMapperOptions& opt);
+  ~LocalMapper();
+  LocalMapper(const LocalMapper&) = delete;
+  LocalMapper& operator=(const LocalMapper&) = delete;
+
+  /// Queues a keyframe (the tracker's); a running bundle adjustment is asked to stop early.
+  void insert(const KeyFramePtr& kf);
+  /// Processes every queued keyframe on the calling thread (deterministic mode).
+  void process_all();
+  /// Starts the worker thread; stop() finishes the queue and joins it.
+  void start();
+  void stop();
+
+  bool idle() const { return idle_.load(); }
+  size_t queued() const;
+  LocalMapperStats stats() const;
+  /// Processing time per keyframe (ms).
+  TimingStats timings() const;
+
+ private:
+  void process(const KeyFramePtr& kf);
+  void run();
+  void process_new_keyframe(const KeyFramePtr& kf);
+  void cull_recent_points(const KeyFramePtr& kf);
+  void create_new_points(const KeyFramePtr& kf);
+  void fuse_with_neighbours(const KeyFramePtr& kf);
+  int fuse(KeyFrame* target, const std::vector<MapPointPtr>& points);
+  void local_bundle_adjustment(const KeyFramePtr& kf);
+  void cull_keyframes(const KeyFramePtr& kf);
+
+  Map& map_;
+  LocalMapperOptions opt_;
+  mutable std::mutex queue_mutex_;
+  std::condition_variable queue_cv_;
+  std::deque<KeyFramePtr> queue_;
+  std::atomic<bool> idle_{true};
+  std::atomic<bool> abort_ba_{false};
+  bool stop_ = false;
+  std::thread worker_;
+  std::vector<MapPointPtr> recent_;
+  mutable std::mutex stats_mutex_;
+  LocalMapperStats stats_;
+  TimingStats timings_;
+};
+
+}  // namespace motionslam

@@ -1,0 +1,48 @@
+// Copyright (c) 2026, the motionslam developers. BSD-3-Clause.
+#pragma once
+/// \file
+/// Running a System over a TUM-layout sequence, as rgbd_slam and the benchmarks do: frame by
+/// frame with per-stage timings, optionally timing OpenCV's ORB on the same frames as the
+/// reference for speed ratios, then writing the trajectories, the map and timings.json.
+
+#include <functional>
+#include <string>
+
+#include "motionslam/core/timing.h"
+#include "motionslam/io/tum_sequence.h"
+#include "motionslam/system/system.h"
+
+namespace motionslam {
+
+struct SequenceRunOptions {
+  size_t max_frames = 0;  ///< 0: all
+  /// Also time cv::ORB::detectAndCompute with the same nFeatures, levels and scale factor on
+  /// the same grey frame (reference_orb), outside the tracking time.
+  bool bench = false;
+  /// Called after every frame (frame index, total, result).
+  std::function<void(size_t, size_t, const TrackResult&)> on_frame;
+};
+
+struct SequenceRunReport {
+  size_t frames = 0, tracked = 0, lost = 0, relocalizations = 0, keyframes_inserted = 0;
+  size_t first_lost = SIZE_MAX;  ///< index of the first frame without a pose after the start
+  TimingStats orb_extraction, tracking, local_map_tracking, mapping, reference_orb, image_io;
+  double wall_s = 0;       ///< whole run
+  double peak_rss_mb = 0;  ///< of the process, at the end of the run
+  std::string error;       ///< non-empty when the run stopped at a bad frame
+};
+
+/// Tracks the frames of `seq` (stopping at the first frame that cannot be read: report.error).
+/// Mapping is finished (System::shutdown) before returning.
+SequenceRunReport run_sequence(System& slam, const TumSequence& seq,
+                               const SequenceRunOptions& opt = {});
+
+/// timings.json: per stage (orb_extraction, tracking, local_map_tracking, mapping,
+/// reference_orb when timed, image_io) the count, median, mean, p95 and max in ms, plus frame
+/// counts, peak RSS and, with reference_orb, the ratio of the medians.
+std::string timings_json(const SequenceRunReport& r);
+
+/// Peak resident set size of this process (MB), from getrusage.
+double peak_rss_mb();
+
+}  // namespace motionslam

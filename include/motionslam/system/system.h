@@ -1,0 +1,108 @@
+// Copyright (c) 2026, the motionslam developers. BSD-3-Clause.
+#pragma once
+/// \file
+/// The SLAM system a program links against: give it RGB-D frames, get poses back.
+///
+///     motionslam::System slam(motionslam::Settings::load("config/TUM3.yaml"));
+///     for (...) {
+///       TrackResult r = slam.track_rgbd(bgr, depth16, t);   // r.T_wc, r.state, r.timings
+///     }
+///     slam.shutdown();
+///     slam.save_camera_trajectory("CameraTrajectory.txt");
+///
+/// Local mapping runs on its own thread unless System.Deterministic is 1, in which case every
+/// step runs in order on the calling thread and the same input gives the same bytes out.
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "motionslam/core/rgbd_image.h"
+#include "motionslam/core/se3.h"
+#include "motionslam/core/settings.h"
+#include "motionslam/core/timing.h"
+#include "motionslam/io/trajectory.h"
+#include "motionslam/tracking/tracker.h"
+
+namespace motionslam {
+
+/// What became of one keypoint in tracking.
+enum class KeypointVerdict : uint8_t {
+  Unmatched = 0,        ///< no map point
+  Matched = 1,          ///< matched and used for the pose
+  RotationOutlier = 2,  ///< matched by descriptor, rejected by the rotation histogram
+  PositionOutlier = 3,  ///< matched, rejected by pose optimisation
+  Dynamic = 4,          ///< a keypoint filter marked it dynamic (not used)
+};
+
+struct TrackTimings {
+  double orb_extraction_ms = 0;  ///< ORB extraction alone
+  double tracking_ms = 0;        ///< the whole per-frame tracking, extraction included
+  double local_map_ms = 0;       ///< local-map tracking (part of tracking_ms)
+  double mapping_ms = 0;         ///< local mapping done on the calling thread (deterministic mode)
+};
+
+struct TrackResult {
+  uint64_t frame_id = 0;
+  double timestamp = 0;  ///< seconds
+  TrackingState state = TrackingState::NotInitialized;
+  bool has_pose = false;
+  SE3 T_wc;         ///< camera-to-world at tracking time (valid when has_pose)
+  int matches = 0;  ///< map-point inliers
+  bool new_keyframe = false;
+  std::vector<cv::KeyPoint> keypoints;    ///< level-0 pixels, as detected
+  std::vector<KeypointVerdict> verdicts;  ///< one per keypoint
+  std::vector<OutlierMatch> rotation_outliers;
+  std::vector<OutlierMatch> position_outliers;
+  TrackTimings timings;
+};
+
+struct MapSummary {
+  size_t keyframes = 0, points = 0;
+  size_t keyframes_culled = 0, points_fused = 0;
+};
+
+class System {
+ public:
+  /// Validates the settings (camera, ORB, tracking, mapping keys) and starts local mapping.
+  explicit System(const Settings& settings);
+  ~System();
+  System(const System&) = delete;
+  System& operator=(const System&) = delete;
+
+  /// Tracks one frame. colour: 8-bit, 3 channels (order per Camera.RGB) or grey; depth: 16-bit
+  /// raw (divided by DepthMapFactor) or 32-bit float metres; both of the settings' size.
+  /// timestamp in seconds, finite and increasing. Throws Error for bad input (nothing changes).
+  TrackResult track_rgbd(const cv::Mat& color, const cv::Mat& depth, double timestamp);
+  /// The same for an RgbdImage (colour BGR, depth metres).
+  TrackResult track(const RgbdImage& image);
+
+  /// Finishes local mapping (the queue is processed) and stops its thread. Idempotent.
+  void shutdown();
+
+  /// Every tracked frame's pose, with the keyframe corrections since (T_wc, TUM order).
+  Trajectory camera_trajectory() const;
+  /// The keyframes' poses.
+  Trajectory keyframe_trajectory() const;
+  void save_camera_trajectory(const std::string& path) const;
+  void save_keyframe_trajectory(const std::string& path) const;
+  /// Map points (world, m) as PLY; label = number of observing keyframes.
+  void save_map_ply(const std::string& path) const;
+  /// World points of the map (m).
+  std::vector<Vec3> map_points() const;
+  MapSummary map_summary() const;
+  /// Local-mapping time per keyframe (ms).
+  TimingStats mapping_timings() const;
+
+  const PinholeRgbd& camera() const;
+  const Settings& settings() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace motionslam

@@ -1,0 +1,557 @@
+// Copyright (c) 2026, the motionslam developers. BSD-3-Clause.
+#include "motionslam/mapping/local_mapper.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#include <Eigen/SVD>
+
+#include "motionslam/core/error.h"
+#include "motionslam/core/settings.h"
+#include "motionslam/feature/matcher.h"
+#include "motionslam/feature/orb_extractor.h"
+
+namespace motionslam {
+
+LocalMapperOptions LocalMapperOptions::from_settings(const Settings& s) {
+  LocalMapperOptions o;
+  o.covisible_keyframes = s.get_int("Mapping.CovisibleKeyFrames");
+  o.local_ba = s.get_bool("Mapping.LocalBundleAdjustment");
+  o.keyframe_culling = s.get_bool("Mapping.KeyFrameCulling");
+  o.redundant_ratio = s.get_real("Mapping.RedundantRatio");
+  o.validate();
+  return o;
+}
+
+void LocalMapperOptions::validate() const {
+  if (covisible_keyframes < 1) throw Error("Mapping.CovisibleKeyFrames must be >= 1");
+  if (!(redundant_ratio > 0 && redundant_ratio <= 1))
+    throw Error("Mapping.RedundantRatio must be in (0, 1]");
+  ba.validate();
+}
+
+namespace {
+
+constexpr double kChi2Mono = 5.991, kChi2Stereo = 7.815;
+
+// ORB-SLAM counts an observation with depth twice (it constrains the point like a stereo pair).
+int weighted_observations(const MapPoint& p) {
+  int n = 0;
+  for (const auto& [id, o] : p.observations()) n += o.first->u_right(o.second) >= 0 ? 2 : 1;
+  return n;
+}
+
+// Whitened squared reprojection error of world point p at keypoint i of kf.
+double reprojection_chi2(const KeyFrame& kf, size_t i, const Vec3& p_w) {
+  const Vec3 pc = kf.T_cw() * p_w;
+  if (pc.z() <= 0) return std::numeric_limits<double>::infinity();
+  const PinholeRgbd& c = kf.camera();
+  const Eigen::Vector2d uv = c.project(pc);
+  const cv::Point2f& k = kf.undistorted()[i];
+  double e2 = (uv.x() - k.x) * (uv.x() - k.x) + (uv.y() - k.y) * (uv.y() - k.y);
+  if (kf.u_right(i) >= 0) {
+    const double ur = uv.x() - c.bf / pc.z();
+    e2 += (ur - kf.u_right(i)) * (ur - kf.u_right(i));
+  }
+  return e2 * kf.inv_sigma2(i);
+}
+
+double chi2_threshold(const KeyFrame& kf, size_t i) {
+  return kf.u_right(i) >= 0 ? kChi2Stereo : kChi2Mono;
+}
+
+// Linear (DLT) triangulation of normalised image rays x1, x2 (z = 1) under T1, T2 (T_cw).
+bool triangulate(const Vec3& x1, const Vec3& x2, const SE3& T1, const SE3& T2, Vec3& out) {
+  const Eigen::Matrix<double, 3, 4> P1 = T1.matrix().topRows<3>(), P2 = T2.matrix().topRows<3>();
+  Eigen::Matrix4d A;
+  A.row(0) = x1.x() * P1.row(2) - P1.row(0);
+  A.row(1) = x1.y() * P1.row(2) - P1.row(1);
+  A.row(2) = x2.x() * P2.row(2) - P2.row(0);
+  A.row(3) = x2.y() * P2.row(2) - P2.row(1);
+  const Eigen::JacobiSVD<Eigen::Matrix4d> svd(A, Eigen::ComputeFullV);
+  const Eigen::Vector4d X = svd.matrixV().col(3);
+  if (std::abs(X(3)) < 1e-12) return false;
+  out = X.head<3>() / X(3);
+  return out.allFinite();
+}
+
+}  // namespace
+
+LocalMapper::LocalMapper(Map& map, const LocalMapperOptions& opt) : map_(map), opt_(opt) {
+  opt_.validate();
+}
+
+LocalMapper::~LocalMapper() {
+  stop();
+}
+
+void LocalMapper::insert(const KeyFramePtr& kf) {
+  {
+    std::lock_guard<std::mutex> lk(queue_mutex_);
+    queue_.push_back(kf);
+    idle_ = false;
+  }
+  abort_ba_ = true;
+  queue_cv_.notify_one();
+}
+
+size_t LocalMapper::queued() const {
+  std::lock_guard<std::mutex> lk(queue_mutex_);
+  return queue_.size();
+}
+
+LocalMapperStats LocalMapper::stats() const {
+  std::lock_guard<std::mutex> lk(stats_mutex_);
+  return stats_;
+}
+
+TimingStats LocalMapper::timings() const {
+  std::lock_guard<std::mutex> lk(stats_mutex_);
+  return timings_;
+}
+
+void LocalMapper::process_all() {
+  for (;;) {
+    KeyFramePtr kf;
+    {
+      std::lock_guard<std::mutex> lk(queue_mutex_);
+      if (queue_.empty()) break;
+      kf = queue_.front();
+      queue_.pop_front();
+    }
+    abort_ba_ = false;
+    process(kf);
+  }
+  idle_ = true;
+}
+
+void LocalMapper::start() {
+  if (worker_.joinable()) return;
+  stop_ = false;
+  worker_ = std::thread([this] { run(); });
+}
+
+void LocalMapper::stop() {
+  {
+    std::lock_guard<std::mutex> lk(queue_mutex_);
+    stop_ = true;
+  }
+  queue_cv_.notify_all();
+  if (worker_.joinable()) worker_.join();
+}
+
+void LocalMapper::run() {
+  for (;;) {
+    KeyFramePtr kf;
+    {
+      std::unique_lock<std::mutex> lk(queue_mutex_);
+      queue_cv_.wait(lk, [&] { return stop_ || !queue_.empty(); });
+      if (queue_.empty()) {
+        idle_ = true;
+        if (stop_) return;
+        continue;
+      }
+      kf = queue_.front();
+      queue_.pop_front();
+      idle_ = false;
+      abort_ba_ = false;
+    }
+    process(kf);
+    std::lock_guard<std::mutex> lk(queue_mutex_);
+    if (queue_.empty()) idle_ = true;
+  }
+}
+
+void LocalMapper::process(const KeyFramePtr& kf) {
+  Stopwatch sw;
+  {
+    std::lock_guard<std::mutex> lk(map_.mutex());
+    process_new_keyframe(kf);
+    cull_recent_points(kf);
+    create_new_points(kf);
+  }
+  if (queued() == 0) {
+    {
+      std::lock_guard<std::mutex> lk(map_.mutex());
+      fuse_with_neighbours(kf);
+    }
+    if (opt_.local_ba && queued() == 0) local_bundle_adjustment(kf);
+    std::lock_guard<std::mutex> lk(map_.mutex());
+    if (opt_.keyframe_culling) cull_keyframes(kf);
+  }
+  {
+    std::lock_guard<std::mutex> lk(map_.mutex());
+    map_.purge_bad_points();
+  }
+  std::lock_guard<std::mutex> lk(stats_mutex_);
+  ++stats_.keyframes;
+  timings_.add(sw.elapsed_ms());
+}
+
+// The tracker handed over the keyframe with its matches: they become observations (points it
+// created itself already have theirs, and are watched as young points).
+void LocalMapper::process_new_keyframe(const KeyFramePtr& kf) {
+  for (size_t i = 0; i < kf->size(); ++i) {
+    const MapPointPtr p = kf->map_point(i);
+    if (!p) continue;
+    if (p->is_bad()) {
+      kf->erase_map_point(i);
+      continue;
+    }
+    if (!p->observed_by(kf.get())) {
+      if (p->n_observations() == 0) {  // a point culled meanwhile and left with nothing
+        kf->erase_map_point(i);
+        continue;
+      }
+      p->add_observation(kf.get(), static_cast<int>(i));
+      p->update_normal_and_depth();
+      p->compute_distinctive_descriptor();
+    } else if (p->first_kf_id() == kf->id()) {
+      recent_.push_back(p);
+    }
+  }
+  kf->update_connections();
+  if (!map_.keyframe(kf->id())) map_.add_keyframe(kf);
+}
+
+void LocalMapper::cull_recent_points(const KeyFramePtr& kf) {
+  size_t culled = 0;
+  std::vector<MapPointPtr> keep;
+  for (const auto& p : recent_) {
+    if (p->is_bad()) continue;
+    const uint64_t age = kf->id() - p->first_kf_id();
+    if (p->found_ratio() < 0.25f || (age >= 2 && weighted_observations(*p) <= 3)) {
+      p->set_bad();
+      ++culled;
+    } else if (age < 3) {
+      keep.push_back(p);
+    }
+  }
+  recent_.swap(keep);
+  std::lock_guard<std::mutex> lk(stats_mutex_);
+  stats_.points_culled += culled;
+}
+
+// New points from keypoints of kf and of each covisible keyframe that no point explains yet:
+// descriptor matches that satisfy the epipolar constraint, triangulated (or taken from depth
+// when depth gives more parallax), checked for positive depth, reprojection error and scale.
+void LocalMapper::create_new_points(const KeyFramePtr& kf) {
+  const auto neighbours = kf->best_covisibles(opt_.covisible_keyframes);
+  const PinholeRgbd& cam = kf->camera();
+  const Vec3 c1 = kf->center();
+  const auto& scales = kf->scales();
+  const double ratio_factor = 1.5 * (scales.size() > 1 ? scales[1] : 1.2);
+  const Mat3 Kinv = [&] {
+    Mat3 K;
+    K << cam.fx, 0, cam.cx, 0, cam.fy, cam.cy, 0, 0, 1;
+    return Mat3(K.inverse());
+  }();
+  size_t created = 0;
+  for (KeyFrame* kf2 : neighbours) {
+    if (queued() > 0 && created > 0) break;  // keep up with the tracker
+    const Vec3 c2 = kf2->center();
+    if ((c2 - c1).norm() < cam.baseline_m()) continue;
+    // Fundamental matrix F12 (x1^T F12 x2 = 0) from the relative pose.
+    const SE3 T12 = kf->T_cw() * kf2->T_wc();
+    const Mat3 E = skew(T12.translation()) * T12.rotation_matrix();
+    Mat3 K;
+    K << cam.fx, 0, cam.cx, 0, cam.fy, cam.cy, 0, 0, 1;
+    const Mat3 F = K.transpose().inverse() * E * K.inverse();
+
+    std::vector<int> free1, free2;
+    for (size_t i = 0; i < kf->size(); ++i)
+      if (!kf->map_point(i) && kf->is_static(i)) free1.push_back(static_cast<int>(i));
+    for (size_t j = 0; j < kf2->size(); ++j)
+      if (!kf2->map_point(j) && kf2->is_static(j)) free2.push_back(static_cast<int>(j));
+    // Best epipolar-consistent match of each free keypoint of kf; a kf2 keypoint is taken once.
+    std::map<int, std::pair<int, int>> taken2;  // j -> (i, distance)
+    std::vector<int> match1(kf->size(), -1);
+    for (int i : free1) {
+      const uint8_t* d1 = kf->descriptors().ptr<uint8_t>(i);
+      const Vec3 x1(kf->undistorted()[i].x, kf->undistorted()[i].y, 1.0);
+      const Eigen::RowVector3d l = x1.transpose() * F;  // line in image 2: l . x2 = 0
+      const double ln = l.head<2>().squaredNorm();
+      if (ln <= 0) continue;
+      int best = kOrbThLow + 1, best_j = -1;
+      for (int j : free2) {
+        const int d = OrbExtractor::distance(d1, kf2->descriptors().ptr<uint8_t>(j));
+        if (d >= best) continue;
+        const Vec3 x2(kf2->undistorted()[j].x, kf2->undistorted()[j].y, 1.0);
+        const double dist2 = std::pow(l.dot(x2), 2) / ln;
+        const double s = scales[kf2->keypoints()[j].octave];
+        if (dist2 >= 3.84 * s * s) continue;
+        best = d, best_j = j;
+      }
+      if (best_j < 0) continue;
+      auto it = taken2.find(best_j);
+      if (it != taken2.end()) {
+        if (it->second.second <= best) continue;
+        match1[it->second.first] = -1;
+      }
+      taken2[best_j] = {i, best};
+      match1[i] = best_j;
+    }
+    // Rotation consistency of the pairs.
+    std::vector<std::vector<int>> hist(30);
+    for (int i : free1)
+      if (match1[i] >= 0)
+        hist[rotation_bin(kf->keypoints()[i].angle, kf2->keypoints()[match1[i]].angle, 30)]
+            .push_back(i);
+    const auto top = dominant_rotation_bins(hist);
+    for (int b = 0; b < 30; ++b)
+      if (b != top[0] && b != top[1] && b != top[2])
+        for (int i : hist[b]) match1[i] = -1;
+
+    for (int i : free1) {
+      const int j = match1[i];
+      if (j < 0 || kf->map_point(i) || kf2->map_point(j)) continue;
+      const cv::Point2f u1 = kf->undistorted()[i], u2 = kf2->undistorted()[j];
+      const Vec3 xn1 = Kinv * Vec3(u1.x, u1.y, 1), xn2 = Kinv * Vec3(u2.x, u2.y, 1);
+      const Vec3 ray1 = kf->T_wc().rotation_matrix() * xn1;
+      const Vec3 ray2 = kf2->T_wc().rotation_matrix() * xn2;
+      const double cos_rays = ray1.dot(ray2) / (ray1.norm() * ray2.norm());
+      const bool depth1 = kf->depth(i) > 0, depth2 = kf2->depth(j) > 0;
+      const double b = cam.baseline_m();
+      const double cos_st1 = depth1 ? std::cos(2 * std::atan2(b / 2, kf->depth(i))) : 2.0;
+      const double cos_st2 = depth2 ? std::cos(2 * std::atan2(b / 2, kf2->depth(j))) : 2.0;
+      const double cos_st = std::min(cos_st1, cos_st2);
+      Vec3 p;
+      if (cos_rays < cos_st && cos_rays > 0 && (depth1 || depth2 || cos_rays < 0.9998)) {
+        if (!triangulate(xn1, xn2, kf->T_cw(), kf2->T_cw(), p)) continue;
+      } else if (depth1 && cos_st1 < cos_st2) {
+        p = kf->unproject_world(i);
+      } else if (depth2 && cos_st2 < cos_st1) {
+        p = kf2->unproject_world(j);
+      } else {
+        continue;
+      }
+      if ((kf->T_cw() * p).z() <= 0 || (kf2->T_cw() * p).z() <= 0) continue;
+      if (reprojection_chi2(*kf, i, p) > chi2_threshold(*kf, i)) continue;
+      if (reprojection_chi2(*kf2, j, p) > chi2_threshold(*kf2, j)) continue;
+      const double dist1 = (p - c1).norm(), dist2 = (p - c2).norm();
+      if (dist1 == 0 || dist2 == 0) continue;
+      const double ratio_dist = dist2 / dist1;
+      const double ratio_octave =
+          scales[kf->keypoints()[i].octave] / scales[kf2->keypoints()[j].octave];
+      if (ratio_dist * ratio_factor < ratio_octave || ratio_dist > ratio_octave * ratio_factor)
+        continue;
+      auto mp = std::make_shared<MapPoint>(map_.new_point_id(), p, kf->id(), kf->frame_id());
+      mp->add_observation(kf.get(), i);
+      mp->add_observation(kf2, j);
+      kf->set_map_point(i, mp);
+      kf2->set_map_point(j, mp);
+      mp->compute_distinctive_descriptor();
+      mp->update_normal_and_depth();
+      map_.add_point(mp);
+      recent_.push_back(mp);
+      ++created;
+    }
+  }
+  std::lock_guard<std::mutex> lk(stats_mutex_);
+  stats_.points_created += created;
+}
+
+// Projects `points` into `target` and merges each with the keypoint it matches there: a point
+// already at that keypoint is fused (the one with fewer observations gives way), otherwise the
+// point gains an observation.
+int LocalMapper::fuse(KeyFrame* target, const std::vector<MapPointPtr>& points) {
+  const PinholeRgbd& cam = target->camera();
+  const auto& scales = target->scales();
+  const int n_levels = static_cast<int>(scales.size());
+  const double log_scale = n_levels > 1 ? std::log(scales[1]) : std::log(1.2);
+  const Vec3 center = target->center();
+  int fused = 0;
+  for (const auto& p : points) {
+    if (!p || p->is_bad() || p->observed_by(target) || p->descriptor().empty()) continue;
+    const Vec3 pc = target->T_cw() * p->position();
+    if (pc.z() <= 0) continue;
+    const Eigen::Vector2d uv = cam.project(pc);
+    if (!target->in_image(static_cast<float>(uv.x()), static_cast<float>(uv.y()))) continue;
+    const double ur = uv.x() - cam.bf / pc.z();
+    const Vec3 po = p->position() - center;
+    const double dist = po.norm();
+    if (dist < p->min_distance() || dist > p->max_distance()) continue;
+    if (po.dot(p->normal()) < 0.5 * dist) continue;
+    const int level = p->predict_level(dist, log_scale, n_levels);
+    const float radius = static_cast<float>(3.0 * scales[level]);
+    int best = kOrbThLow + 1, best_k = -1;
+    for (int k : target->in_area(static_cast<float>(uv.x()), static_cast<float>(uv.y()), radius)) {
+      const int kl = target->keypoints()[k].octave;
+      if (kl < level - 1 || kl > level) continue;
+      const cv::Point2f& ku = target->undistorted()[k];
+      double e2 = (uv.x() - ku.x) * (uv.x() - ku.x) + (uv.y() - ku.y) * (uv.y() - ku.y);
+      if (target->u_right(k) >= 0) e2 += (ur - target->u_right(k)) * (ur - target->u_right(k));
+      if (e2 * target->inv_sigma2(k) > chi2_threshold(*target, k)) continue;
+      const int d = OrbExtractor::distance(p->descriptor().ptr<uint8_t>(),
+                                           target->descriptors().ptr<uint8_t>(k));
+      if (d < best) best = d, best_k = k;
+    }
+    if (best_k < 0 || !target->is_static(best_k)) continue;
+    const MapPointPtr there = target->map_point(best_k);
+    if (there && !there->is_bad()) {
+      if (there.get() == p.get()) continue;
+      if (there->n_observations() > p->n_observations())
+        p->replace_with(there);
+      else
+        there->replace_with(p);
+      ++fused;
+    } else {
+      p->add_observation(target, best_k);
+      target->set_map_point(best_k, p);
+    }
+  }
+  return fused;
+}
+
+void LocalMapper::fuse_with_neighbours(const KeyFramePtr& kf) {
+  std::vector<KeyFrame*> targets;
+  const uint64_t tag = kf->id();
+  kf->fuse_target_for_kf = tag;
+  for (KeyFrame* n : kf->best_covisibles(opt_.covisible_keyframes)) {
+    if (n->is_bad() || n->fuse_target_for_kf == tag) continue;
+    n->fuse_target_for_kf = tag;
+    targets.push_back(n);
+  }
+  const size_t first_ring = targets.size();
+  for (size_t t = 0; t < first_ring; ++t)
+    for (KeyFrame* n2 : targets[t]->best_covisibles(5)) {
+      if (n2->is_bad() || n2->fuse_target_for_kf == tag) continue;
+      n2->fuse_target_for_kf = tag;
+      targets.push_back(n2);
+    }
+  int fused = 0;
+  for (KeyFrame* t : targets) fused += fuse(t, kf->map_points());
+  std::vector<MapPointPtr> candidates;
+  for (KeyFrame* t : targets)
+    for (const auto& p : t->map_points())
+      if (p && !p->is_bad() && p->fuse_kf_id != tag) {
+        p->fuse_kf_id = tag;
+        candidates.push_back(p);
+      }
+  fused += fuse(kf.get(), candidates);
+  for (const auto& p : kf->map_points())
+    if (p && !p->is_bad()) {
+      p->compute_distinctive_descriptor();
+      p->update_normal_and_depth();
+    }
+  kf->update_connections();
+  std::lock_guard<std::mutex> lk(stats_mutex_);
+  stats_.points_fused += static_cast<size_t>(fused);
+}
+
+// Local BA: kf and its covisible keyframes move, the other keyframes that see their points stay
+// fixed. The problem is copied out under the map lock, solved without it, and written back.
+void LocalMapper::local_bundle_adjustment(const KeyFramePtr& kf) {
+  BundleProblem prob;
+  std::vector<KeyFramePtr> kfs;
+  std::vector<MapPointPtr> pts;
+  std::vector<std::pair<KeyFrame*, int>> obs_of;  // per observation: keyframe and keypoint
+  {
+    std::lock_guard<std::mutex> lk(map_.mutex());
+    if (kf->is_bad()) return;
+    const uint64_t tag = kf->id();
+    std::map<uint64_t, int> pose_index;
+    auto add_pose = [&](KeyFrame* k, bool fixed) {
+      pose_index[k->id()] = static_cast<int>(kfs.size());
+      kfs.push_back(k->shared_from_this());
+      prob.poses.push_back({k->T_cw(), fixed || k->is_root()});
+    };
+    kf->ba_local_for_kf = tag;
+    add_pose(kf.get(), false);
+    for (KeyFrame* n : kf->best_covisibles(-1))
+      if (!n->is_bad() && n->ba_local_for_kf != tag) {
+        n->ba_local_for_kf = tag;
+        add_pose(n, false);
+      }
+    const size_t n_local = kfs.size();
+    for (size_t k = 0; k < n_local; ++k)
+      for (const auto& p : kfs[k]->map_points())
+        if (p && !p->is_bad() && p->ba_kf_id != tag) {
+          p->ba_kf_id = tag;
+          pts.push_back(p);
+        }
+    prob.camera = kf->camera();
+    for (size_t j = 0; j < pts.size(); ++j) {
+      prob.points.push_back(pts[j]->position());
+      for (const auto& [id, o] : pts[j]->observations()) {
+        KeyFrame* k = o.first;
+        if (k->is_bad()) continue;
+        auto it = pose_index.find(id);
+        if (it == pose_index.end()) {
+          add_pose(k, true);
+          it = pose_index.find(id);
+        }
+        BundleProblem::Observation ob;
+        ob.pose = it->second;
+        ob.point = static_cast<int>(j);
+        ob.uv = Eigen::Vector2d(k->undistorted()[o.second].x, k->undistorted()[o.second].y);
+        ob.u_right = k->u_right(o.second);
+        ob.inv_sigma2 = k->inv_sigma2(o.second);
+        prob.observations.push_back(ob);
+        obs_of.push_back({k, o.second});
+      }
+    }
+  }
+  // Nothing to move when every pose is fixed (e.g. only the root).
+  if (std::none_of(prob.poses.begin(), prob.poses.end(), [](const auto& p) { return !p.fixed; }))
+    return;
+  BundleOptions bo = opt_.ba;
+  bo.abort = &abort_ba_;
+  const BundleResult r = bundle_adjust(prob, bo);
+
+  std::lock_guard<std::mutex> lk(map_.mutex());
+  size_t removed = 0;
+  for (size_t i = 0; i < prob.observations.size(); ++i) {
+    if (r.inlier[i]) continue;
+    KeyFrame* k = obs_of[i].first;
+    const MapPointPtr& p = pts[prob.observations[i].point];
+    if (k->is_bad() || p->is_bad() || k->map_point(obs_of[i].second) != p) continue;
+    k->erase_map_point(obs_of[i].second);
+    p->erase_observation(k);
+    ++removed;
+  }
+  for (size_t k = 0; k < kfs.size(); ++k)
+    if (!prob.poses[k].fixed && !kfs[k]->is_bad()) kfs[k]->set_pose(prob.poses[k].T_cw);
+  for (size_t j = 0; j < pts.size(); ++j)
+    if (!pts[j]->is_bad()) {
+      pts[j]->set_position(prob.points[j]);
+      pts[j]->update_normal_and_depth();
+    }
+  std::lock_guard<std::mutex> slk(stats_mutex_);
+  ++stats_.ba_runs;
+  stats_.ba_aborted += r.aborted;
+  stats_.ba_outliers_removed += removed;
+}
+
+// A covisible keyframe is redundant when at least redundant_ratio of its close points are seen
+// by three other keyframes at the same or a finer scale.
+void LocalMapper::cull_keyframes(const KeyFramePtr& kf) {
+  size_t culled = 0;
+  for (KeyFrame* k : kf->best_covisibles(-1)) {
+    if (k->is_bad() || k->is_root() || k->not_erase) continue;
+    int valid = 0, redundant = 0;
+    for (size_t i = 0; i < k->size(); ++i) {
+      const MapPointPtr& p = k->map_point(i);
+      if (!p || p->is_bad()) continue;
+      if (!(k->depth(i) > 0 && k->is_close(i))) continue;
+      ++valid;
+      if (p->n_observations() <= 3) continue;
+      const int level = k->keypoints()[i].octave;
+      int seen = 0;
+      for (const auto& [id, o] : p->observations()) {
+        if (o.first == k) continue;
+        if (o.first->keypoints()[o.second].octave <= level + 1 && ++seen >= 3) break;
+      }
+      if (seen >= 3) ++redundant;
+    }
+    if (valid > 0 && redundant > opt_.redundant_ratio * valid && k->set_bad()) {
+      map_.erase_keyframe(k->id());
+      ++culled;
+    }
+  }
+  std::lock_guard<std::mutex> lk(stats_mutex_);
+  stats_.keyframes_culled += culled;
+}
+
+}  // namespace motionslam

@@ -1,0 +1,115 @@
+// Copyright (c) 2026, the motionslam developers. BSD-3-Clause.
+#include "motionslam/system/sequence_run.h"
+
+#include <sys/resource.h>
+
+#include <opencv2/features2d.hpp>
+#include <opencv2/imgproc.hpp>
+#include <sstream>
+
+#include "motionslam/core/error.h"
+#include "motionslam/core/text.h"
+
+namespace motionslam {
+
+double peak_rss_mb() {
+  rusage ru{};
+  getrusage(RUSAGE_SELF, &ru);
+  return static_cast<double>(ru.ru_maxrss) / 1024.0;  // Linux: kilobytes
+}
+
+SequenceRunReport run_sequence(System& slam, const TumSequence& seq,
+                               const SequenceRunOptions& opt) {
+  SequenceRunReport rep;
+  const size_t n = opt.max_frames > 0 ? std::min(opt.max_frames, seq.size()) : seq.size();
+  cv::Ptr<cv::ORB> ref_orb;
+  if (opt.bench) {
+    const Settings& s = slam.settings();
+    ref_orb = cv::ORB::create(s.get_int("ORBextractor.nFeatures"),
+                              static_cast<float>(s.get_real("ORBextractor.scaleFactor")),
+                              s.get_int("ORBextractor.nLevels"), 31, 0, 2, cv::ORB::HARRIS_SCORE,
+                              31, s.get_int("ORBextractor.iniThFAST"));
+  }
+  Stopwatch wall;
+  bool started = false;
+  for (size_t i = 0; i < n; ++i) {
+    RgbdImage img;
+    Stopwatch io;
+    try {
+      img = seq.load(i);
+    } catch (const Error& e) {
+      rep.error = e.what();
+      break;
+    }
+    rep.image_io.add(io.elapsed_ms());
+    const TrackResult r = slam.track(img);
+    ++rep.frames;
+    rep.orb_extraction.add(r.timings.orb_extraction_ms);
+    rep.tracking.add(r.timings.tracking_ms);
+    if (r.timings.local_map_ms > 0) rep.local_map_tracking.add(r.timings.local_map_ms);
+    if (r.timings.mapping_ms > 0) rep.mapping.add(r.timings.mapping_ms);
+    if (r.has_pose) {
+      ++rep.tracked;
+      started = true;
+    } else if (started) {
+      ++rep.lost;
+      if (rep.first_lost == SIZE_MAX) rep.first_lost = i;
+    }
+    if (r.state == TrackingState::Relocalized) ++rep.relocalizations;
+    if (r.new_keyframe) ++rep.keyframes_inserted;
+    if (ref_orb) {
+      cv::Mat gray;
+      cv::cvtColor(img.color, gray, cv::COLOR_BGR2GRAY);
+      std::vector<cv::KeyPoint> kps;
+      cv::Mat desc;
+      Stopwatch sw;
+      ref_orb->detectAndCompute(gray, cv::noArray(), kps, desc);
+      rep.reference_orb.add(sw.elapsed_ms());
+    }
+    if (opt.on_frame) opt.on_frame(i, n, r);
+  }
+  slam.shutdown();
+  if (!slam.settings().get_bool("System.Deterministic")) {
+    // Threaded mapping: its per-keyframe times come from the mapper.
+    rep.mapping = slam.mapping_timings();
+  }
+  rep.wall_s = wall.elapsed_ms() / 1000.0;
+  rep.peak_rss_mb = peak_rss_mb();
+  return rep;
+}
+
+namespace {
+void stage(std::ostringstream& o, const char* name, const TimingStats& t, bool comma) {
+  o << "    \"" << name << "\": {\"count\": " << t.count();
+  if (t.count() > 0)
+    o << ", \"median\": " << format_number(t.median()) << ", \"mean\": " << format_number(t.mean())
+      << ", \"p95\": " << format_number(t.percentile(95))
+      << ", \"max\": " << format_number(t.max());
+  o << "}" << (comma ? "," : "") << "\n";
+}
+}  // namespace
+
+std::string timings_json(const SequenceRunReport& r) {
+  std::ostringstream o;
+  o << "{\n  \"unit\": \"ms\",\n  \"frames\": " << r.frames << ",\n  \"tracked\": " << r.tracked
+    << ",\n  \"lost\": " << r.lost << ",\n  \"relocalizations\": " << r.relocalizations
+    << ",\n  \"keyframes_inserted\": " << r.keyframes_inserted
+    << ",\n  \"wall_s\": " << format_number(r.wall_s)
+    << ",\n  \"peak_rss_mb\": " << format_number(r.peak_rss_mb) << ",\n";
+  if (r.reference_orb.count() > 0 && r.reference_orb.median() > 0)
+    o << "  \"tracking_over_reference_orb\": "
+      << format_number(r.tracking.median() / r.reference_orb.median()) << ",\n"
+      << "  \"orb_extraction_over_reference_orb\": "
+      << format_number(r.orb_extraction.median() / r.reference_orb.median()) << ",\n";
+  o << "  \"stages\": {\n";
+  stage(o, "orb_extraction", r.orb_extraction, true);
+  stage(o, "tracking", r.tracking, true);
+  stage(o, "local_map_tracking", r.local_map_tracking, true);
+  stage(o, "mapping", r.mapping, true);
+  if (r.reference_orb.count() > 0) stage(o, "reference_orb", r.reference_orb, true);
+  stage(o, "image_io", r.image_io, false);
+  o << "  }\n}\n";
+  return o.str();
+}
+
+}  // namespace motionslam

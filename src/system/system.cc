@@ -1,0 +1,245 @@
+// Copyright (c) 2026, the motionslam developers. BSD-3-Clause.
+#include "motionslam/system/system.h"
+
+#include <cmath>
+#include <mutex>
+
+#include <opencv2/imgproc.hpp>
+
+#include "motionslam/core/error.h"
+#include "motionslam/core/text.h"
+#include "motionslam/core/timing.h"
+#include "motionslam/feature/orb_extractor.h"
+#include "motionslam/io/ply.h"
+#include "motionslam/map/frame.h"
+#include "motionslam/map/map.h"
+#include "motionslam/mapping/local_mapper.h"
+
+namespace motionslam {
+
+struct System::Impl {
+  explicit Impl(const Settings& s)
+      : settings(s),
+        cam(PinholeRgbd::from_settings(s)),
+        orb(OrbOptions::from_settings(s)),
+        deterministic(s.get_bool("System.Deterministic")),
+        tracker(map, cam, orb.scales(), TrackerOptions::from_settings(s)),
+        mapper(map, LocalMapperOptions::from_settings(s)) {
+    if (!deterministic) mapper.start();
+  }
+
+  // One record per tracked frame: its pose relative to its reference keyframe, so that the
+  // trajectory follows later corrections of that keyframe.
+  struct Record {
+    double stamp;
+    KeyFramePtr reference;
+    SE3 T_c_ref;
+  };
+
+  Settings settings;
+  PinholeRgbd cam;
+  OrbExtractor orb;
+  bool deterministic;
+  Map map;
+  Tracker tracker;
+  LocalMapper mapper;
+  uint64_t next_frame_id = 0;
+  double last_stamp = -std::numeric_limits<double>::infinity();
+  std::vector<Record> records;
+  bool shut_down = false;
+
+  SE3 corrected_T_cw(const Record& r) const {
+    SE3 T = r.T_c_ref;
+    const KeyFrame* kf = r.reference.get();
+    while (kf->is_bad() && kf->parent()) {
+      T = T * kf->T_c_parent();
+      kf = kf->parent();
+    }
+    return T * kf->T_cw();
+  }
+};
+
+System::System(const Settings& settings) : impl_(std::make_unique<Impl>(settings)) {}
+
+System::~System() {
+  shutdown();
+}
+
+void System::shutdown() {
+  if (impl_->shut_down) return;
+  impl_->shut_down = true;
+  if (impl_->deterministic)
+    impl_->mapper.process_all();
+  else
+    impl_->mapper.stop();
+}
+
+const PinholeRgbd& System::camera() const {
+  return impl_->cam;
+}
+const Settings& System::settings() const {
+  return impl_->settings;
+}
+
+TrackResult System::track_rgbd(const cv::Mat& color, const cv::Mat& depth, double timestamp) {
+  const PinholeRgbd& cam = impl_->cam;
+  if (color.empty())
+    throw Error(cat("frame at t=", format_number(timestamp), ": empty colour image"));
+  if (depth.empty())
+    throw Error(cat("frame at t=", format_number(timestamp), ": empty depth image"));
+  if (color.depth() != CV_8U || (color.channels() != 3 && color.channels() != 1))
+    throw Error(cat("frame at t=", format_number(timestamp),
+                    ": colour must be 8-bit with 1 or 3 channels"));
+  if (depth.channels() != 1 || (depth.depth() != CV_16U && depth.depth() != CV_32F))
+    throw Error(cat("frame at t=", format_number(timestamp),
+                    ": depth must be 16-bit raw or 32-bit float metres (got ",
+                    depth.depth() == CV_8U ? "8-bit" : "another type", ", ", depth.channels(),
+                    " channel(s))"));
+  RgbdImage img;
+  img.timestamp = timestamp;
+  if (color.channels() == 3 && cam.rgb)
+    cv::cvtColor(color, img.color, cv::COLOR_RGB2BGR);
+  else
+    img.color = color;
+  if (depth.depth() == CV_16U)
+    depth.convertTo(img.depth_m, CV_32F, 1.0 / cam.depth_factor);
+  else
+    img.depth_m = depth;
+  return track(img);
+}
+
+TrackResult System::track(const RgbdImage& image) {
+  Impl& d = *impl_;
+  const PinholeRgbd& cam = d.cam;
+  if (d.shut_down) throw Error("track: the system was shut down");
+  if (!std::isfinite(image.timestamp)) throw Error("track: the timestamp is not a finite number");
+  if (image.timestamp <= d.last_stamp)
+    throw Error(cat("track: timestamp ", format_number(image.timestamp),
+                    " does not follow the previous frame's ", format_number(d.last_stamp),
+                    " (timestamps must increase)"));
+  if (image.color.cols != cam.width || image.color.rows != cam.height)
+    throw Error(cat("frame at t=", format_number(image.timestamp), ": colour is ", image.color.cols,
+                    "x", image.color.rows, " but the settings say ", cam.width, "x", cam.height,
+                    " (Camera.width, Camera.height)"));
+
+  Stopwatch total;
+  TrackResult res;
+  res.frame_id = d.next_frame_id;
+  res.timestamp = image.timestamp;
+  Stopwatch sw;
+  auto frame = std::make_shared<Frame>(image, cam, d.orb, d.next_frame_id);
+  res.timings.orb_extraction_ms = sw.elapsed_ms();
+  d.last_stamp = image.timestamp;
+  ++d.next_frame_id;
+
+  TrackOutput out;
+  {
+    std::lock_guard<std::mutex> lk(d.map.mutex());
+    MapperStatus ms;
+    ms.idle = d.mapper.idle();
+    ms.queued = d.mapper.queued();
+    out = d.tracker.track(frame, ms);
+    if (out.has_pose)
+      d.records.push_back({image.timestamp, out.reference, out.T_cw * out.reference->T_wc()});
+  }
+  if (out.new_keyframe) d.mapper.insert(out.new_keyframe);
+  res.timings.tracking_ms = total.elapsed_ms();
+  res.timings.local_map_ms = out.local_map_ms;
+  if (d.deterministic && out.new_keyframe) {
+    Stopwatch ms;
+    d.mapper.process_all();
+    res.timings.mapping_ms = ms.elapsed_ms();
+  }
+
+  res.state = out.state;
+  res.has_pose = out.has_pose;
+  if (out.has_pose) res.T_wc = out.T_cw.inverse();
+  res.matches = out.matches;
+  res.new_keyframe = static_cast<bool>(out.new_keyframe);
+  res.keypoints = frame->keypoints();
+  res.verdicts.assign(frame->size(), KeypointVerdict::Unmatched);
+  for (size_t i = 0; i < frame->size(); ++i) {
+    if (!frame->is_static()[i])
+      res.verdicts[i] = KeypointVerdict::Dynamic;
+    else if (frame->map_points()[i])
+      res.verdicts[i] = KeypointVerdict::Matched;
+  }
+  for (const auto& o : out.rotation_outliers)
+    res.verdicts[o.keypoint] = KeypointVerdict::RotationOutlier;
+  for (const auto& o : out.position_outliers)
+    res.verdicts[o.keypoint] = KeypointVerdict::PositionOutlier;
+  res.rotation_outliers = std::move(out.rotation_outliers);
+  res.position_outliers = std::move(out.position_outliers);
+  return res;
+}
+
+Trajectory System::camera_trajectory() const {
+  const Impl& d = *impl_;
+  std::lock_guard<std::mutex> lk(d.map.mutex());
+  Trajectory t;
+  for (const auto& r : d.records) {
+    t.stamps.push_back(r.stamp);
+    t.poses.push_back(d.corrected_T_cw(r).inverse());
+  }
+  return t;
+}
+
+Trajectory System::keyframe_trajectory() const {
+  const Impl& d = *impl_;
+  std::lock_guard<std::mutex> lk(d.map.mutex());
+  Trajectory t;
+  for (const auto& [id, kf] : d.map.keyframes()) {
+    if (kf->is_bad()) continue;
+    t.stamps.push_back(kf->timestamp());
+    t.poses.push_back(kf->T_wc());
+  }
+  return t;
+}
+
+void System::save_camera_trajectory(const std::string& path) const {
+  write_tum_trajectory(path, camera_trajectory());
+}
+
+void System::save_keyframe_trajectory(const std::string& path) const {
+  write_tum_trajectory(path, keyframe_trajectory());
+}
+
+std::vector<Vec3> System::map_points() const {
+  std::lock_guard<std::mutex> lk(impl_->map.mutex());
+  std::vector<Vec3> out;
+  for (const auto& [id, p] : impl_->map.points())
+    if (!p->is_bad()) out.push_back(p->position());
+  return out;
+}
+
+void System::save_map_ply(const std::string& path) const {
+  PointCloud cloud;
+  {
+    std::lock_guard<std::mutex> lk(impl_->map.mutex());
+    for (const auto& [id, p] : impl_->map.points()) {
+      if (p->is_bad()) continue;
+      cloud.xyz.push_back(p->position().cast<float>());
+      cloud.label.push_back(p->n_observations());
+    }
+  }
+  write_ply(path, cloud, "motionslam map points (world frame, metres); label = observations");
+}
+
+MapSummary System::map_summary() const {
+  MapSummary s;
+  {
+    std::lock_guard<std::mutex> lk(impl_->map.mutex());
+    s.keyframes = impl_->map.n_keyframes();
+    s.points = impl_->map.n_points();
+  }
+  const LocalMapperStats st = impl_->mapper.stats();
+  s.keyframes_culled = st.keyframes_culled;
+  s.points_fused = st.points_fused;
+  return s;
+}
+
+TimingStats System::mapping_timings() const {
+  return impl_->mapper.timings();
+}
+
+}  // namespace motionslam
