@@ -1,0 +1,237 @@
+// Copyright (c) 2026, the motionslam developers. BSD-3-Clause.
+#include "plane_geometry.h"
+
+#include <Eigen/Eigenvalues>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <numeric>
+#include <utility>
+
+namespace motionslam::plane_detail {
+namespace {
+
+struct Moments {
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  size_t n = 0;
+};
+
+// Two passes (mean, then centred products) so that far-away clouds keep their precision.
+Moments moments(const Points& points, const std::vector<int>& idx) {
+  Moments m;
+  m.n = idx.size();
+  if (idx.empty()) return m;
+  for (int i : idx) m.mean += points[i].cast<double>();
+  m.mean /= static_cast<double>(idx.size());
+  for (int i : idx) {
+    const Eigen::Vector3d q = points[i].cast<double>() - m.mean;
+    m.cov.noalias() += q * q.transpose();
+  }
+  m.cov /= static_cast<double>(idx.size());
+  return m;
+}
+
+int find(std::vector<int>& parent, int i) {
+  while (parent[i] != i) {
+    parent[i] = parent[parent[i]];
+    i = parent[i];
+  }
+  return i;
+}
+
+int32_t cell_of(float x, float inv_cell) {
+  const double c = std::floor(static_cast<double>(x) * inv_cell);
+  return static_cast<int32_t>(std::clamp(c, -1.0e9, 1.0e9));
+}
+
+// Cell coordinates are within +-1e9, so that the neighbours of a cell never wrap around.
+uint64_t cell_key(int32_t cx, int32_t cy) {
+  return (static_cast<uint64_t>(static_cast<uint32_t>(cx) ^ 0x80000000u) << 32) |
+         (static_cast<uint32_t>(cy) ^ 0x80000000u);
+}
+int32_t key_x(uint64_t key) {
+  return static_cast<int32_t>(static_cast<uint32_t>(key >> 32) ^ 0x80000000u);
+}
+int32_t key_y(uint64_t key) {
+  return static_cast<int32_t>(static_cast<uint32_t>(key) ^ 0x80000000u);
+}
+
+}  // namespace
+
+bool fit_plane(const Points& points, const std::vector<int>& idx, Eigen::Vector3f& normal,
+               float& d) {
+  if (idx.size() < 3) return false;
+  const Moments m = moments(points, idx);
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(m.cov);
+  if (es.info() != Eigen::Success) return false;
+  const Eigen::Vector3d ev = es.eigenvalues();
+  if (!(ev[2] > 0) || ev[1] <= 1e-12 * ev[2]) return false;  // a point or a line
+  const Eigen::Vector3d n = es.eigenvectors().col(0).normalized();
+  if (!n.allFinite()) return false;
+  normal = n.cast<float>();
+  d = static_cast<float>(-n.dot(m.mean));
+  return true;
+}
+
+std::vector<int> points_within(const Points& points, const std::vector<int>& idx,
+                               const Eigen::Vector3f& n, float d, float threshold) {
+  std::vector<int> out;
+  out.reserve(idx.size() / 2);
+  for (int i : idx)
+    if (std::abs(n.dot(points[i]) + d) <= threshold) out.push_back(i);
+  return out;
+}
+
+void plane_basis(const Eigen::Vector3f& n, Eigen::Vector3f& u, Eigen::Vector3f& v) {
+  // The coordinate axis least aligned with n gives a well-conditioned first in-plane direction.
+  Eigen::Vector3f a = Eigen::Vector3f::UnitX();
+  if (std::abs(n.y()) < std::abs(n.x()) && std::abs(n.y()) <= std::abs(n.z()))
+    a = Eigen::Vector3f::UnitY();
+  else if (std::abs(n.z()) < std::abs(n.x()) && std::abs(n.z()) < std::abs(n.y()))
+    a = Eigen::Vector3f::UnitZ();
+  u = (a - n * n.dot(a)).normalized();
+  v = n.cross(u);
+}
+
+std::vector<std::vector<int>> connected_parts(const Points& points, const std::vector<int>& idx,
+                                              const Eigen::Vector3f& n, float tolerance) {
+  std::vector<std::vector<int>> parts;
+  if (idx.empty()) return parts;
+  Eigen::Vector3f u, v;
+  plane_basis(n, u, v);
+  const float inv = 1.0f / tolerance;
+  // Sort by cell key only (the order inside a cell does not matter: parts are sorted below).
+  std::vector<std::pair<uint64_t, int>> items(idx.size());
+  for (size_t k = 0; k < idx.size(); ++k) {
+    const Eigen::Vector3f& p = points[idx[k]];
+    items[k] = {cell_key(cell_of(u.dot(p), inv), cell_of(v.dot(p), inv)), idx[k]};
+  }
+  std::sort(items.begin(), items.end(),
+            [](const auto& a, const auto& b) { return a.first < b.first; });
+  // Cells: runs of equal keys; keys order cells by (cx, cy).
+  std::vector<uint64_t> cells;
+  std::vector<size_t> cell_start;
+  for (size_t k = 0; k < items.size(); ++k) {
+    if (k == 0 || items[k].first != items[k - 1].first) {
+      cells.push_back(items[k].first);
+      cell_start.push_back(k);
+    }
+  }
+  cell_start.push_back(items.size());
+  std::vector<int> parent(cells.size());
+  std::iota(parent.begin(), parent.end(), 0);
+  const std::pair<int32_t, int32_t> steps[4] = {{0, 1}, {1, -1}, {1, 0}, {1, 1}};
+  for (size_t c = 0; c < cells.size(); ++c) {
+    const int32_t cx = key_x(cells[c]), cy = key_y(cells[c]);
+    auto from = cells.begin() + static_cast<long>(c) + 1;
+    for (const auto& s : steps) {
+      const uint64_t want = cell_key(cx + s.first, cy + s.second);
+      auto it = std::lower_bound(from, cells.end(), want);
+      if (it != cells.end() && *it == want) {
+        const int a = find(parent, static_cast<int>(c));
+        const int b = find(parent, static_cast<int>(it - cells.begin()));
+        if (a != b) parent[std::max(a, b)] = std::min(a, b);
+      }
+    }
+  }
+  std::vector<int> part_of_root(cells.size(), -1);
+  for (size_t c = 0; c < cells.size(); ++c) {
+    const int r = find(parent, static_cast<int>(c));
+    if (part_of_root[r] < 0) {
+      part_of_root[r] = static_cast<int>(parts.size());
+      parts.emplace_back();
+    }
+    auto& part = parts[part_of_root[r]];
+    for (size_t k = cell_start[c]; k < cell_start[c + 1]; ++k) part.push_back(items[k].second);
+  }
+  for (auto& part : parts) std::sort(part.begin(), part.end());
+  std::sort(parts.begin(), parts.end(), [](const std::vector<int>& a, const std::vector<int>& b) {
+    return a.size() != b.size() ? a.size() > b.size() : a.front() < b.front();
+  });
+  return parts;
+}
+
+std::vector<size_t> count_in_parts(const Points& points, const std::vector<std::vector<int>>& parts,
+                                   const std::vector<int>& others, const Eigen::Vector3f& n,
+                                   float tolerance) {
+  std::vector<size_t> counts(parts.size(), 0);
+  if (others.empty() || parts.empty()) return counts;
+  Eigen::Vector3f u, v;
+  plane_basis(n, u, v);
+  const float inv = 1.0f / tolerance;
+  auto key = [&](int i) {
+    return cell_key(cell_of(u.dot(points[i]), inv), cell_of(v.dot(points[i]), inv));
+  };
+  std::vector<std::pair<uint64_t, int>> cells;  // (cell, part)
+  for (size_t k = 0; k < parts.size(); ++k)
+    for (int i : parts[k]) cells.emplace_back(key(i), static_cast<int>(k));
+  std::sort(cells.begin(), cells.end());
+  cells.erase(std::unique(cells.begin(), cells.end(),
+                          [](const auto& a, const auto& b) { return a.first == b.first; }),
+              cells.end());
+  for (int i : others) {
+    const uint64_t k = key(i);
+    auto it = std::lower_bound(cells.begin(), cells.end(), std::make_pair(k, -1));
+    if (it != cells.end() && it->first == k) ++counts[it->second];
+  }
+  return counts;
+}
+
+void describe(const Points& points, Plane& plane) {
+  const Moments m = moments(points, plane.inliers);
+  plane.centroid = m.mean.cast<float>();
+  Eigen::Vector3f u, v;
+  plane_basis(plane.normal, u, v);
+  // Principal in-plane directions: eigenvectors of the 2x2 projected covariance.
+  const Eigen::Vector3d ud = u.cast<double>(), vd = v.cast<double>();
+  Eigen::Matrix2d c2;
+  c2 << ud.dot(m.cov * ud), ud.dot(m.cov * vd), vd.dot(m.cov * ud), vd.dot(m.cov * vd);
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(c2);
+  Eigen::Vector2d major = es.eigenvectors().col(1);
+  if (!major.allFinite() || major.norm() < 0.5) major = Eigen::Vector2d(1, 0);
+  Eigen::Vector3f a0 = (major.x() * ud + major.y() * vd).normalized().cast<float>();
+  Eigen::Vector3f a1 = plane.normal.cross(a0);
+  plane.box.axes.col(0) = a0;
+  plane.box.axes.col(1) = a1;
+  plane.box.axes.col(2) = plane.normal;
+  // Extent: the 0.5 % and 99.5 % quantiles along each axis, so that a stray inlier at the edge
+  // of a part does not stretch the box.
+  const Eigen::Matrix3d axes = plane.box.axes.cast<double>();
+  const size_t n = plane.inliers.size();
+  std::vector<double> coord[3];
+  for (auto& c : coord) c.reserve(n);
+  double sq = 0;
+  for (int i : plane.inliers) {
+    const Eigen::Vector3d c = axes.transpose() * (points[i].cast<double>() - m.mean);
+    for (int k = 0; k < 3; ++k) coord[k].push_back(c[k]);
+    const double dist = plane.normal.cast<double>().dot(points[i].cast<double>()) + plane.d;
+    sq += dist * dist;
+  }
+  Eigen::Vector3d lo = Eigen::Vector3d::Zero(), hi = Eigen::Vector3d::Zero();
+  if (n > 0) {
+    const size_t a = static_cast<size_t>(0.005 * static_cast<double>(n - 1));
+    const size_t b = n - 1 - a;
+    for (int k = 0; k < 3; ++k) {
+      std::nth_element(coord[k].begin(), coord[k].begin() + static_cast<long>(a), coord[k].end());
+      lo[k] = coord[k][a];
+      std::nth_element(coord[k].begin(), coord[k].begin() + static_cast<long>(b), coord[k].end());
+      hi[k] = coord[k][b];
+    }
+  }
+  plane.box.center = (m.mean + axes * (0.5 * (lo + hi))).cast<float>();
+  plane.box.half_size = (0.5 * (hi - lo)).cast<float>();
+  plane.rms_m = plane.inliers.empty()
+                    ? 0.0f
+                    : static_cast<float>(std::sqrt(sq / static_cast<double>(plane.inliers.size())));
+}
+
+Eigen::Vector3d spread(const Points& points, const std::vector<int>& idx) {
+  if (idx.size() < 2) return Eigen::Vector3d::Zero();
+  const Moments m = moments(points, idx);
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(m.cov, Eigen::EigenvaluesOnly);
+  return es.eigenvalues();
+}
+
+}  // namespace motionslam::plane_detail
