@@ -16,6 +16,12 @@ bool MapPoint::observed_by(const KeyFrame* kf) const {
   return obs_.count(kf->id()) != 0;
 }
 
+int MapPoint::weighted_observations() const {
+  int n = 0;
+  for (const auto& [id, o] : obs_) n += o.first->u_right(o.second) >= 0 ? 2 : 1;
+  return n;
+}
+
 int MapPoint::index_in(const KeyFrame* kf) const {
   auto it = obs_.find(kf->id());
   return it == obs_.end() ? -1 : it->second.second;

@@ -35,13 +35,6 @@ namespace {
 
 constexpr double kChi2Mono = 5.991, kChi2Stereo = 7.815;
 
-// ORB-SLAM counts an observation with depth twice (it constrains the point like a stereo pair).
-int weighted_observations(const MapPoint& p) {
-  int n = 0;
-  for (const auto& [id, o] : p.observations()) n += o.first->u_right(o.second) >= 0 ? 2 : 1;
-  return n;
-}
-
 // Whitened squared reprojection error of world point p at keypoint i of kf.
 double reprojection_chi2(const KeyFrame& kf, size_t i, const Vec3& p_w) {
   const Vec3 pc = kf.T_cw() * p_w;
@@ -221,7 +214,7 @@ void LocalMapper::cull_recent_points(const KeyFramePtr& kf) {
   for (const auto& p : recent_) {
     if (p->is_bad()) continue;
     const uint64_t age = kf->id() - p->first_kf_id();
-    if (p->found_ratio() < 0.25f || (age >= 2 && weighted_observations(*p) <= 3)) {
+    if (p->found_ratio() < 0.25f || (age >= 2 && p->weighted_observations() <= 3)) {
       p->set_bad();
       ++culled;
     } else if (age < 3) {
@@ -536,7 +529,7 @@ void LocalMapper::cull_keyframes(const KeyFramePtr& kf) {
       if (!p || p->is_bad()) continue;
       if (!(k->depth(i) > 0 && k->is_close(i))) continue;
       ++valid;
-      if (p->n_observations() <= 3) continue;
+      if (p->weighted_observations() <= 3) continue;
       const int level = k->keypoints()[i].octave;
       int seen = 0;
       for (const auto& [id, o] : p->observations()) {

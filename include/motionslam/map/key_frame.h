@@ -59,7 +59,8 @@ class KeyFrame : public std::enable_shared_from_this<KeyFrame> {
   const MapPointPtr& map_point(size_t i) const { return points_[i]; }
   void set_map_point(size_t i, MapPointPtr p) { points_[i] = std::move(p); }
   void erase_map_point(size_t i) { points_[i].reset(); }
-  /// Number of good map points with at least `min_obs` observations.
+  /// Number of good map points with at least `min_obs` weighted observations
+  /// (MapPoint::weighted_observations).
   int tracked_points(int min_obs) const;
   /// Median depth (m) of its map points in its camera frame (0 when none).
   double median_depth() const;

@@ -39,6 +39,9 @@ class MapPoint {
   using Observations = std::map<uint64_t, std::pair<KeyFrame*, int>>;
   const Observations& observations() const { return obs_; }
   int n_observations() const { return static_cast<int>(obs_.size()); }
+  /// Observations counted as ORB-SLAM counts them for RGB-D: 2 where the keypoint had depth
+  /// (it constrains the point like a stereo pair), 1 otherwise.
+  int weighted_observations() const;
   bool observed_by(const KeyFrame* kf) const;
   /// Keypoint index in `kf`, or -1.
   int index_in(const KeyFrame* kf) const;
