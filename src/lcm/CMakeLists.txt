@@ -1,5 +1,5 @@
 # lcm: conversions between core/control types and the generated LCM types, and the node classes
 # the LCM programs wrap (testable in-process with memq://).
 motionslam_add_module(lcm
-  SOURCES node.cc conversions.cc follower_node.cc mbot_sim_node.cc
+  SOURCES node.cc conversions.cc follower_node.cc mbot_sim_node.cc app_common.cc
   PUBLIC motionslam::core motionslam::control motionslam::lcmtypes PkgConfig::LCM)

@@ -2,6 +2,7 @@
 #include "motionslam/lcm/node.h"
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <csignal>
 #include <cstring>
@@ -95,15 +96,25 @@ int Node::drain() {
 
 void Node::tick(int64_t) {}
 
+void Node::set_report(double interval_s, std::function<void()> fn) {
+  report_period_ = interval_s > 0 ? static_cast<int64_t>(interval_s * 1e6) : 0;
+  report_ = std::move(fn);
+}
+
 void Node::run(const std::atomic<bool>& stop, double tick_hz, double duration_s) {
   if (!(tick_hz > 0)) throw Error(cat("Node::run: tick rate ", tick_hz, " Hz must be > 0"));
   const int64_t period = std::max<int64_t>(1, static_cast<int64_t>(1e6 / tick_hz));
   const int64_t start = now();
   const int64_t end = duration_s > 0 ? start + static_cast<int64_t>(duration_s * 1e6) : INT64_MAX;
   int64_t next = start;
+  int64_t next_report = start + report_period_;
   while (!stop.load()) {
     int64_t t = now();
     if (t >= end) break;
+    if (report_ && report_period_ > 0 && t >= next_report) {
+      report_();
+      next_report = t + report_period_;
+    }
     if (t >= next) {
       tick(t);
       next += period;
@@ -112,8 +123,12 @@ void Node::run(const std::atomic<bool>& stop, double tick_hz, double duration_s)
     t = now();
     // Wake at the next tick, and at least every 100 ms to see the stop flag.
     const int64_t wait_us = std::clamp<int64_t>(next - t, 0, 100000);
-    if (handle(static_cast<int>((wait_us + 999) / 1000)) < 0)
+    errno = 0;
+    if (handle(static_cast<int>((wait_us + 999) / 1000)) < 0) {
+      // A signal (SIGINT/SIGTERM: the stop flag) interrupts the wait: not an error.
+      if (stop.load() || errno == EINTR) continue;
       throw Error("LCM: handling messages failed (provider error)");
+    }
   }
 }
 

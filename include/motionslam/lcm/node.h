@@ -65,6 +65,8 @@ class Node {
   /// `stop` is raised or `duration_s` (> 0) has passed. After a stall the ticks resume at the
   /// rate instead of catching up in a burst.
   void run(const std::atomic<bool>& stop, double tick_hz, double duration_s = 0);
+  /// Calls `fn` from run() every `interval_s` seconds on the clock (0: never); for logs.
+  void set_report(double interval_s, std::function<void()> fn);
   /// The periodic work of the node (publishing at a fixed rate, stepping a simulation).
   virtual void tick(int64_t now_utime);
 
@@ -116,6 +118,8 @@ class Node {
   std::vector<std::unique_ptr<SubscriptionBase>> subs_;
   std::vector<::lcm::Subscription*> lcm_subs_;
   uint64_t published_ = 0;
+  int64_t report_period_ = 0;
+  std::function<void()> report_;
 };
 
 template <class Msg>
