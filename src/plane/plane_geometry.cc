@@ -95,61 +95,101 @@ void plane_basis(const Eigen::Vector3f& n, Eigen::Vector3f& u, Eigen::Vector3f& 
   v = n.cross(u);
 }
 
+namespace {
+
+// Open-addressing hash table from grid cell to a dense cell id (ids in order of first insertion,
+// so that everything built on it is deterministic).
+class CellTable {
+ public:
+  explicit CellTable(size_t expected) {
+    size_t cap = 16;
+    while (cap < 2 * expected) cap <<= 1;
+    keys_.assign(cap, kEmpty);
+    ids_.assign(cap, -1);
+    mask_ = cap - 1;
+  }
+  /// The id of `key`, inserting it when new.
+  int insert(uint64_t key) {
+    size_t h = slot(key);
+    while (keys_[h] != kEmpty && keys_[h] != key) h = (h + 1) & mask_;
+    if (keys_[h] == kEmpty) {
+      keys_[h] = key;
+      ids_[h] = static_cast<int>(cells_.size());
+      cells_.push_back(key);
+    }
+    return ids_[h];
+  }
+  /// The id of `key`, or -1.
+  int find(uint64_t key) const {
+    size_t h = slot(key);
+    while (keys_[h] != kEmpty) {
+      if (keys_[h] == key) return ids_[h];
+      h = (h + 1) & mask_;
+    }
+    return -1;
+  }
+  const std::vector<uint64_t>& cells() const { return cells_; }
+
+ private:
+  static constexpr uint64_t kEmpty = ~uint64_t{0};  // never a key: coordinates are within 1e9
+  size_t slot(uint64_t key) const {
+    key ^= key >> 33;
+    key *= 0xff51afd7ed558ccdULL;
+    key ^= key >> 33;
+    return static_cast<size_t>(key) & mask_;
+  }
+  std::vector<uint64_t> keys_;
+  std::vector<int> ids_;
+  std::vector<uint64_t> cells_;
+  size_t mask_ = 0;
+};
+
+struct Grid {
+  Eigen::Vector3f u, v;
+  float inv = 1.0f;
+  Grid(const Eigen::Vector3f& n, float tolerance) : inv(1.0f / tolerance) { plane_basis(n, u, v); }
+  uint64_t key(const Eigen::Vector3f& p) const {
+    return cell_key(cell_of(u.dot(p), inv), cell_of(v.dot(p), inv));
+  }
+};
+
+}  // namespace
+
 std::vector<std::vector<int>> connected_parts(const Points& points, const std::vector<int>& idx,
                                               const Eigen::Vector3f& n, float tolerance) {
   std::vector<std::vector<int>> parts;
   if (idx.empty()) return parts;
-  Eigen::Vector3f u, v;
-  plane_basis(n, u, v);
-  const float inv = 1.0f / tolerance;
-  // Sort by cell key only (the order inside a cell does not matter: parts are sorted below).
-  std::vector<std::pair<uint64_t, int>> items(idx.size());
-  for (size_t k = 0; k < idx.size(); ++k) {
-    const Eigen::Vector3f& p = points[idx[k]];
-    items[k] = {cell_key(cell_of(u.dot(p), inv), cell_of(v.dot(p), inv)), idx[k]};
-  }
-  std::sort(items.begin(), items.end(),
-            [](const auto& a, const auto& b) { return a.first < b.first; });
-  // Cells: runs of equal keys; keys order cells by (cx, cy).
-  std::vector<uint64_t> cells;
-  std::vector<size_t> cell_start;
-  for (size_t k = 0; k < items.size(); ++k) {
-    if (k == 0 || items[k].first != items[k - 1].first) {
-      cells.push_back(items[k].first);
-      cell_start.push_back(k);
-    }
-  }
-  cell_start.push_back(items.size());
+  const Grid grid(n, tolerance);
+  CellTable table(idx.size() / 2 + 1);
+  std::vector<int> cell_of_point(idx.size());
+  for (size_t k = 0; k < idx.size(); ++k) cell_of_point[k] = table.insert(grid.key(points[idx[k]]));
+  const std::vector<uint64_t>& cells = table.cells();
   std::vector<int> parent(cells.size());
   std::iota(parent.begin(), parent.end(), 0);
   const std::pair<int32_t, int32_t> steps[4] = {{0, 1}, {1, -1}, {1, 0}, {1, 1}};
   for (size_t c = 0; c < cells.size(); ++c) {
     const int32_t cx = key_x(cells[c]), cy = key_y(cells[c]);
-    auto from = cells.begin() + static_cast<long>(c) + 1;
     for (const auto& s : steps) {
-      const uint64_t want = cell_key(cx + s.first, cy + s.second);
-      auto it = std::lower_bound(from, cells.end(), want);
-      if (it != cells.end() && *it == want) {
-        const int a = find(parent, static_cast<int>(c));
-        const int b = find(parent, static_cast<int>(it - cells.begin()));
-        if (a != b) parent[std::max(a, b)] = std::min(a, b);
-      }
+      const int other = table.find(cell_key(cx + s.first, cy + s.second));
+      if (other < 0) continue;
+      const int a = find(parent, static_cast<int>(c));
+      const int b = find(parent, other);
+      if (a != b) parent[std::max(a, b)] = std::min(a, b);
     }
   }
+  // Parts numbered by their first point; points appended in idx order (ascending if idx is).
   std::vector<int> part_of_root(cells.size(), -1);
-  for (size_t c = 0; c < cells.size(); ++c) {
-    const int r = find(parent, static_cast<int>(c));
+  for (size_t k = 0; k < idx.size(); ++k) {
+    const int r = find(parent, cell_of_point[k]);
     if (part_of_root[r] < 0) {
       part_of_root[r] = static_cast<int>(parts.size());
       parts.emplace_back();
     }
-    auto& part = parts[part_of_root[r]];
-    for (size_t k = cell_start[c]; k < cell_start[c + 1]; ++k) part.push_back(items[k].second);
+    parts[part_of_root[r]].push_back(idx[k]);
   }
-  for (auto& part : parts) std::sort(part.begin(), part.end());
-  std::sort(parts.begin(), parts.end(), [](const std::vector<int>& a, const std::vector<int>& b) {
-    return a.size() != b.size() ? a.size() > b.size() : a.front() < b.front();
-  });
+  std::stable_sort(
+      parts.begin(), parts.end(),
+      [](const std::vector<int>& a, const std::vector<int>& b) { return a.size() > b.size(); });
   return parts;
 }
 
@@ -158,23 +198,19 @@ std::vector<size_t> count_in_parts(const Points& points, const std::vector<std::
                                    float tolerance) {
   std::vector<size_t> counts(parts.size(), 0);
   if (others.empty() || parts.empty()) return counts;
-  Eigen::Vector3f u, v;
-  plane_basis(n, u, v);
-  const float inv = 1.0f / tolerance;
-  auto key = [&](int i) {
-    return cell_key(cell_of(u.dot(points[i]), inv), cell_of(v.dot(points[i]), inv));
-  };
-  std::vector<std::pair<uint64_t, int>> cells;  // (cell, part)
+  const Grid grid(n, tolerance);
+  size_t total = 0;
+  for (const auto& p : parts) total += p.size();
+  CellTable table(total / 2 + 1);
+  std::vector<int> part_of_cell;
   for (size_t k = 0; k < parts.size(); ++k)
-    for (int i : parts[k]) cells.emplace_back(key(i), static_cast<int>(k));
-  std::sort(cells.begin(), cells.end());
-  cells.erase(std::unique(cells.begin(), cells.end(),
-                          [](const auto& a, const auto& b) { return a.first == b.first; }),
-              cells.end());
+    for (int i : parts[k]) {
+      const int c = table.insert(grid.key(points[i]));
+      if (c == static_cast<int>(part_of_cell.size())) part_of_cell.push_back(static_cast<int>(k));
+    }
   for (int i : others) {
-    const uint64_t k = key(i);
-    auto it = std::lower_bound(cells.begin(), cells.end(), std::make_pair(k, -1));
-    if (it != cells.end() && it->first == k) ++counts[it->second];
+    const int c = table.find(grid.key(points[i]));
+    if (c >= 0) ++counts[part_of_cell[c]];
   }
   return counts;
 }
