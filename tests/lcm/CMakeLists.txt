@@ -10,3 +10,17 @@ if(TARGET motionslam::lcm)
     add_dependencies(test_lcm_multiprocess mbot_sim mbot_follower)
   endif()
 endif()
+
+# scripts/lcm-spy: the class path resolves (lcm.spy.Spy, jchart2d, the project's types) without
+# starting the GUI; a jar without the types fails the check; bad options fail.
+if(TARGET motionslam_lcmtypes_jar AND Java_JAVAC_EXECUTABLE)
+  set(_spy ${PROJECT_SOURCE_DIR}/scripts/lcm-spy)
+  add_test(NAME lcm/lcm_spy_classpath
+           COMMAND ${_spy} --check --jar ${PROJECT_BINARY_DIR}/lcmtypes/motionslam_lcmtypes.jar)
+  add_test(NAME lcm/lcm_spy_check_needs_types COMMAND ${_spy} --check --jar ${LCM_JAR})
+  add_test(NAME lcm/lcm_spy_bad_option COMMAND ${_spy} --no-such-option)
+  set_tests_properties(lcm/lcm_spy_classpath lcm/lcm_spy_check_needs_types lcm/lcm_spy_bad_option
+                       PROPERTIES LABELS unit TIMEOUT 60)
+  set_tests_properties(lcm/lcm_spy_check_needs_types lcm/lcm_spy_bad_option
+                       PROPERTIES WILL_FAIL TRUE)
+endif()
