@@ -13,6 +13,7 @@
 #include <pcl/sample_consensus/sac_model_plane.h>
 #include <pcl/search/kdtree.h>
 
+#include <cmath>
 #include <memory>
 #include <mutex>
 
@@ -21,12 +22,35 @@ namespace {
 
 using Cloud = pcl::PointCloud<pcl::PointXYZ>;
 
+// PCL's models with our seed, and with a faster countWithinDistance (PCL 1.13's takes ~16 ns a
+// point through the index vector; this one runs over a contiguous copy, in the same order, with
+// the same validity check and the same float arithmetic of the distance).
 template <class Base>
 class Seeded : public Base {
  public:
   Seeded(const Cloud::ConstPtr& cloud, uint32_t seed) : Base(cloud, false) {
     this->rng_alg_.seed(seed);
+    x_.reserve(cloud->size());
+    y_.reserve(cloud->size());
+    z_.reserve(cloud->size());
+    for (const auto& p : *cloud) {
+      x_.push_back(p.x);
+      y_.push_back(p.y);
+      z_.push_back(p.z);
+    }
   }
+
+  std::size_t countWithinDistance(const Eigen::VectorXf& c, const double threshold) const override {
+    if (!this->isModelValid(c)) return 0;
+    const float a = c[0], b = c[1], cz = c[2], d = c[3], t = static_cast<float>(threshold);
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < x_.size(); ++i)
+      n += std::abs(a * x_[i] + b * y_[i] + cz * z_[i] + d) <= t;
+    return n;
+  }
+
+ private:
+  std::vector<float> x_, y_, z_;
 };
 
 template <class Model>
