@@ -60,8 +60,7 @@ int32_t key_y(uint64_t key) {
 
 }  // namespace
 
-bool fit_plane(const Points& points, const std::vector<int>& idx, Eigen::Vector3f& normal,
-               float& d) {
+bool fit_plane(const Points& points, const std::vector<int>& idx, PlaneFit& fit) {
   if (idx.size() < 3) return false;
   const Moments m = moments(points, idx);
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(m.cov);
@@ -70,8 +69,20 @@ bool fit_plane(const Points& points, const std::vector<int>& idx, Eigen::Vector3
   if (!(ev[2] > 0) || ev[1] <= 1e-12 * ev[2]) return false;  // a point or a line
   const Eigen::Vector3d n = es.eigenvectors().col(0).normalized();
   if (!n.allFinite()) return false;
-  normal = n.cast<float>();
-  d = static_cast<float>(-n.dot(m.mean));
+  fit.normal = n.cast<float>();
+  fit.d = static_cast<float>(-n.dot(m.mean));
+  fit.mean = m.mean.cast<float>();
+  // A uniform rectangle reaches 1.7 sqrt(var_u + var_v) from its centre (its half diagonal).
+  fit.radius = static_cast<float>(2.0 * std::sqrt(std::max(0.0, ev[1] + ev[2])));
+  return true;
+}
+
+bool fit_plane(const Points& points, const std::vector<int>& idx, Eigen::Vector3f& normal,
+               float& d) {
+  PlaneFit f;
+  if (!fit_plane(points, idx, f)) return false;
+  normal = f.normal;
+  d = f.d;
   return true;
 }
 

@@ -13,6 +13,15 @@ namespace motionslam::plane_detail {
 
 using Points = std::vector<Eigen::Vector3f>;
 
+/// A least-squares plane with the mean of its points and their in-plane radius.
+struct PlaneFit {
+  Eigen::Vector3f normal = Eigen::Vector3f::UnitZ();
+  float d = 0.0f;
+  Eigen::Vector3f mean = Eigen::Vector3f::Zero();
+  float radius = 0.0f;  ///< about the largest distance from the mean within the plane (m)
+};
+bool fit_plane(const Points& points, const std::vector<int>& idx, PlaneFit& fit);
+
 /// Least-squares plane through points[idx] (smallest principal axis of their covariance, in
 /// double). False when fewer than 3 points or all on a line.
 bool fit_plane(const Points& points, const std::vector<int>& idx, Eigen::Vector3f& normal,

@@ -19,7 +19,7 @@ using plane_detail::Points;
 namespace {
 
 constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
-const float kSettledCos = static_cast<float>(std::cos(0.2 * kDegToRad));  // refit has settled
+constexpr float kBand = 4.0f;  // refinement looks at points within 4 thresholds of the proposal
 constexpr int kMaxEmptyRounds = 2;
 constexpr double kContrast = 2.0;  // a plane part has 2x the points of the band around it  //
                                    // rounds in a row without a plane end the search
@@ -152,22 +152,28 @@ class Segmentation {
         n = best.normal;
         d = best.d;
       }
-      const bool ok = best.found && refine(pts_, remaining, thr, n, d, inliers) &&
-                      inliers.size() >= min_inliers;
-      if (!ok) break;
+      if (!best.found) break;
+      // Everything below works on the band of remaining points near the proposed plane.
+      const std::vector<int> band = plane_detail::points_within(pts_, remaining, n, d, kBand * thr);
+      if (!refine(pts_, band, thr, n, d, inliers) || inliers.size() < min_inliers) break;
       // The largest connected part decides the plane: refit on it alone (strips where this plane
-      // cuts through others no longer pull it) until the fit settles.
+      // cuts through others no longer pull it) until the fit moves less than a tenth of the
+      // threshold anywhere on the part.
       const float tol = static_cast<float>(o_.cluster_tolerance_m);
       auto parts = plane_detail::connected_parts(pts_, inliers, n, tol);
       for (int settle = 0; settle < 3 && parts.front().size() >= min_inliers; ++settle) {
-        Eigen::Vector3f n2;
-        float d2;
-        if (!plane_detail::fit_plane(pts_, parts.front(), n2, d2)) break;
-        const bool settled = n2.dot(n) > kSettledCos && std::abs(d2 - d) < 0.1f * thr;
-        n = n2;
-        d = d2;
-        if (settled) break;
-        inliers = plane_detail::points_within(pts_, remaining, n, d, thr);
+        plane_detail::PlaneFit f;
+        if (!plane_detail::fit_plane(pts_, parts.front(), f)) break;
+        if (f.normal.dot(n) < 0) {
+          f.normal = -f.normal;
+          f.d = -f.d;
+        }
+        const float moved =
+            std::abs((f.normal - n).dot(f.mean) + (f.d - d)) + (f.normal - n).norm() * f.radius;
+        n = f.normal;
+        d = f.d;
+        if (moved < 0.1f * thr) break;
+        inliers = plane_detail::points_within(pts_, band, n, d, thr);
         parts = plane_detail::connected_parts(pts_, inliers, n, tol);
       }
       // Large parts that lie in this plane become planes and leave. A part whose own fit tilts
@@ -177,7 +183,7 @@ class Segmentation {
       // A part must stand out of its surroundings: a slab through a uniform cloud has as many
       // points just outside the threshold as inside.
       std::vector<int> shell;
-      for (int i : remaining) {
+      for (int i : band) {
         const float dist = std::abs(n.dot(pts_[i]) + d);
         if (dist > thr && dist <= 2 * thr) shell.push_back(i);
       }
