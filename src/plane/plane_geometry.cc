@@ -243,28 +243,32 @@ void describe(const Points& points, Plane& plane) {
   plane.box.axes.col(0) = a0;
   plane.box.axes.col(1) = a1;
   plane.box.axes.col(2) = plane.normal;
-  // Extent: the 0.5 % and 99.5 % quantiles along each axis, so that a stray inlier at the edge
-  // of a part does not stretch the box.
+  // Extent: the 0.5 % and 99.5 % quantiles along the two in-plane axes, so that a stray inlier
+  // at the edge of a part does not stretch the box; the full range along the normal.
   const Eigen::Matrix3d axes = plane.box.axes.cast<double>();
   const size_t n = plane.inliers.size();
-  std::vector<double> coord[3];
+  std::vector<float> coord[2];
   for (auto& c : coord) c.reserve(n);
   double sq = 0;
+  Eigen::Vector3d lo = Eigen::Vector3d::Zero(), hi = Eigen::Vector3d::Zero();
   for (int i : plane.inliers) {
     const Eigen::Vector3d c = axes.transpose() * (points[i].cast<double>() - m.mean);
-    for (int k = 0; k < 3; ++k) coord[k].push_back(c[k]);
+    coord[0].push_back(static_cast<float>(c[0]));
+    coord[1].push_back(static_cast<float>(c[1]));
+    lo[2] = std::min(lo[2], c[2]);
+    hi[2] = std::max(hi[2], c[2]);
     const double dist = plane.normal.cast<double>().dot(points[i].cast<double>()) + plane.d;
     sq += dist * dist;
   }
-  Eigen::Vector3d lo = Eigen::Vector3d::Zero(), hi = Eigen::Vector3d::Zero();
   if (n > 0) {
     const size_t a = static_cast<size_t>(0.005 * static_cast<double>(n - 1));
     const size_t b = n - 1 - a;
-    for (int k = 0; k < 3; ++k) {
-      std::nth_element(coord[k].begin(), coord[k].begin() + static_cast<long>(a), coord[k].end());
-      lo[k] = coord[k][a];
-      std::nth_element(coord[k].begin(), coord[k].begin() + static_cast<long>(b), coord[k].end());
-      hi[k] = coord[k][b];
+    for (int k = 0; k < 2; ++k) {
+      auto& v = coord[k];
+      std::nth_element(v.begin(), v.begin() + static_cast<long>(a), v.end());
+      lo[k] = v[a];
+      std::nth_element(v.begin() + static_cast<long>(a), v.begin() + static_cast<long>(b), v.end());
+      hi[k] = v[b];
     }
   }
   plane.box.center = (m.mean + axes * (0.5 * (lo + hi))).cast<float>();

@@ -83,8 +83,8 @@ struct PlaneOptions {
 };
 
 /// An oriented box around a plane's inliers: axes are the two principal in-plane directions and
-/// the normal; along each it spans the 0.5 % to 99.5 % quantiles of the inliers (a stray inlier
-/// at an edge does not stretch it).
+/// the normal; in the plane it spans the 0.5 % to 99.5 % quantiles of the inliers (a stray inlier
+/// at an edge does not stretch it), along the normal all of them.
 struct OrientedBox {
   Eigen::Vector3f center = Eigen::Vector3f::Zero();     ///< m
   Eigen::Matrix3f axes = Eigen::Matrix3f::Identity();   ///< columns: major, minor, normal (unit)
