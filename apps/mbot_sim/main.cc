@@ -1,10 +1,12 @@
 // Copyright (c) 2026, the motionslam developers. BSD-3-Clause.
 // mbot_sim: a simulated MBot over LCM (differential drive, encoders, walls, a walking target).
 #include <cstdio>
+#include <memory>
 
 #include "motionslam/core/cli.h"
 #include "motionslam/core/settings.h"
 #include "motionslam/lcm/app_common.h"
+#include "motionslam/lcm/camera_perception.h"
 #include "motionslam/lcm/mbot_sim_node.h"
 
 using namespace motionslam;
@@ -25,6 +27,8 @@ int main(int argc, char** argv) {
         args.option("duration", "S", "stop after S simulated seconds (0: run until SIGINT/SIGTERM)",
                     "0");
         args.option("speed", "X", "simulated seconds per real second", "1");
+        args.option("camera-height", "M", "camera mode: camera height above the floor (m)", "0.2");
+        args.flag("raw", "camera mode: raw BGR8 colour and u16 depth instead of JPEG / PNG-16");
         if (!args.parse(argc, argv)) return 0;
         const double duration = args.get_double("duration", 0, 1e9);
         const double interval = args.get_double("stats-interval", 0, 1e9);
@@ -33,13 +37,20 @@ int main(int argc, char** argv) {
         opt.perception = lcmio::parse_perception_mode(
             args.get_choice("perception", {"oracle", "camera", "none"}));
         opt.speed = args.get_double("speed", 1e-3, 1000);
-        if (opt.perception == lcmio::PerceptionMode::Camera)
-          throw UsageError(
-              "--perception camera: RGB-D rendering is not wired into mbot_sim yet (use oracle)");
+        const double camera_height = args.get_double("camera-height", 0.02, 2.5);
         const std::string url = lcmio::lcm_url(args, settings);
 
         lcmio::install_stop_signals();
         lcmio::MbotSimNode node(lcmio::connect(url), opt);
+        std::unique_ptr<lcmio::CameraPerception> camera;
+        if (opt.perception == lcmio::PerceptionMode::Camera) {
+          lcmio::CameraPerceptionOptions co;
+          co.height_m = camera_height;
+          co.compress = !args.has("raw");
+          co.seed = opt.sim.seed;
+          camera = std::make_unique<lcmio::CameraPerception>(opt.sim, co);
+          node.set_perception_hook(camera->hook());
+        }
         const auto report = [&] {
           std::printf("mbot_sim: %s; %s\n", node.summary().c_str(), node.stats_line().c_str());
           std::fflush(stdout);

@@ -4,7 +4,7 @@
 if(TARGET motionslam::lcm)
   motionslam_add_test(lcm node LABEL unit LIBS motionslam::lcm)
   motionslam_add_test(lcm follower_node LABEL unit LIBS motionslam::lcm)
-  motionslam_add_test(lcm mbot_sim_node LABEL unit LIBS motionslam::lcm)
+  motionslam_add_test(lcm mbot_sim_node LABEL unit LIBS motionslam::lcm opencv_imgcodecs)
   if(TARGET mbot_sim AND TARGET mbot_follower)
     motionslam_add_test(lcm multiprocess LABEL integration LIBS motionslam::core TIMEOUT 120)
     add_dependencies(test_lcm_multiprocess mbot_sim mbot_follower)

@@ -4,11 +4,15 @@
 // closed loop FollowerNode <-> MbotSimNode through LCM messages in simulated time.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
+#include <opencv2/imgcodecs.hpp>
 #include "lcm_test_support.h"
 #include "motionslam/core/error.h"
+
+#include "motionslam/lcm/camera_perception.h"
 #include "motionslam/lcm/channels.h"
 #include "motionslam/lcm/conversions.h"
 #include "motionslam/lcm/follower_node.h"
@@ -125,6 +129,54 @@ TEST(MbotSimNode, ClosedLoopWithTheFollowerOverLcm) {
   EXPECT_LE(max_err, 0.15);
   EXPECT_EQ(sim.sim().wall_contacts(), 0);
   EXPECT_EQ(sim.malformed_total() + follower.malformed_total(), 0u);
+}
+
+}  // namespace
+}  // namespace motionslam::lcmio
+
+namespace motionslam::lcmio {
+namespace {
+
+TEST(CameraPerception, RendersTheRobotCameraView) {
+  MbotSimNodeOptions o;
+  o.sim.target_path = {{1.5, 0.0}};  // a person standing 1.5 m ahead
+  o.perception = PerceptionMode::Camera;
+  auto lc = connect("memq://");
+  testing::ManualClock clock;
+  testing::Recorder<motionslam_lcm::rgbd_frame_t> frames(*lc, channels::kRgbdFrame);
+  MbotSimNode node(lc, o, clock, clock);
+  CameraPerceptionOptions co;
+  CameraPerception cam(o.sim, co);
+  node.set_perception_hook(cam.hook());
+  node.advance(0.1);  // perception at t = 0 and 0.067
+  node.drain();
+  ASSERT_EQ(frames.got.size(), 2u);
+  const auto& f = frames.got[0];
+  EXPECT_EQ(f.seq, 0);
+  EXPECT_EQ(f.color_encoding, static_cast<int>(motionslam_lcm::rgbd_frame_t::COLOR_JPEG));
+  EXPECT_EQ(f.depth_encoding, static_cast<int>(motionslam_lcm::rgbd_frame_t::DEPTH_PNG16));
+  const cv::Mat depth = cv::imdecode(f.depth, cv::IMREAD_UNCHANGED);
+  const cv::Mat color = cv::imdecode(f.color, cv::IMREAD_COLOR);
+  ASSERT_EQ(depth.type(), CV_16UC1);
+  ASSERT_EQ(depth.cols, f.width);
+  ASSERT_EQ(color.rows, f.height);
+  // The centre column (upper half: the camera is low) sees the person's legs and hips at about
+  // 1.5 m; the wall at x = 3 is beyond, seen off to the side at about 3 m.
+  double centre = 1e9;
+  for (int v = 0; v < f.height / 2; ++v)
+    for (int u = f.width / 2 - 10; u <= f.width / 2 + 10; ++u)
+      if (depth.at<uint16_t>(v, u) > 0)
+        centre = std::min(centre, depth.at<uint16_t>(v, u) / f.depth_factor);
+  EXPECT_GT(centre, 1.2);
+  EXPECT_LT(centre, 1.7);
+  const double side = depth.at<uint16_t>(f.height / 2, 20) / f.depth_factor;
+  EXPECT_GT(side, 2.6);
+  // Raw encoding: exact sizes.
+  co.compress = false;
+  CameraPerception raw(o.sim, co);
+  const auto r = raw.render(node.sim(), 0);
+  EXPECT_EQ(r.color_size, r.width * r.height * 3);
+  EXPECT_EQ(r.depth_size, r.width * r.height * 2);
 }
 
 }  // namespace
