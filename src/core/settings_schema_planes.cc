@@ -37,6 +37,11 @@ std::vector<KeySpec> schema_part_planes() {
              "...and whose offsets differ less (m)"),
       number("Planes.Up", K::RealList, "0,0,0", -1e6, 1e6,
              "up direction x,y,z in the cloud's frame; 0,0,0 = estimate from the planes"),
+      number("Planes.UpHint", K::RealList, "0,0,0", -1e6, 1e6,
+             "rough up x,y,z that the estimate refines (maps in a level first camera frame: "
+             "0,-1,0); 0,0,0 = none"),
+      number("Planes.UpHintToleranceDeg", K::Real, "30", 0, 90,
+             "the estimated up is a plane normal within this of Planes.UpHint (deg)"),
       number("Planes.AngleToleranceDeg", K::Real, "10", 0, 45,
              "normal within this of up: horizontal; of perpendicular to up: wall (deg)"),
       number("Planes.GroundMinFraction", K::Real, "0.25", 0, 1,

@@ -264,11 +264,11 @@ void describe(const Points& points, Plane& plane) {
     const size_t a = static_cast<size_t>(0.005 * static_cast<double>(n - 1));
     const size_t b = n - 1 - a;
     for (int k = 0; k < 2; ++k) {
-      auto& v = coord[k];
-      std::nth_element(v.begin(), v.begin() + static_cast<long>(a), v.end());
-      lo[k] = v[a];
-      std::nth_element(v.begin() + static_cast<long>(a), v.begin() + static_cast<long>(b), v.end());
-      hi[k] = v[b];
+      auto& c = coord[k];
+      std::nth_element(c.begin(), c.begin() + static_cast<long>(a), c.end());
+      lo[k] = c[a];
+      std::nth_element(c.begin() + static_cast<long>(a), c.begin() + static_cast<long>(b), c.end());
+      hi[k] = c[b];
     }
   }
   plane.box.center = (m.mean + axes * (0.5 * (lo + hi))).cast<float>();

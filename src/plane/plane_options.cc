@@ -46,6 +46,9 @@ void PlaneOptions::validate() const {
   check(merge_angle_deg, 0, 90, "Planes.MergeAngleDeg");
   check(merge_distance_m, 0, 100, "Planes.MergeDistance");
   if (!up.allFinite()) throw Error("plane options: Planes.Up must be finite (0,0,0 = estimate)");
+  if (!up_hint.allFinite())
+    throw Error("plane options: Planes.UpHint must be finite (0,0,0 = none)");
+  check(up_hint_tolerance_deg, 0, 90, "Planes.UpHintToleranceDeg");
   check(angle_tolerance_deg, 0, 45, "Planes.AngleToleranceDeg");
   check(ground_min_fraction, 0, 1, "Planes.GroundMinFraction");
 }
@@ -66,6 +69,11 @@ PlaneOptions PlaneOptions::from_settings(const Settings& s) {
   if (up.size() != 3)
     throw Error(cat(s.source(), ": Planes.Up needs 3 values (x,y,z), got ", up.size()));
   o.up = Eigen::Vector3d(up[0], up[1], up[2]).cast<float>();
+  const std::vector<double> hint = s.get_reals("Planes.UpHint");
+  if (hint.size() != 3)
+    throw Error(cat(s.source(), ": Planes.UpHint needs 3 values (x,y,z), got ", hint.size()));
+  o.up_hint = Eigen::Vector3d(hint[0], hint[1], hint[2]).cast<float>();
+  o.up_hint_tolerance_deg = s.get_real("Planes.UpHintToleranceDeg");
   o.angle_tolerance_deg = s.get_real("Planes.AngleToleranceDeg");
   o.ground_min_fraction = s.get_real("Planes.GroundMinFraction");
   o.model = s.get_string("Planes.Model") == "axis" ? PlaneModel::Axis : PlaneModel::Any;

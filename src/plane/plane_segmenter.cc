@@ -257,24 +257,30 @@ class Segmentation {
     }
   }
 
-  // The normal direction shared by the most planar points (parallel planes count together),
-  // signed so that most points lie above the largest plane of that direction. Zero without
-  // planes.
+  // Up from the planes: the normal direction with the most inliers (parallel planes count
+  // together), among the directions within Planes.UpHintToleranceDeg of the hint when there is
+  // one. Signed along the hint, else so that most points lie above the largest plane of that
+  // direction (the floor). Without a plane: the hint (zero without one).
   Eigen::Vector3f estimate_up() const {
-    if (planes_.empty()) return Eigen::Vector3f::Zero();
+    const bool hinted = o_.up_hint.norm() > 0;
+    const Eigen::Vector3f hint = hinted ? Eigen::Vector3f(o_.up_hint.normalized()) : o_.up_hint;
     const float cos_tol = static_cast<float>(std::cos(o_.angle_tolerance_deg * kDegToRad));
-    size_t best_score = 0;
-    size_t best = 0;
+    const float cos_hint = static_cast<float>(std::cos(o_.up_hint_tolerance_deg * kDegToRad));
+    size_t best_support = 0;
+    int best = -1;
     for (size_t i = 0; i < planes_.size(); ++i) {
-      size_t score = 0;
+      if (hinted && std::abs(planes_[i].normal.dot(hint)) < cos_hint) continue;
+      size_t support = 0;
       for (const Plane& q : planes_)
-        if (std::abs(q.normal.dot(planes_[i].normal)) >= cos_tol) score += q.inliers.size();
-      if (score > best_score) {
-        best_score = score;
-        best = i;
+        if (std::abs(q.normal.dot(planes_[i].normal)) >= cos_tol) support += q.inliers.size();
+      if (support > best_support) {
+        best_support = support;
+        best = static_cast<int>(i);
       }
     }
+    if (best < 0) return hint;
     const Plane& p = planes_[best];
+    if (hinted) return p.normal.dot(hint) < 0 ? Eigen::Vector3f(-p.normal) : p.normal;
     size_t above = 0, below = 0;
     const float thr = static_cast<float>(o_.distance_threshold_m);
     for (int i : valid_) {

@@ -1,4 +1,12 @@
 # Tests of the plane module (multi-plane RANSAC, labels, obstacles) and segment_planes.
 if(TARGET motionslam::plane)
   motionslam_add_test(plane plane_segmenter LABEL unit LIBS motionslam::plane motionslam::core)
+  if(TARGET motionslam::sim)
+    motionslam_add_test(plane static_room LABEL unit LIBS motionslam::plane motionslam::sim)
+  endif()
+  if(TARGET segment_planes AND NOT MOTIONSLAM_UNIT_TESTS_ONLY)
+    motionslam_add_test(plane segment_planes_cli LABEL integration
+      LIBS motionslam::plane motionslam::io motionslam::core)
+    add_dependencies(test_plane_segment_planes_cli segment_planes)
+  endif()
 endif()

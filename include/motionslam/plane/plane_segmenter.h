@@ -7,7 +7,11 @@
 /// its inliers, split into spatially connected parts (two tables at the same height are two
 /// planes), and near-duplicates that touch are merged. Planes are labelled ground / wall /
 /// horizontal / unlabelled against an up direction that comes from the options (the camera
-/// mounting) or is estimated from the planes found.
+/// mounting, Planes.Up) or is estimated from the planes found: the plane normal direction with the
+/// most inliers (the dominant horizontal plane), taken among the directions near Planes.UpHint
+/// when a rough up is known (e.g. -y of a roughly level first camera frame). Without a hint the
+/// estimate assumes that horizontal planes hold more points than any one wall direction, which
+/// fails when the cloud is mostly one wall (a camera facing it): give Planes.Up or a hint then.
 ///
 /// Frames and units: every point, plane and box is in the frame of the input cloud (the world frame
 /// for a map), metres. A plane is n . p + d = 0 with |n| = 1 (d in metres): horizontal planes have
@@ -69,6 +73,12 @@ struct PlaneOptions {
   /// unknown, estimated from the planes. Maps built in the first camera frame (x right, y down,
   /// z forward) of a level camera have up = (0, -1, 0); the synthetic worlds have (0, 0, 1).
   Eigen::Vector3f up = Eigen::Vector3f::Zero();
+  /// Planes.UpHint: a rough up (any length) that the estimate refines when Planes.Up is zero, e.g.
+  /// -y of the first camera frame of a roughly level camera: (0, -1, 0) for maps in that frame;
+  /// zero = none.
+  Eigen::Vector3f up_hint = Eigen::Vector3f::Zero();
+  /// Planes.UpHintToleranceDeg: the estimated up is a plane normal within this of the hint (deg).
+  double up_hint_tolerance_deg = 30.0;
   double angle_tolerance_deg = 10.0;  ///< Planes.AngleToleranceDeg: horizontal / vertical (deg)
   /// Planes.GroundMinFraction: a horizontal plane can be ground when it has at least this fraction
   /// of the inliers of the largest horizontal plane.
