@@ -44,7 +44,8 @@ trap 'rm -f "$table"' EXIT
 cpu=$(sed -n 's/^model name[[:space:]]*: //p' /proc/cpuinfo | head -n1)
 {
   echo "Measured $(date -u +%Y-%m-%d) on ${cpu:-unknown CPU} ($(nproc) cores, load average"
-  echo "$(cut -d' ' -f1-3 /proc/loadavg) at the start), $build_type build, one thread, median of $reps runs."
+  echo "$(cut -d' ' -f1-3 /proc/loadavg) at the start), $build_type build, one thread, median of $reps runs. Wall time waits while"
+  echo "other processes hold the cores; CPU time (this thread) does not."
   echo "Scenes: 2 m x 2 m squares with 1 cm noise along the normal, random orientations, 3 m apart;"
   echo "outliers are 20 % of all points, uniform in the bounding box. Worst = over the planes of a scene."
   echo
@@ -78,7 +79,8 @@ def time_plot(rs, key, xlabel, target, target_label, name, title):
     x = [int(r[key]) for r in rs]
     y = [float(r["median_ms"]) for r in rs]
     fig, ax = plt.subplots(figsize=(6, 4), dpi=110)
-    ax.plot(x, y, "o-", label="motionslam plane (median)")
+    ax.plot(x, y, "o-", label="wall time (median)")
+    ax.plot(x, [float(r["cpu_median_ms"]) for r in rs], "s--", ms=4, label="CPU time (median)")
     ax.axhline(target[1], color="grey", ls="--", lw=1)
     ax.plot([target[0]], [target[1]], "x", color="red", label=target_label)
     ax.set_xlabel(xlabel)
