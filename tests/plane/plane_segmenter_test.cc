@@ -111,6 +111,34 @@ TEST(PlaneSegmenter, UpEstimatedFromTheDominantHorizontalPlane) {
   expect_accurate(c, s, id[3], PlaneLabel::Horizontal);
 }
 
+TEST(PlaneSegmenter, UpHintPicksTheFloorWhenAWallDominates) {
+  // A camera facing a wall: the wall has more points than the floor.
+  Rng rng(8);
+  SyntheticCloud c;
+  const int wall =
+      c.add_rectangle(V(2, 0, 1.25f), V::UnitY(), V::UnitZ(), 2.0f, 1.25f, 8000, 0.01f, rng);
+  const int floor =
+      c.add_rectangle(V(0, 0, 0), V::UnitX(), V::UnitY(), 2.0f, 2.0f, 3000, 0.01f, rng);
+  // Without a hint the dominant direction wins: the wall's normal is taken for up.
+  const PlaneSegmentation plain = PlaneSegmenter().segment(c.points);
+  ASSERT_TRUE(plain.up_estimated);
+  EXPECT_GT(std::abs(plain.up.x()), 0.999f);
+  // A rough up 20 deg off (a tilted first camera frame) is refined to the floor's normal.
+  PlaneOptions o;
+  o.up_hint = V(0.34f, 0.0f, 0.94f);
+  const PlaneSegmentation s = PlaneSegmenter(o).segment(c.points);
+  ASSERT_TRUE(s.up_estimated);
+  EXPECT_GT(s.up.z(), 0.9999f);
+  expect_accurate(c, s, floor, PlaneLabel::Ground);
+  expect_accurate(c, s, wall, PlaneLabel::Wall);
+  // No plane near the hint: the hint itself is up.
+  o.up_hint = V(0, 1, 1);
+  o.up_hint_tolerance_deg = 10;
+  const PlaneSegmentation h = PlaneSegmenter(o).segment(c.points);
+  EXPECT_LT((h.up - V(0, 1, 1).normalized()).norm(), 1e-6f);
+  EXPECT_EQ(h.ground, -1);
+}
+
 TEST(PlaneSegmenter, UpsideDownCloudGetsItsUpRight) {
   std::vector<int> id;
   SyntheticCloud c = room(id);
