@@ -106,82 +106,56 @@ void plane_basis(const Eigen::Vector3f& n, Eigen::Vector3f& u, Eigen::Vector3f& 
   v = n.cross(u);
 }
 
-namespace {
+CellTable::CellTable(size_t expected) {
+  size_t cap = 16;
+  while (cap < 2 * expected) cap <<= 1;
+  keys_.assign(cap, kEmpty);
+  ids_.assign(cap, -1);
+  mask_ = cap - 1;
+}
 
-// Open-addressing hash table from grid cell to a dense cell id (ids in order of first insertion,
-// so that everything built on it is deterministic).
-class CellTable {
- public:
-  explicit CellTable(size_t expected) {
-    size_t cap = 16;
-    while (cap < 2 * expected) cap <<= 1;
-    keys_.assign(cap, kEmpty);
-    ids_.assign(cap, -1);
-    mask_ = cap - 1;
+int CellTable::insert(uint64_t key) {
+  size_t h = slot(key);
+  while (keys_[h] != kEmpty && keys_[h] != key) h = (h + 1) & mask_;
+  if (keys_[h] == kEmpty) {
+    keys_[h] = key;
+    ids_[h] = static_cast<int>(cells_.size());
+    cells_.push_back(key);
   }
-  /// The id of `key`, inserting it when new.
-  int insert(uint64_t key) {
-    size_t h = slot(key);
-    while (keys_[h] != kEmpty && keys_[h] != key) h = (h + 1) & mask_;
-    if (keys_[h] == kEmpty) {
-      keys_[h] = key;
-      ids_[h] = static_cast<int>(cells_.size());
-      cells_.push_back(key);
-    }
-    return ids_[h];
-  }
-  /// The id of `key`, or -1.
-  int find(uint64_t key) const {
-    size_t h = slot(key);
-    while (keys_[h] != kEmpty) {
-      if (keys_[h] == key) return ids_[h];
-      h = (h + 1) & mask_;
-    }
-    return -1;
-  }
-  const std::vector<uint64_t>& cells() const { return cells_; }
+  return ids_[h];
+}
 
- private:
-  static constexpr uint64_t kEmpty = ~uint64_t{0};  // never a key: coordinates are within 1e9
-  size_t slot(uint64_t key) const {
-    key ^= key >> 33;
-    key *= 0xff51afd7ed558ccdULL;
-    key ^= key >> 33;
-    return static_cast<size_t>(key) & mask_;
+int CellTable::find(uint64_t key) const {
+  size_t h = slot(key);
+  while (keys_[h] != kEmpty) {
+    if (keys_[h] == key) return ids_[h];
+    h = (h + 1) & mask_;
   }
-  std::vector<uint64_t> keys_;
-  std::vector<int> ids_;
-  std::vector<uint64_t> cells_;
-  size_t mask_ = 0;
-};
+  return -1;
+}
 
-struct Grid {
-  Eigen::Vector3f u, v;
-  float inv = 1.0f;
-  Grid(const Eigen::Vector3f& n, float tolerance) : inv(1.0f / tolerance) { plane_basis(n, u, v); }
-  uint64_t key(const Eigen::Vector3f& p) const {
-    return cell_key(cell_of(u.dot(p), inv), cell_of(v.dot(p), inv));
-  }
-};
+size_t CellTable::slot(uint64_t key) const {
+  key ^= key >> 33;
+  key *= 0xff51afd7ed558ccdULL;
+  key ^= key >> 33;
+  return static_cast<size_t>(key) & mask_;
+}
 
-}  // namespace
-
-std::vector<std::vector<int>> connected_parts(const Points& points, const std::vector<int>& idx,
-                                              const Eigen::Vector3f& n, float tolerance) {
-  std::vector<std::vector<int>> parts;
-  if (idx.empty()) return parts;
-  const Grid grid(n, tolerance);
-  CellTable table(idx.size() / 2 + 1);
+PartGrid::PartGrid(const Points& points, const std::vector<int>& idx, const Eigen::Vector3f& n,
+                   float tolerance)
+    : table_(idx.size() / 2 + 1), inv_(1.0f / tolerance) {
+  plane_basis(n, u_, v_);
+  if (idx.empty()) return;
   std::vector<int> cell_of_point(idx.size());
-  for (size_t k = 0; k < idx.size(); ++k) cell_of_point[k] = table.insert(grid.key(points[idx[k]]));
-  const std::vector<uint64_t>& cells = table.cells();
+  for (size_t k = 0; k < idx.size(); ++k) cell_of_point[k] = table_.insert(key(points[idx[k]]));
+  const std::vector<uint64_t>& cells = table_.cells();
   std::vector<int> parent(cells.size());
   std::iota(parent.begin(), parent.end(), 0);
   const std::pair<int32_t, int32_t> steps[4] = {{0, 1}, {1, -1}, {1, 0}, {1, 1}};
   for (size_t c = 0; c < cells.size(); ++c) {
     const int32_t cx = key_x(cells[c]), cy = key_y(cells[c]);
     for (const auto& s : steps) {
-      const int other = table.find(cell_key(cx + s.first, cy + s.second));
+      const int other = table_.find(cell_key(cx + s.first, cy + s.second));
       if (other < 0) continue;
       const int a = find(parent, static_cast<int>(c));
       const int b = find(parent, other);
@@ -190,40 +164,47 @@ std::vector<std::vector<int>> connected_parts(const Points& points, const std::v
   }
   // Parts numbered by their first point; points appended in idx order (ascending if idx is).
   std::vector<int> part_of_root(cells.size(), -1);
+  part_of_cell_.assign(cells.size(), -1);
   for (size_t k = 0; k < idx.size(); ++k) {
     const int r = find(parent, cell_of_point[k]);
     if (part_of_root[r] < 0) {
-      part_of_root[r] = static_cast<int>(parts.size());
-      parts.emplace_back();
+      part_of_root[r] = static_cast<int>(parts_.size());
+      parts_.emplace_back();
     }
-    parts[part_of_root[r]].push_back(idx[k]);
+    parts_[part_of_root[r]].push_back(idx[k]);
+    part_of_cell_[cell_of_point[k]] = part_of_root[r];
   }
-  std::stable_sort(
-      parts.begin(), parts.end(),
-      [](const std::vector<int>& a, const std::vector<int>& b) { return a.size() > b.size(); });
-  return parts;
+  // Largest first, ties by first point; part_of_cell_ follows the new order.
+  std::vector<int> order(parts_.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(),
+                   [&](int a, int b) { return parts_[a].size() > parts_[b].size(); });
+  std::vector<int> rank(parts_.size());
+  std::vector<std::vector<int>> sorted(parts_.size());
+  for (size_t r = 0; r < order.size(); ++r) {
+    rank[order[r]] = static_cast<int>(r);
+    sorted[r] = std::move(parts_[order[r]]);
+  }
+  parts_ = std::move(sorted);
+  for (int& p : part_of_cell_) p = rank[p];
 }
 
-std::vector<size_t> count_in_parts(const Points& points, const std::vector<std::vector<int>>& parts,
-                                   const std::vector<int>& others, const Eigen::Vector3f& n,
-                                   float tolerance) {
-  std::vector<size_t> counts(parts.size(), 0);
-  if (others.empty() || parts.empty()) return counts;
-  const Grid grid(n, tolerance);
-  size_t total = 0;
-  for (const auto& p : parts) total += p.size();
-  CellTable table(total / 2 + 1);
-  std::vector<int> part_of_cell;
-  for (size_t k = 0; k < parts.size(); ++k)
-    for (int i : parts[k]) {
-      const int c = table.insert(grid.key(points[i]));
-      if (c == static_cast<int>(part_of_cell.size())) part_of_cell.push_back(static_cast<int>(k));
-    }
+uint64_t PartGrid::key(const Eigen::Vector3f& p) const {
+  return cell_key(cell_of(u_.dot(p), inv_), cell_of(v_.dot(p), inv_));
+}
+
+std::vector<size_t> PartGrid::count(const Points& points, const std::vector<int>& others) const {
+  std::vector<size_t> counts(parts_.size(), 0);
   for (int i : others) {
-    const int c = table.find(grid.key(points[i]));
-    if (c >= 0) ++counts[part_of_cell[c]];
+    const int c = table_.find(key(points[i]));
+    if (c >= 0) ++counts[part_of_cell_[c]];
   }
   return counts;
+}
+
+std::vector<std::vector<int>> connected_parts(const Points& points, const std::vector<int>& idx,
+                                              const Eigen::Vector3f& n, float tolerance) {
+  return PartGrid(points, idx, n, tolerance).parts();
 }
 
 void describe(const Points& points, Plane& plane) {

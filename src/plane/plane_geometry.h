@@ -3,6 +3,7 @@
 // components on a grid, oriented boxes.
 #pragma once
 
+#include <cstdint>
 #include <vector>
 
 #include <Eigen/Core>
@@ -31,17 +32,50 @@ bool fit_plane(const Points& points, const std::vector<int>& idx, Eigen::Vector3
 std::vector<int> points_within(const Points& points, const std::vector<int>& idx,
                                const Eigen::Vector3f& n, float d, float threshold);
 
+/// Open-addressing hash table from a grid cell key to a dense cell id (ids in order of first
+/// insertion, so that everything built on it is deterministic).
+class CellTable {
+ public:
+  explicit CellTable(size_t expected);
+  int insert(uint64_t key);      ///< the id of key, inserted when new
+  int find(uint64_t key) const;  ///< the id of key, or -1
+  const std::vector<uint64_t>& cells() const { return cells_; }
+
+ private:
+  static constexpr uint64_t kEmpty = ~uint64_t{0};  // never a key (cells are within +-1e9)
+  size_t slot(uint64_t key) const;
+  std::vector<uint64_t> keys_;
+  std::vector<int> ids_;
+  std::vector<uint64_t> cells_;
+  size_t mask_ = 0;
+};
+
+/// The connected parts of points[idx] projected onto the plane with normal n (grid cells of
+/// `tolerance`, 8-neighbourhood: points closer than `tolerance` are always in one part), and how
+/// many other points fall into each part's cells.
+class PartGrid {
+ public:
+  PartGrid(const Points& points, const std::vector<int>& idx, const Eigen::Vector3f& n,
+           float tolerance);
+  /// Ascending inside (when idx is), largest first (ties: smallest first index).
+  const std::vector<std::vector<int>>& parts() const { return parts_; }
+  /// Per part: how many of points[others] lie in its cells.
+  std::vector<size_t> count(const Points& points, const std::vector<int>& others) const;
+
+ private:
+  uint64_t key(const Eigen::Vector3f& p) const;
+  CellTable table_;
+  Eigen::Vector3f u_, v_;
+  float inv_;
+  std::vector<std::vector<int>> parts_;
+  std::vector<int> part_of_cell_;
+};
+
 /// Connected parts of points[idx] projected onto the plane with normal n: points closer than
 /// `tolerance` are always in one part (grid cells of that size, 8-neighbourhood). Parts are
 /// ascending inside, largest first (ties: smallest first index).
 std::vector<std::vector<int>> connected_parts(const Points& points, const std::vector<int>& idx,
                                               const Eigen::Vector3f& n, float tolerance);
-
-/// For each part (as connected_parts returned it for the same n and tolerance): how many of
-/// points[others] fall into the part's grid cells.
-std::vector<size_t> count_in_parts(const Points& points, const std::vector<std::vector<int>>& parts,
-                                   const std::vector<int>& others, const Eigen::Vector3f& n,
-                                   float tolerance);
 
 /// Two unit vectors completing n (unit) to a right-handed orthonormal basis.
 void plane_basis(const Eigen::Vector3f& n, Eigen::Vector3f& u, Eigen::Vector3f& v);

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <iterator>
 #include <limits>
+#include <memory>
 
 #include "motionslam/core/random.h"
 #include "motionslam/plane/plane_segmenter.h"
@@ -160,10 +161,10 @@ class Segmentation {
       // cuts through others no longer pull it) until the fit moves less than a tenth of the
       // threshold anywhere on the part.
       const float tol = static_cast<float>(o_.cluster_tolerance_m);
-      auto parts = plane_detail::connected_parts(pts_, inliers, n, tol);
-      for (int settle = 0; settle < 3 && parts.front().size() >= min_inliers; ++settle) {
+      auto grid = std::make_unique<plane_detail::PartGrid>(pts_, inliers, n, tol);
+      for (int settle = 0; settle < 3 && grid->parts().front().size() >= min_inliers; ++settle) {
         plane_detail::PlaneFit f;
-        if (!plane_detail::fit_plane(pts_, parts.front(), f)) break;
+        if (!plane_detail::fit_plane(pts_, grid->parts().front(), f)) break;
         if (f.normal.dot(n) < 0) {
           f.normal = -f.normal;
           f.d = -f.d;
@@ -174,8 +175,9 @@ class Segmentation {
         d = f.d;
         if (moved < 0.1f * thr) break;
         inliers = plane_detail::points_within(pts_, band, n, d, thr);
-        parts = plane_detail::connected_parts(pts_, inliers, n, tol);
+        grid = std::make_unique<plane_detail::PartGrid>(pts_, inliers, n, tol);
       }
+      const auto& parts = grid->parts();
       // Large parts that lie in this plane become planes and leave. A part whose own fit tilts
       // away is a strip of another plane that this one cuts through: it stays for that one. A
       // plane without any large part (a slab through scattered points) takes all its inliers
@@ -187,7 +189,7 @@ class Segmentation {
         const float dist = std::abs(n.dot(pts_[i]) + d);
         if (dist > thr && dist <= 2 * thr) shell.push_back(i);
       }
-      const std::vector<size_t> around = plane_detail::count_in_parts(pts_, parts, shell, n, tol);
+      const std::vector<size_t> around = grid->count(pts_, shell);
       std::vector<int> taken;
       for (size_t k = 0; k < parts.size(); ++k) {
         const auto& part = parts[k];
