@@ -104,8 +104,10 @@ int main(int argc, char** argv) {
 
     const MapSummary ms = slam.map_summary();
     std::printf(
-        "frames %zu, tracked %zu, lost %zu, relocalisations %zu; keyframes %zu, map points %zu\n",
-        rep.frames, rep.tracked, rep.lost, rep.relocalizations, ms.keyframes, ms.points);
+        "frames %zu, tracked %zu, lost %zu, relocalisations %zu; keyframes %zu (%zu inserted, %zu "
+        "culled), map points %zu (%zu fused)\n",
+        rep.frames, rep.tracked, rep.lost, rep.relocalizations, ms.keyframes,
+        rep.keyframes_inserted, ms.keyframes_culled, ms.points, ms.points_fused);
     std::printf(
         "tracking median %.2f ms (ORB extraction %.2f ms), local mapping median %.2f ms/keyframe",
         rep.tracking.median(), rep.orb_extraction.median(),

@@ -270,32 +270,45 @@ OrbFeatures OrbExtractor::extract(const cv::Mat& image) const {
     const int cw = static_cast<int>(std::ceil(double(w) / n_cols)),
               ch = static_cast<int>(std::ceil(double(h) / n_rows));
 
-    // FAST once per level at the fallback threshold; OpenCV's score of a corner is the largest
-    // threshold at which it is still a corner, so a cell that has corners scoring >= iniThFAST
-    // keeps only those (what detecting at iniThFAST would give), and a cell without keeps the
-    // ones found at minThFAST: ORB-SLAM's per-cell fallback at a fraction of the cost.
-    std::vector<cv::KeyPoint> all;
-    cv::FAST(img(cv::Range(min_y, max_y), cv::Range(min_x, max_x)), all, opt_.min_th_fast, true);
-    std::vector<std::vector<int>> cell_of(static_cast<size_t>(n_rows * n_cols));
-    for (int i = 0; i < static_cast<int>(all.size()); ++i) {
-      cv::KeyPoint& k = all[i];
-      k.pt.x += min_x;
-      k.pt.y += min_y;
-      if (k.pt.x < kEdge || k.pt.y < kEdge || k.pt.x >= img.cols - kEdge ||
-          k.pt.y >= img.rows - kEdge)
-        continue;
+    // FAST over the level at iniThFAST; cells where it finds nothing are searched again, alone
+    // (with the FAST circle's margin), at minThFAST: ORB-SLAM's per-cell fallback.
+    auto detect = [&](const cv::Rect& r, int threshold, std::vector<cv::KeyPoint>& into) {
+      std::vector<cv::KeyPoint> found;
+      cv::FAST(img(r), found, threshold, true);
+      for (cv::KeyPoint& k : found) {
+        k.pt.x += static_cast<float>(r.x);
+        k.pt.y += static_cast<float>(r.y);
+        if (k.pt.x < kEdge || k.pt.y < kEdge || k.pt.x >= img.cols - kEdge ||
+            k.pt.y >= img.rows - kEdge)
+          continue;
+        into.push_back(k);
+      }
+    };
+    auto cell_index = [&](const cv::KeyPoint& k) {
       const int c = std::min(n_cols - 1, static_cast<int>((k.pt.x - min_x) / cw));
       const int r = std::min(n_rows - 1, static_cast<int>((k.pt.y - min_y) / ch));
-      cell_of[r * n_cols + c].push_back(i);
-    }
+      return r * n_cols + c;
+    };
     std::vector<cv::KeyPoint> candidates;
-    candidates.reserve(all.size());
-    for (const auto& cell : cell_of) {
-      bool strong = false;
-      for (int i : cell) strong |= all[i].response >= opt_.ini_th_fast;
-      for (int i : cell)
-        if (!strong || all[i].response >= opt_.ini_th_fast) candidates.push_back(all[i]);
-    }
+    detect(cv::Rect(min_x, min_y, w, h), opt_.ini_th_fast, candidates);
+    std::vector<uint8_t> has_strong(static_cast<size_t>(n_rows * n_cols), 0);
+    for (const cv::KeyPoint& k : candidates) has_strong[cell_index(k)] = 1;
+    for (int r = 0; r < n_rows; ++r)
+      for (int c = 0; c < n_cols; ++c) {
+        if (has_strong[r * n_cols + c] || opt_.min_th_fast == opt_.ini_th_fast) continue;
+        const int x0 = min_x + c * cw, y0 = min_y + r * ch;
+        const int x1 = std::min(max_x, x0 + cw), y1 = std::min(max_y, y0 + ch);
+        const cv::Rect region(
+            cv::Point(std::max(0, x0 - kFastMargin), std::max(0, y0 - kFastMargin)),
+            cv::Point(std::min(img.cols, x1 + kFastMargin), std::min(img.rows, y1 + kFastMargin)));
+        if (region.width < 7 || region.height < 7) continue;
+        std::vector<cv::KeyPoint> weak;
+        detect(region, opt_.min_th_fast, weak);
+        for (const cv::KeyPoint& k : weak)
+          if (k.pt.x >= x0 && k.pt.x < x1 && k.pt.y >= y0 && k.pt.y < y1 &&
+              cell_index(k) == r * n_cols + c)
+            candidates.push_back(k);
+      }
     std::vector<cv::KeyPoint> kept =
         distribute(candidates, static_cast<float>(min_x), static_cast<float>(min_y),
                    static_cast<float>(max_x), static_cast<float>(max_y), per_level_[level]);

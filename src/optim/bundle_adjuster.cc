@@ -12,11 +12,15 @@
 namespace motionslam {
 namespace {
 
+// Pose as rotation (quaternion x y z w, 3-dim tangent) and translation blocks, a point block,
+// and always three residuals (the third is zero without depth): every block is 3 x 3, so Ceres
+// uses its specialised Schur eliminator (3, 3, 3) instead of the dynamic one.
 struct BaResidual {
   explicit BaResidual(const optim_detail::RgbdMeasurement& meas) : m(meas) {}
   template <typename T>
   bool operator()(const T* const q, const T* const t, const T* const p, T* r) const {
     m.residual(q, t, p, r);
+    if (!m.stereo()) r[2] = T(0);
     return true;
   }
   optim_detail::RgbdMeasurement m;
@@ -96,18 +100,21 @@ BundleResult bundle_adjust(BundleProblem& p, const BundleOptions& opt) {
   res.initial_rmse_px = rmse(p, res.inlier);
   if (p.observations.empty()) return res;
 
-  // Parameter storage: quaternion (x y z w) and translation per pose.
-  std::vector<Eigen::Quaterniond> q(p.poses.size());
-  std::vector<Vec3> t(p.poses.size());
-  for (size_t i = 0; i < p.poses.size(); ++i)
-    q[i] = p.poses[i].T_cw.rotation(), t[i] = p.poses[i].T_cw.translation();
+  // Parameter storage: quaternion (x y z w) then translation, per pose.
+  std::vector<Eigen::Matrix<double, 7, 1>> x(p.poses.size());
+  for (size_t i = 0; i < p.poses.size(); ++i) {
+    x[i].head<4>() = p.poses[i].T_cw.rotation().coeffs();
+    x[i].tail<3>() = p.poses[i].T_cw.translation();
+  }
 
   auto threshold = [&](const BundleProblem::Observation& o) {
     return o.u_right >= 0 ? opt.chi2_stereo : opt.chi2_mono;
   };
   auto write_back = [&] {
     for (size_t i = 0; i < p.poses.size(); ++i)
-      if (!p.poses[i].fixed) p.poses[i].T_cw = SE3(q[i], t[i]);
+      if (!p.poses[i].fixed)
+        p.poses[i].T_cw =
+            SE3(Eigen::Quaterniond(x[i][3], x[i][0], x[i][1], x[i][2]), x[i].tail<3>());
   };
   auto solve = [&](bool robust, int iterations) {
     ceres::Problem::Options popt;
@@ -120,23 +127,20 @@ BundleResult bundle_adjust(BundleProblem& p, const BundleOptions& opt) {
       const auto& o = p.observations[i];
       const optim_detail::RgbdMeasurement m(o.uv.x(), o.uv.y(), o.u_right, o.inv_sigma2, p.camera);
       ceres::CostFunction* cost =
-          m.stereo()
-              ? static_cast<ceres::CostFunction*>(
-                    new ceres::AutoDiffCostFunction<BaResidual, 3, 4, 3, 3>(new BaResidual(m)))
-              : new ceres::AutoDiffCostFunction<BaResidual, 2, 4, 3, 3>(new BaResidual(m));
+          new ceres::AutoDiffCostFunction<BaResidual, 3, 4, 3, 3>(new BaResidual(m));
       ceres::LossFunction* loss = robust ? new ceres::HuberLoss(std::sqrt(threshold(o))) : nullptr;
       if (!used_pose[o.pose]) {
-        problem.AddParameterBlock(q[o.pose].coeffs().data(), 4, new ceres::EigenQuaternionManifold);
+        problem.AddParameterBlock(x[o.pose].data(), 4, new ceres::EigenQuaternionManifold);
         used_pose[o.pose] = 1;
       }
-      problem.AddResidualBlock(cost, loss, q[o.pose].coeffs().data(), t[o.pose].data(),
+      problem.AddResidualBlock(cost, loss, x[o.pose].data(), x[o.pose].data() + 4,
                                p.points[o.point].data());
     }
     if (problem.NumResidualBlocks() == 0) return;
     for (size_t i = 0; i < p.poses.size(); ++i) {
       if (!used_pose[i] || !p.poses[i].fixed) continue;
-      problem.SetParameterBlockConstant(q[i].coeffs().data());
-      problem.SetParameterBlockConstant(t[i].data());
+      problem.SetParameterBlockConstant(x[i].data());
+      problem.SetParameterBlockConstant(x[i].data() + 4);
     }
     ceres::Solver::Options so;
     so.linear_solver_type = ceres::SPARSE_SCHUR;

@@ -1,0 +1,164 @@
+// Copyright (c) 2026, the motionslam developers. BSD-3-Clause.
+// System end to end on rendered synthetic frames: tracking accuracy, a blacked-out gap (lost,
+// then relocalised), bad input that changes nothing, and deterministic runs.
+#include "motionslam/system/system.h"
+
+#include <gtest/gtest.h>
+
+#include <opencv2/imgproc.hpp>
+
+#include "motionslam/core/error.h"
+#include "motionslam/io/trajectory.h"
+#include "motionslam/sim/renderer.h"
+#include "motionslam/sim/scenario.h"
+#include "motionslam/sim/world.h"
+#include "test_support.h"
+
+namespace motionslam {
+namespace {
+using testing::error_of;
+using testing::source_dir;
+
+Settings synthetic_settings(bool deterministic) {
+  Settings s = Settings::load(source_dir() + "/config/synthetic.yaml");
+  s.set("System.Deterministic", deterministic ? "1" : "0");
+  return s;
+}
+
+// Renders frames of a scenario in-process (no files).
+class Scene {
+ public:
+  Scene(const std::string& scenario, int frames)
+      : world_(sim::load_scenario(sim::resolve_scenario_path(scenario),
+                                  {"frames=" + std::to_string(frames)})),
+        renderer_(world_) {}
+  RgbdImage frame(int i) {
+    const double t = world_.frame_time(i);
+    return renderer_.render(world_, t, world_.camera_pose(t), static_cast<uint64_t>(i)).to_rgbd(t);
+  }
+  double time(int i) const { return world_.frame_time(i); }
+  SE3 T_wc(int i) const { return world_.camera_pose(world_.frame_time(i)); }
+
+ private:
+  sim::World world_;
+  sim::Renderer renderer_;
+};
+
+// Error of the estimated pose against ground truth expressed in the first camera's frame
+// (the map starts at the first frame's camera).
+double position_error(const Scene& scene, int i, const SE3& est_T_wc) {
+  const SE3 gt = scene.T_wc(0).inverse() * scene.T_wc(i);
+  return (gt.translation() - est_T_wc.translation()).norm();
+}
+
+TEST(System, TracksThroughABlackedOutGapAndRelocalises) {
+  constexpr int kFrames = 150, kGapBegin = 60, kGapEnd = 75;
+  Scene scene("static_room", kFrames);
+  System slam(synthetic_settings(true));
+  int lost_in_gap = 0, first_after = -1;
+  bool relocalised = false;
+  double worst_after = 0;
+  for (int i = 0; i < kFrames; ++i) {
+    RgbdImage img = scene.frame(i);
+    if (i >= kGapBegin && i < kGapEnd) {  // lens covered: black colour, no depth
+      img.color.setTo(cv::Scalar::all(0));
+      img.depth_m.setTo(0.0f);
+    }
+    const TrackResult r = slam.track(img);
+    if (i < kGapBegin) {
+      ASSERT_TRUE(r.has_pose) << "frame " << i;
+      EXPECT_LT(position_error(scene, i, r.T_wc), 0.02) << "frame " << i;
+    } else if (i < kGapEnd) {
+      EXPECT_FALSE(r.has_pose) << "frame " << i;
+      lost_in_gap += r.state == TrackingState::Lost;
+    } else {
+      if (r.state == TrackingState::Relocalized) relocalised = true;
+      if (r.has_pose && first_after < 0) first_after = i;
+      if (r.has_pose) worst_after = std::max(worst_after, position_error(scene, i, r.T_wc));
+    }
+  }
+  EXPECT_EQ(lost_in_gap, kGapEnd - kGapBegin);
+  EXPECT_TRUE(relocalised);
+  ASSERT_GE(first_after, 0);
+  EXPECT_LE(first_after, kGapEnd + 2) << "relocalisation took too long";
+  EXPECT_LT(worst_after, 0.03);
+  slam.shutdown();
+  // The trajectory has no poses for the gap.
+  EXPECT_EQ(slam.camera_trajectory().size(),
+            static_cast<size_t>(kFrames - (kGapEnd - kGapBegin) - (first_after - kGapEnd)));
+}
+
+TEST(System, BadInputIsAnErrorAndChangesNothing) {
+  Scene scene("static_room", 5);
+  System slam(synthetic_settings(true));
+  RgbdImage f0 = scene.frame(0);
+  ASSERT_TRUE(slam.track(f0).has_pose);
+
+  RgbdImage f1 = scene.frame(1);
+  cv::Mat depth8;
+  f1.depth_m.convertTo(depth8, CV_8U);
+  EXPECT_NE(error_of([&] { slam.track_rgbd(f1.color, depth8, f1.timestamp); }).find("8-bit"),
+            std::string::npos);
+  cv::Mat small;
+  cv::resize(f1.color, small, cv::Size(320, 240));
+  cv::Mat small_depth;
+  cv::resize(f1.depth_m, small_depth, cv::Size(320, 240));
+  EXPECT_NE(
+      error_of([&] { slam.track_rgbd(small, small_depth, f1.timestamp); }).find("Camera.width"),
+      std::string::npos);
+  EXPECT_NE(error_of([&] {
+              RgbdImage dup = f1;
+              dup.timestamp = f0.timestamp;
+              slam.track(dup);
+            }).find("must increase"),
+            std::string::npos);
+  EXPECT_THROW(
+      {
+        RgbdImage nan = f1;
+        nan.timestamp = std::numeric_limits<double>::quiet_NaN();
+        slam.track(nan);
+      },
+      Error);
+  EXPECT_THROW(slam.track_rgbd(cv::Mat(), f1.depth_m, f1.timestamp), Error);
+  // None of that consumed a frame: the good frame 1 tracks, and is frame 1.
+  const TrackResult r1 = slam.track(f1);
+  EXPECT_TRUE(r1.has_pose);
+  EXPECT_EQ(r1.frame_id, 1u);
+  slam.shutdown();
+  EXPECT_EQ(slam.camera_trajectory().size(), 2u);
+}
+
+TEST(System, RgbInputIsReorderedAndRawDepthScaled) {
+  Scene scene("static_room", 3);
+  System a(synthetic_settings(true)), b(synthetic_settings(true));  // Camera.RGB: 1
+  for (int i = 0; i < 3; ++i) {
+    const RgbdImage img = scene.frame(i);
+    cv::Mat rgb, raw;
+    cv::cvtColor(img.color, rgb, cv::COLOR_BGR2RGB);
+    img.depth_m.convertTo(raw, CV_16U, 5000.0);
+    const TrackResult ra = a.track(img);
+    const TrackResult rb = b.track_rgbd(rgb, raw, img.timestamp);
+    EXPECT_EQ(ra.keypoints.size(), rb.keypoints.size());
+    EXPECT_NEAR((ra.T_wc.translation() - rb.T_wc.translation()).norm(), 0.0, 2e-3);
+  }
+}
+
+std::string run_trajectory(int frames) {
+  Scene scene("walking_xyz", frames);
+  System slam(synthetic_settings(true));
+  for (int i = 0; i < frames; ++i) slam.track(scene.frame(i));
+  slam.shutdown();
+  const Trajectory t = slam.camera_trajectory();
+  std::string s;
+  for (size_t i = 0; i < t.size(); ++i) s += format_tum_pose(t.stamps[i], t.poses[i]) + "\n";
+  return s;
+}
+
+TEST(System, DeterministicModeGivesIdenticalTrajectories) {
+  const std::string a = run_trajectory(80), b = run_trajectory(80);
+  ASSERT_FALSE(a.empty());
+  EXPECT_EQ(a, b);
+}
+
+}  // namespace
+}  // namespace motionslam
