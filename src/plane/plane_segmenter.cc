@@ -9,6 +9,7 @@
 #include <limits>
 #include <memory>
 
+#include "motionslam/core/error.h"
 #include "motionslam/core/random.h"
 #include "motionslam/plane/plane_segmenter.h"
 #include "pcl_ransac.h"
@@ -365,6 +366,9 @@ PlaneSegmenter::PlaneSegmenter(const PlaneOptions& options) : options_(options) 
 }
 
 PlaneSegmentation PlaneSegmenter::segment(const std::vector<Eigen::Vector3f>& points) const {
+  if (points.size() > static_cast<size_t>(std::numeric_limits<int>::max()))
+    throw Error(
+        cat("plane segmentation: ", points.size(), " points are more than int indices name"));
   return Segmentation(options_, points).run();
 }
 

@@ -24,6 +24,7 @@
 /// RANSAC reports every degenerate sample it skips as an error, which is routine here.
 
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -123,7 +124,7 @@ struct PlaneSegmentation {
   bool up_estimated = false;                     ///< up came from the planes, not the options
   int ground = -1;                               ///< index in `planes` of the largest ground plane
   /// Height of the ground along up (m): -d of the ground plane; NaN without ground.
-  float ground_height_m = 0.0f;
+  float ground_height_m = std::numeric_limits<float>::quiet_NaN();
 
   /// Per input point: index of its plane, or -1 (non-planar or invalid). `n` = input size.
   std::vector<int> point_plane(size_t n) const;
@@ -138,7 +139,8 @@ class PlaneSegmenter {
 
   /// Segments `points` (NaN/inf points are reported as invalid, never in a plane). An empty cloud,
   /// or one without a plane (a line, scattered points), gives no planes. Never throws for any
-  /// point values; time grows linearly with the number of points and planes.
+  /// point values (only for more than 2^31 - 1 points, which int indices cannot name); time grows
+  /// linearly with the number of points and planes.
   PlaneSegmentation segment(const std::vector<Eigen::Vector3f>& points) const;
 
  private:
