@@ -100,6 +100,21 @@ TEST(PlaneSegmenter, AxisModelFindsTheSamePlanes) {
   expect_accurate(c, s, id[4], PlaneLabel::Horizontal);
 }
 
+TEST(PlaneSegmenter, RampIsUnlabelledAndOnlyTheAnyModelFindsIt) {
+  Rng rng(12);
+  SyntheticCloud c;
+  c.add_rectangle(V(0, 0, 0), V::UnitX(), V::UnitY(), 2.0f, 2.0f, 4000, 0.01f, rng);  // floor
+  const V along = V(1, 0, 0.5f).normalized();                                         // 26.6 deg
+  const int ramp = c.add_rectangle(V(0, 0, 1.5f), along, V::UnitY(), 1.0f, 1.0f, 3000, 0.01f, rng);
+  PlaneOptions o = z_up();
+  const PlaneSegmentation any = PlaneSegmenter(o).segment(c.points);
+  expect_accurate(c, any, ramp, PlaneLabel::Unlabelled);
+  o.model = PlaneModel::Axis;  // horizontal and vertical planes only
+  const PlaneSegmentation axis = PlaneSegmenter(o).segment(c.points);
+  for (const Plane& p : axis.planes) EXPECT_NE(p.label, PlaneLabel::Unlabelled);
+  EXPECT_LT(testing::match_plane(c, axis, ramp).recall, 0.5);
+}
+
 TEST(PlaneSegmenter, UpEstimatedFromTheDominantHorizontalPlane) {
   std::vector<int> id;
   const SyntheticCloud c = room(id);
