@@ -11,6 +11,8 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(LCM REQUIRED IMPORTED_TARGET lcm)
 find_program(LCM_GEN_EXECUTABLE lcm-gen REQUIRED)
 find_package(Java 11 COMPONENTS Development)
+# OpenNI2 (libopenni2-dev): optional, camera_driver's live camera path.
+pkg_check_modules(OPENNI2 QUIET IMPORTED_TARGET libopenni2)
 find_file(LCM_JAR lcm.jar PATHS /usr/share/java /usr/local/share/java)
 # PCL: only the plane module links it. VTK underneath needs the C language (see project()).
 find_package(PCL 1.12 QUIET REQUIRED COMPONENTS common sample_consensus segmentation search kdtree io)

@@ -16,7 +16,7 @@ packages=(
   build-essential cmake ninja-build pkg-config
   libeigen3-dev libopencv-dev libopencv-contrib-dev
   libceres-dev libsuitesparse-dev
-  liblcm-dev liblcm-bin liblcm-java libglib2.0-dev
+  liblcm-dev liblcm-bin liblcm-java libglib2.0-dev libopenni2-dev
   libpcl-dev libflann-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   default-jdk-headless libjchart2d-java

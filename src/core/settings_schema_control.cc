@@ -103,6 +103,28 @@ std::vector<KeySpec> schema_part_control() {
               kInf,
               {},
               "LCM provider URL (--lcm-url overrides it)"},
+      // camera_driver (lcm/camera_driver_node.h)
+      number("Lcm.Camera.Compress", K::Bool, "1", 0, 1,
+             "1: JPEG colour and PNG-16 depth in RGBD_FRAME; 0: raw BGR8 and u16 (1.5 MB a "
+             "640x480 frame)"),
+      number("Lcm.Camera.JpegQuality", K::Int, "90", 1, 100, "JPEG quality of the colour image"),
+      number("Lcm.Camera.MaxDepthLagS", K::Real, "0.05", 1e-6, 1e6,
+             "depth captured more than this before or after the colour is flagged stale (s)"),
+      number("Lcm.Camera.DropRepeated", K::Bool, "0", 0, 1,
+             "1: frames with repeated or stale depth are counted but not published"),
+      // plane_node (lcm/plane_node.h)
+      number("Lcm.Planes.MaxPoints", K::Int, "1000000", 1, 1e9,
+             "SLAM_MAP_POINTS requests with more points are refused (counted as malformed)"),
+      // slam_node (lcm/slam_node.h)
+      number("Lcm.Slam.MapRequestTimeoutS", K::Real, "2.0", 0.01, 1e6,
+             "a SLAM_MAP_POINTS request unanswered this long no longer blocks the next (s)"),
+      number("Lcm.Slam.MapPointsMinIntervalS", K::Real, "0.5", 0, 1e6,
+             "at least this long between two SLAM_MAP_POINTS requests (s)"),
+      number("Lcm.Slam.CameraHeightM", K::Real, "0.2", 0, 100,
+             "camera height above the ground; the robot frame (x forward, y left, z up) sits on "
+             "the ground under a level camera looking along x (m)"),
+      number("Lcm.Slam.ObstacleMaxAgeS", K::Real, "5.0", 0.01, 1e6,
+             "obstacle_ahead is computed from SLAM_PLANES answers at most this old (s)"),
   };
 }
 

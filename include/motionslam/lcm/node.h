@@ -18,6 +18,8 @@
 
 #include <lcm/lcm-cpp.hpp>
 
+#include "motionslam/lcm/wire_check.h"
+
 namespace motionslam::lcmio {
 
 /// The default provider: multicast on the local host only (ttl=0), receive buffer raised for
@@ -82,8 +84,9 @@ class Node {
   int64_t stamp() const { return stamp_(); }
 
  protected:
-  /// Subscribes `handler` to `channel` with decoding done here: a message that does not decode
-  /// to exactly its size is counted as malformed and skipped; so is one whose handler returns
+  /// Subscribes `handler` to `channel` with decoding done here: a message whose array lengths
+  /// do not add up to its size (wire_check.h), or that does not decode to exactly its size, is
+  /// counted as malformed and skipped; so is one whose handler returns
   /// false. `recv_utime` is `clock` at dispatch.
   template <class Msg>
   void subscribe(const std::string& channel,
@@ -104,6 +107,8 @@ class Node {
   struct Subscription : SubscriptionBase {
     std::function<bool(const Msg&, int64_t)> handler;
     bool decode_and_handle(const void* data, int size, int64_t now) override {
+      // Length fields are checked against the size first (see wire_check.h).
+      if (!wire_plausible(static_cast<const Msg*>(nullptr), data, size)) return false;
       Msg m;
       if (m.decode(data, 0, size) != size) return false;
       return handler(m, now);

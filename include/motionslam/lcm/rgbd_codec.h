@@ -1,0 +1,45 @@
+// Copyright (c) 2026, the motionslam developers. BSD-3-Clause.
+#pragma once
+/// \file
+/// RGBD_FRAME images in and out: colour BGR8 as JPEG or raw, depth u16 (raw units, the
+/// message's depth_factor per metre) as PNG-16 or raw little-endian.
+
+#include <cstdint>
+#include <string>
+
+#include <opencv2/core.hpp>
+
+#include "motionslam/core/camera.h"
+#include "motionslam_lcm/rgbd_frame_t.hpp"
+
+namespace motionslam::lcmio {
+
+struct RgbdEncoding {
+  bool compress = true;   ///< JPEG colour and PNG-16 depth (else raw BGR8 and raw u16)
+  int jpeg_quality = 90;  ///< [1, 100]
+  int png_level = 1;      ///< zlib level of the depth PNG, [0, 9] (1: fast)
+  /// Throws Error for a value out of range.
+  void validate() const;
+};
+
+/// Fills size, encodings and image bytes of `f` from `color` (CV_8UC3, BGR) and `depth`
+/// (CV_16UC1, same size). Throws Error for wrong types or sizes, or when encoding fails.
+void encode_images(const cv::Mat& color, const cv::Mat& depth, const RgbdEncoding& e,
+                   motionslam_lcm::rgbd_frame_t& f);
+/// Fills the intrinsics and depth factor of `f` from `cam`.
+void set_intrinsics(const PinholeRgbd& cam, motionslam_lcm::rgbd_frame_t& f);
+
+/// Decoded images of a frame.
+struct DecodedRgbd {
+  cv::Mat color;  ///< CV_8UC3, BGR
+  cv::Mat depth;  ///< CV_16UC1, raw units (depth_factor per metre)
+};
+/// Decodes the images of `f`. Returns false with `why` set when the frame is unusable: unknown
+/// encoding, size out of range, byte count of a raw image not width x height x bytes per pixel,
+/// undecodable JPEG/PNG, or an image of another size or type than the header says.
+bool decode_images(const motionslam_lcm::rgbd_frame_t& f, DecodedRgbd& out, std::string* why);
+
+/// 64-bit FNV-1a of the pixels of `m` (row by row): equal images hash equal.
+uint64_t image_hash(const cv::Mat& m);
+
+}  // namespace motionslam::lcmio

@@ -1,0 +1,177 @@
+// Copyright (c) 2026, the motionslam developers. BSD-3-Clause.
+#pragma once
+/// \file
+/// SLAM over LCM (program slam_node). Two threads:
+///  - the LCM thread (run()/handle()) only decodes: RGBD_FRAME goes into a newest-only mailbox
+///    (a frame replaced before the worker took it is counted as dropped), SLAM_PLANES answers
+///    are matched to the outstanding map-points request by seq;
+///  - the worker thread takes the newest frame, tracks it (SlamBackend: System in the program)
+///    and publishes SLAM_POSE for every processed frame, FOLLOW_TARGET, MOBILE_OBJECTS (only with
+///    a mobile-object hook) and, after map updates, SLAM_MAP_POINTS with a sequence number.
+/// At most one map-points request is outstanding: the next waits for the SLAM_PLANES answer with
+/// that seq, or for Lcm.Slam.MapRequestTimeoutS; tracking never waits for either.
+///
+/// Frames: SLAM world = the SLAM map's frame (first camera frame for System: x right, y down,
+/// z forward, metres). Robot frame (FOLLOW_TARGET): x forward, y left, z up, on the ground under
+/// a level camera (Lcm.Slam.CameraHeightM) that looks along the robot's x axis.
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "motionslam/core/camera.h"
+#include "motionslam/core/se3.h"
+#include "motionslam/lcm/mailbox.h"
+#include "motionslam/lcm/nested_types.h"
+#include "motionslam/lcm/node.h"
+#include "motionslam/lcm/rgbd_codec.h"
+#include "motionslam/plane/plane_segmenter.h"
+#include "motionslam_lcm/rgbd_frame_t.hpp"
+
+namespace motionslam {
+class Settings;
+struct TrackResult;
+
+namespace lcmio {
+
+/// One tracked frame, as the node needs it.
+struct SlamFrame {
+  bool has_pose = false;
+  SE3 T_wc;                  ///< camera -> SLAM world (valid when has_pose)
+  int8_t state = 0;          ///< slam_pose_t::STATE_*
+  int inliers = 0;           ///< map points used for the pose
+  bool map_changed = false;  ///< the map got a keyframe (time to send SLAM_MAP_POINTS)
+  double tracking_ms = 0;    ///< time spent tracking this frame
+  /// The full result when the backend is System (keypoints, verdicts, outliers), else null;
+  /// valid during the hook call only.
+  const TrackResult* full = nullptr;
+};
+
+/// What the node needs from SLAM; the program uses make_system_backend(), tests a fake.
+class SlamBackend {
+ public:
+  virtual ~SlamBackend() = default;
+  /// Tracks one frame (colour BGR8, depth u16 in `camera.depth_factor` units per metre, at
+  /// t_s seconds, increasing). Throws Error for a frame it cannot use (nothing changes).
+  virtual SlamFrame track(const DecodedRgbd& images, const PinholeRgbd& camera, double t_s) = 0;
+  /// The map's points (SLAM world, metres).
+  virtual std::vector<Eigen::Vector3f> map_points() = 0;
+  /// Finishes background work; idempotent.
+  virtual void shutdown() {}
+};
+
+/// motionslam::System behind the interface. The System is built at the first frame, with the
+/// settings' Camera.fx/fy/cx/cy/width/height and DepthMapFactor replaced by the frame's (the
+/// baseline bf/fx kept); a later frame with other intrinsics or size is refused (Error).
+std::unique_ptr<SlamBackend> make_system_backend(const Settings& settings);
+
+/// Hook for the mobile-object tracker (issue 5; none exists yet). Called on the worker thread for
+/// every processed frame; returns the moving objects (SLAM world frame) and the index of the one
+/// to follow (-1: none). With a hook, the node publishes MOBILE_OBJECTS every frame and
+/// FOLLOW_TARGET for the chosen object, converted to the robot frame. Without one (the default),
+/// no MOBILE_OBJECTS is published and FOLLOW_TARGET says has_target = 0: no target is invented.
+struct MobileObjects {
+  std::vector<motionslam_lcm::mobile_object_t> objects;
+  int follow = -1;
+};
+using MobileObjectHook = std::function<MobileObjects(const SlamFrame& frame, int64_t utime)>;
+
+struct SlamNodeOptions {
+  double map_request_timeout_s = 2.0;  ///< Lcm.Slam.MapRequestTimeoutS
+  double map_min_interval_s = 0.5;     ///< Lcm.Slam.MapPointsMinIntervalS
+  double camera_height_m = 0.2;        ///< Lcm.Slam.CameraHeightM
+  double obstacle_max_age_s = 5.0;     ///< Lcm.Slam.ObstacleMaxAgeS
+  ObstacleOptions obstacle;            ///< Planes.Obstacle.*: the corridor ahead of the robot
+  void validate() const;
+  static SlamNodeOptions from_settings(const Settings& s);
+};
+
+/// Counters (all since start).
+struct SlamNodeStats {
+  uint64_t frames_received = 0;     ///< RGBD_FRAME messages accepted into the mailbox
+  uint64_t frames_dropped = 0;      ///< replaced in the mailbox before the worker took them
+  uint64_t frames_processed = 0;    ///< tracked (a SLAM_POSE each)
+  uint64_t frames_undecodable = 0;  ///< JPEG/PNG that did not decode, or a wrong image size
+  uint64_t frames_refused = 0;      ///< the backend refused them (e.g. other intrinsics)
+  uint64_t map_requests = 0;        ///< SLAM_MAP_POINTS sent
+  uint64_t map_answers = 0;         ///< SLAM_PLANES answering the outstanding request
+  uint64_t map_timeouts = 0;        ///< requests given up after the timeout
+  uint64_t stale_answers = 0;       ///< SLAM_PLANES with another seq (late or foreign)
+  uint64_t obstacle_frames = 0;     ///< FOLLOW_TARGET with obstacle_ahead raised
+};
+
+class SlamNode : public Node {
+ public:
+  SlamNode(std::shared_ptr<::lcm::LCM> lcm, const SlamNodeOptions& o,
+           std::unique_ptr<SlamBackend> backend, Clock clock = steady_utime,
+           Clock stamp = wall_utime);
+  /// Stops the worker (if running) and shuts the backend down.
+  ~SlamNode() override;
+
+  /// Installs the mobile-object tracker hook (before start_worker()).
+  void set_mobile_object_hook(MobileObjectHook hook) { hook_ = std::move(hook); }
+
+  /// Worker step: waits up to `timeout_ms` for a frame, tracks the newest and publishes. Returns
+  /// false when no frame came. Called by the worker thread, or directly by a test.
+  bool process_next(int timeout_ms);
+  void start_worker();
+  /// Lets the worker finish its frame and joins it; idempotent.
+  void stop_worker();
+  /// start_worker(), handles LCM until `stop` (or `duration_s` > 0), stop_worker().
+  void run(const std::atomic<bool>& stop, double duration_s = 0);
+
+  SlamNodeStats stats() const;
+  /// The outstanding map-points request's seq, -1 when none.
+  int64_t outstanding_request() const;
+  /// The last published map-points seq (0 before the first).
+  int64_t last_request_seq() const;
+  /// "frames N in, P processed, D dropped; map requests ..." for logs (thread-safe).
+  std::string summary() const;
+
+ private:
+  struct PlanesAnswer {
+    std::shared_ptr<const std::vector<Eigen::Vector3f>> points;
+    PlaneSegmentation segmentation;
+    int64_t recv_utime = 0;
+  };
+  bool on_frame(const motionslam_lcm::rgbd_frame_t& m, int64_t t);
+  bool on_planes(const motionslam_lcm::planes_t& m, int64_t t);
+  void process(const motionslam_lcm::rgbd_frame_t& m);
+  void maybe_request_map(int64_t now);
+  bool obstacle_ahead(const SlamFrame& f, int64_t now);
+  template <class Msg>
+  void publish_locked(const std::string& channel, const Msg& m);
+
+  SlamNodeOptions o_;
+  std::unique_ptr<SlamBackend> backend_;
+  MobileObjectHook hook_;
+  LatestMailbox<motionslam_lcm::rgbd_frame_t> frames_;
+  std::thread worker_;
+  std::atomic<bool> worker_stop_{false};
+  mutable std::mutex publish_mutex_;  // publishing (worker) vs the counters in stats_line()
+
+  mutable std::mutex map_mutex_;  // the request state, shared by both threads
+  bool map_dirty_ = false;
+  int64_t seq_ = 0, outstanding_ = -1, sent_utime_ = 0, last_sent_utime_ = 0;
+  bool sent_any_ = false;
+  std::shared_ptr<const std::vector<Eigen::Vector3f>> pending_points_;
+  std::shared_ptr<const PlanesAnswer> answer_;
+
+  std::atomic<uint64_t> received_{0}, processed_{0}, undecodable_{0}, refused_{0};
+  std::atomic<uint64_t> map_requests_{0}, map_answers_{0}, map_timeouts_{0}, stale_answers_{0};
+  std::atomic<uint64_t> obstacle_frames_{0};
+};
+
+/// T_wr from T_wc for a level camera `height_m` above the ground looking along the robot's x.
+Eigen::Isometry3f robot_pose_from_camera(const SE3& T_wc, double height_m);
+
+}  // namespace lcmio
+}  // namespace motionslam

@@ -1,0 +1,143 @@
+// Copyright (c) 2026, the motionslam developers. BSD-3-Clause.
+#include "motionslam/lcm/rgbd_codec.h"
+
+#include <cstring>
+#include <opencv2/imgcodecs.hpp>
+#include <vector>
+
+#include "motionslam/core/error.h"
+
+namespace motionslam::lcmio {
+
+using motionslam_lcm::rgbd_frame_t;
+
+void RgbdEncoding::validate() const {
+  if (jpeg_quality < 1 || jpeg_quality > 100)
+    throw Error(cat("JPEG quality ", jpeg_quality, " is outside [1, 100]"));
+  if (png_level < 0 || png_level > 9)
+    throw Error(cat("PNG compression level ", png_level, " is outside [0, 9]"));
+}
+
+void set_intrinsics(const PinholeRgbd& cam, rgbd_frame_t& f) {
+  f.fx = cam.fx;
+  f.fy = cam.fy;
+  f.cx = cam.cx;
+  f.cy = cam.cy;
+  f.depth_factor = cam.depth_factor;
+}
+
+void encode_images(const cv::Mat& color, const cv::Mat& depth, const RgbdEncoding& e,
+                   rgbd_frame_t& f) {
+  if (color.type() != CV_8UC3) throw Error("RGBD_FRAME: colour must be 8-bit, 3 channels (BGR)");
+  if (depth.type() != CV_16UC1) throw Error("RGBD_FRAME: depth must be 16-bit, 1 channel");
+  if (color.size() != depth.size())
+    throw Error(cat("RGBD_FRAME: colour ", color.cols, "x", color.rows, " and depth ", depth.cols,
+                    "x", depth.rows, " differ in size"));
+  f.width = color.cols;
+  f.height = color.rows;
+  if (e.compress) {
+    f.color_encoding = rgbd_frame_t::COLOR_JPEG;
+    f.depth_encoding = rgbd_frame_t::DEPTH_PNG16;
+    std::vector<uchar> c, d;
+    if (!cv::imencode(".jpg", color, c, {cv::IMWRITE_JPEG_QUALITY, e.jpeg_quality}) ||
+        !cv::imencode(".png", depth, d, {cv::IMWRITE_PNG_COMPRESSION, e.png_level}))
+      throw Error("RGBD_FRAME: JPEG/PNG encoding failed");
+    f.color.assign(c.begin(), c.end());
+    f.depth.assign(d.begin(), d.end());
+  } else {
+    f.color_encoding = rgbd_frame_t::COLOR_RAW_BGR8;
+    f.depth_encoding = rgbd_frame_t::DEPTH_RAW_U16;
+    const cv::Mat c = color.isContinuous() ? color : color.clone();
+    f.color.assign(c.data, c.data + c.total() * c.elemSize());
+    f.depth.resize(depth.total() * 2);
+    size_t k = 0;
+    for (int r = 0; r < depth.rows; ++r) {
+      const uint16_t* p = depth.ptr<uint16_t>(r);
+      for (int x = 0; x < depth.cols; ++x) {  // little endian, whatever the host
+        f.depth[k++] = static_cast<uint8_t>(p[x] & 0xff);
+        f.depth[k++] = static_cast<uint8_t>(p[x] >> 8);
+      }
+    }
+  }
+  f.color_size = static_cast<int32_t>(f.color.size());
+  f.depth_size = static_cast<int32_t>(f.depth.size());
+}
+
+namespace {
+bool fail(std::string* why, const std::string& msg) {
+  if (why) *why = msg;
+  return false;
+}
+}  // namespace
+
+bool decode_images(const rgbd_frame_t& f, DecodedRgbd& out, std::string* why) {
+  if (f.width < 1 || f.height < 1 || f.width > 16384 || f.height > 16384)
+    return fail(why, cat("image size ", f.width, "x", f.height, " out of range"));
+  if (f.color_size != static_cast<int32_t>(f.color.size()) ||
+      f.depth_size != static_cast<int32_t>(f.depth.size()))
+    return fail(why, "array sizes disagree with their length fields");
+  const size_t pixels = size_t(f.width) * size_t(f.height);
+  cv::Mat color, depth;
+  if (f.color_encoding == rgbd_frame_t::COLOR_RAW_BGR8) {
+    if (f.color.size() != pixels * 3)
+      return fail(why, cat("raw colour has ", f.color.size(), " bytes, ", pixels * 3, " expected"));
+    color = cv::Mat(f.height, f.width, CV_8UC3, const_cast<uint8_t*>(f.color.data())).clone();
+  } else if (f.color_encoding == rgbd_frame_t::COLOR_JPEG) {
+    if (f.color.empty()) return fail(why, "empty JPEG colour");
+    try {
+      color = cv::imdecode(f.color, cv::IMREAD_COLOR);
+    } catch (const cv::Exception&) {
+      color.release();
+    }
+    if (color.empty()) return fail(why, "undecodable JPEG colour");
+  } else {
+    return fail(why, cat("unknown colour encoding ", int(f.color_encoding)));
+  }
+  if (f.depth_encoding == rgbd_frame_t::DEPTH_RAW_U16) {
+    if (f.depth.size() != pixels * 2)
+      return fail(why, cat("raw depth has ", f.depth.size(), " bytes, ", pixels * 2, " expected"));
+    depth.create(f.height, f.width, CV_16UC1);
+    size_t k = 0;
+    for (int r = 0; r < depth.rows; ++r) {
+      uint16_t* p = depth.ptr<uint16_t>(r);
+      for (int x = 0; x < depth.cols; ++x, k += 2)
+        p[x] = static_cast<uint16_t>(f.depth[k] | (uint16_t(f.depth[k + 1]) << 8));
+    }
+  } else if (f.depth_encoding == rgbd_frame_t::DEPTH_PNG16) {
+    if (f.depth.empty()) return fail(why, "empty PNG depth");
+    try {
+      depth = cv::imdecode(f.depth, cv::IMREAD_UNCHANGED);
+    } catch (const cv::Exception&) {
+      depth.release();
+    }
+    if (depth.empty()) return fail(why, "undecodable PNG depth");
+    if (depth.type() != CV_16UC1) return fail(why, "PNG depth is not 16-bit, 1 channel");
+  } else {
+    return fail(why, cat("unknown depth encoding ", int(f.depth_encoding)));
+  }
+  if (color.cols != f.width || color.rows != f.height || depth.cols != f.width ||
+      depth.rows != f.height)
+    return fail(why, cat("decoded images differ from the declared size ", f.width, "x", f.height));
+  out.color = color;
+  out.depth = depth;
+  return true;
+}
+
+uint64_t image_hash(const cv::Mat& m) {
+  uint64_t h = 1469598103934665603ull;
+  const size_t row_bytes = size_t(m.cols) * m.elemSize();
+  for (int r = 0; r < m.rows; ++r) {
+    const uint8_t* p = m.ptr<uint8_t>(r);
+    // Eight bytes at a time (FNV-1a over 64-bit words), then the tail byte by byte.
+    size_t i = 0;
+    for (; i + 8 <= row_bytes; i += 8) {
+      uint64_t w;
+      std::memcpy(&w, p + i, 8);
+      h = (h ^ w) * 1099511628211ull;
+    }
+    for (; i < row_bytes; ++i) h = (h ^ p[i]) * 1099511628211ull;
+  }
+  return h;
+}
+
+}  // namespace motionslam::lcmio

@@ -1,0 +1,428 @@
+// Copyright (c) 2026, the motionslam developers. BSD-3-Clause.
+#include "motionslam/lcm/slam_node.h"
+
+#include <chrono>
+#include <cmath>
+#include <optional>
+
+#include "motionslam/core/error.h"
+#include "motionslam/core/settings.h"
+#include "motionslam/core/text.h"
+#include "motionslam/lcm/channels.h"
+#include "motionslam/system/system.h"
+#include "motionslam_lcm/follow_target_t.hpp"
+#include "motionslam_lcm/map_points_t.hpp"
+#include "motionslam_lcm/slam_pose_t.hpp"
+
+namespace motionslam::lcmio {
+
+using motionslam_lcm::slam_pose_t;
+
+// ---- System backend ----
+
+namespace {
+int8_t state_code(TrackingState s) {
+  switch (s) {
+    case TrackingState::Ok:
+      return slam_pose_t::STATE_OK;
+    case TrackingState::Lost:
+      return slam_pose_t::STATE_LOST;
+    case TrackingState::Relocalized:
+      return slam_pose_t::STATE_RELOCALISED;
+    default:
+      return slam_pose_t::STATE_NOT_INITIALISED;
+  }
+}
+
+class SystemBackend : public SlamBackend {
+ public:
+  explicit SystemBackend(const Settings& s) : settings_(s) {}
+  ~SystemBackend() override { shutdown(); }
+
+  SlamFrame track(const DecodedRgbd& im, const PinholeRgbd& cam, double t_s) override {
+    if (!system_) start(cam);
+    const PinholeRgbd& c = system_->camera();
+    if (cam.width != c.width || cam.height != c.height || std::fabs(cam.fx - c.fx) > 1e-6 ||
+        std::fabs(cam.fy - c.fy) > 1e-6 || std::fabs(cam.cx - c.cx) > 1e-6 ||
+        std::fabs(cam.cy - c.cy) > 1e-6 || std::fabs(cam.depth_factor - c.depth_factor) > 1e-9)
+      throw Error(cat("frame of ", cam.width, "x", cam.height, " fx ", cam.fx,
+                      " differs from the camera SLAM started with (", c.width, "x", c.height,
+                      " fx ", c.fx, ")"));
+    const TrackResult r = system_->track_rgbd(im.color, im.depth, t_s);
+    SlamFrame f;
+    f.has_pose = r.has_pose;
+    f.T_wc = r.T_wc;
+    f.state = state_code(r.state);
+    f.inliers = r.matches;
+    f.map_changed = r.new_keyframe;
+    f.tracking_ms = r.timings.tracking_ms;
+    last_ = r;
+    f.full = &last_;
+    return f;
+  }
+  std::vector<Eigen::Vector3f> map_points() override {
+    std::vector<Eigen::Vector3f> out;
+    if (!system_) return out;
+    const std::vector<Vec3> p = system_->map_points();
+    out.reserve(p.size());
+    for (const Vec3& v : p) out.push_back(v.cast<float>());
+    return out;
+  }
+  void shutdown() override {
+    if (system_) system_->shutdown();
+  }
+
+ private:
+  void start(const PinholeRgbd& cam) {
+    Settings s = settings_;
+    const double fx0 = s.has("Camera.fx") ? s.get_real("Camera.fx") : 0;
+    const double bf0 = s.has("Camera.bf") ? s.get_real("Camera.bf") : 0;
+    s.set("Camera.fx", format_number(cam.fx));
+    s.set("Camera.fy", format_number(cam.fy));
+    s.set("Camera.cx", format_number(cam.cx));
+    s.set("Camera.cy", format_number(cam.cy));
+    s.set("Camera.width", format_number(cam.width));
+    s.set("Camera.height", format_number(cam.height));
+    s.set("DepthMapFactor", format_number(cam.depth_factor));
+    // Keep the baseline (bf / fx) of the settings; without one, a 8 cm virtual baseline.
+    s.set("Camera.bf", format_number(fx0 > 0 && bf0 > 0 ? bf0 / fx0 * cam.fx : 0.08 * cam.fx));
+    s.set("Camera.RGB", "0");  // the decoded colour is BGR
+    system_ = std::make_unique<System>(s);
+  }
+  Settings settings_;
+  std::unique_ptr<System> system_;
+  TrackResult last_;
+};
+}  // namespace
+
+std::unique_ptr<SlamBackend> make_system_backend(const Settings& settings) {
+  return std::make_unique<SystemBackend>(settings);
+}
+
+// ---- options ----
+
+void SlamNodeOptions::validate() const {
+  if (!(map_request_timeout_s > 0))
+    throw Error(cat("Lcm.Slam.MapRequestTimeoutS ", map_request_timeout_s, " must be > 0"));
+  if (!(map_min_interval_s >= 0))
+    throw Error(cat("Lcm.Slam.MapPointsMinIntervalS ", map_min_interval_s, " must be >= 0"));
+  if (!(camera_height_m >= 0))
+    throw Error(cat("Lcm.Slam.CameraHeightM ", camera_height_m, " must be >= 0"));
+  if (!(obstacle_max_age_s > 0))
+    throw Error(cat("Lcm.Slam.ObstacleMaxAgeS ", obstacle_max_age_s, " must be > 0"));
+  obstacle.validate();
+}
+
+SlamNodeOptions SlamNodeOptions::from_settings(const Settings& s) {
+  SlamNodeOptions o;
+  o.map_request_timeout_s = s.get_real("Lcm.Slam.MapRequestTimeoutS");
+  o.map_min_interval_s = s.get_real("Lcm.Slam.MapPointsMinIntervalS");
+  o.camera_height_m = s.get_real("Lcm.Slam.CameraHeightM");
+  o.obstacle_max_age_s = s.get_real("Lcm.Slam.ObstacleMaxAgeS");
+  o.obstacle = ObstacleOptions::from_settings(s);
+  o.validate();
+  return o;
+}
+
+Eigen::Isometry3f robot_pose_from_camera(const SE3& T_wc, double height_m) {
+  // Robot axes in the camera frame: x forward = z, y left = -x, z up = -y; origin on the
+  // ground, height_m below the camera (+y is down).
+  Eigen::Matrix3d R_cr;
+  R_cr << 0, -1, 0,  //
+      0, 0, -1,      //
+      1, 0, 0;
+  Eigen::Isometry3d T_cr = Eigen::Isometry3d::Identity();
+  T_cr.linear() = R_cr;
+  T_cr.translation() = Eigen::Vector3d(0, height_m, 0);
+  Eigen::Isometry3d T_wc_d = Eigen::Isometry3d::Identity();
+  T_wc_d.linear() = T_wc.rotation_matrix();
+  T_wc_d.translation() = T_wc.translation();
+  return (T_wc_d * T_cr).cast<float>();
+}
+
+// ---- node ----
+
+SlamNode::SlamNode(std::shared_ptr<::lcm::LCM> lcm, const SlamNodeOptions& o,
+                   std::unique_ptr<SlamBackend> backend, Clock clock, Clock stamp)
+    : Node(std::move(lcm), std::move(clock), std::move(stamp)),
+      o_(o),
+      backend_(std::move(backend)) {
+  o_.validate();
+  if (!backend_) throw Error("slam node: no SLAM backend");
+  subscribe<motionslam_lcm::rgbd_frame_t>(
+      channels::kRgbdFrame,
+      [this](const motionslam_lcm::rgbd_frame_t& m, int64_t t) { return on_frame(m, t); });
+  subscribe<motionslam_lcm::planes_t>(
+      channels::kSlamPlanes,
+      [this](const motionslam_lcm::planes_t& m, int64_t t) { return on_planes(m, t); });
+}
+
+SlamNode::~SlamNode() {
+  stop_worker();
+  try {
+    backend_->shutdown();
+  } catch (...) {
+  }
+}
+
+bool SlamNode::on_frame(const motionslam_lcm::rgbd_frame_t& m, int64_t) {
+  // Cheap header checks here; the images are decoded on the worker.
+  using F = motionslam_lcm::rgbd_frame_t;
+  if (m.width < 1 || m.height < 1 || m.width > 16384 || m.height > 16384) return false;
+  if (!(std::isfinite(m.fx) && m.fx > 0 && std::isfinite(m.fy) && m.fy > 0 && std::isfinite(m.cx) &&
+        std::isfinite(m.cy) && std::isfinite(m.depth_factor) && m.depth_factor > 0))
+    return false;
+  if (m.color_encoding != F::COLOR_RAW_BGR8 && m.color_encoding != F::COLOR_JPEG) return false;
+  if (m.depth_encoding != F::DEPTH_RAW_U16 && m.depth_encoding != F::DEPTH_PNG16) return false;
+  const size_t px = size_t(m.width) * size_t(m.height);
+  if (m.color_encoding == F::COLOR_RAW_BGR8 && m.color.size() != px * 3) return false;
+  if (m.depth_encoding == F::DEPTH_RAW_U16 && m.depth.size() != px * 2) return false;
+  ++received_;
+  frames_.put(m);
+  return true;
+}
+
+bool SlamNode::on_planes(const motionslam_lcm::planes_t& m, int64_t t) {
+  std::lock_guard<std::mutex> lock(map_mutex_);
+  if (outstanding_ < 0 || m.seq != outstanding_) {
+    ++stale_answers_;
+    return true;  // well formed, just not the answer we wait for
+  }
+  const size_t n = pending_points_ ? pending_points_->size() : 0;
+  auto a = std::make_shared<PlanesAnswer>();
+  a->points = pending_points_;
+  a->recv_utime = t;
+  for (const auto& p : m.planes) {
+    Plane q;
+    q.normal = Eigen::Vector3f(p.normal[0], p.normal[1], p.normal[2]);
+    q.d = p.d;
+    if (!q.normal.allFinite() || !std::isfinite(q.d)) return false;
+    switch (p.label) {
+      case motionslam_lcm::plane_t::LABEL_GROUND:
+        q.label = PlaneLabel::Ground;
+        break;
+      case motionslam_lcm::plane_t::LABEL_WALL:
+        q.label = PlaneLabel::Wall;
+        break;
+      case motionslam_lcm::plane_t::LABEL_HORIZONTAL:
+        q.label = PlaneLabel::Horizontal;
+        break;
+      default:
+        q.label = PlaneLabel::Unlabelled;
+    }
+    for (int32_t i : p.inlier_indices)
+      if (i < 0 || size_t(i) >= n) return false;  // not an answer to what we sent
+    q.inliers = p.inlier_indices;
+    q.centroid = Eigen::Vector3f(p.centroid[0], p.centroid[1], p.centroid[2]);
+    if (q.label == PlaneLabel::Ground && a->segmentation.ground < 0)
+      a->segmentation.ground = static_cast<int>(a->segmentation.planes.size());
+    a->segmentation.planes.push_back(std::move(q));
+  }
+  answer_ = std::move(a);
+  outstanding_ = -1;
+  pending_points_.reset();
+  ++map_answers_;
+  return true;
+}
+
+template <class Msg>
+void SlamNode::publish_locked(const std::string& channel, const Msg& m) {
+  std::lock_guard<std::mutex> lock(publish_mutex_);
+  publish(channel, m);
+}
+
+void SlamNode::maybe_request_map(int64_t t) {
+  std::unique_lock<std::mutex> lock(map_mutex_);
+  if (outstanding_ >= 0 && t - sent_utime_ > static_cast<int64_t>(o_.map_request_timeout_s * 1e6)) {
+    ++map_timeouts_;  // a late answer will count as stale
+    outstanding_ = -1;
+    pending_points_.reset();
+  }
+  if (!map_dirty_ || outstanding_ >= 0) return;
+  if (sent_any_ && t - last_sent_utime_ < static_cast<int64_t>(o_.map_min_interval_s * 1e6)) return;
+  lock.unlock();  // reading the map may take a while; only this thread sends requests
+  auto points = std::make_shared<const std::vector<Eigen::Vector3f>>(backend_->map_points());
+  motionslam_lcm::map_points_t m{};
+  m.utime = stamp();
+  m.n = static_cast<int32_t>(points->size());
+  m.xyz.resize(points->size());
+  for (size_t i = 0; i < points->size(); ++i)
+    m.xyz[i] = {(*points)[i].x(), (*points)[i].y(), (*points)[i].z()};
+  lock.lock();
+  m.seq = ++seq_;
+  outstanding_ = m.seq;
+  sent_utime_ = last_sent_utime_ = t;
+  sent_any_ = true;
+  map_dirty_ = false;
+  pending_points_ = std::move(points);
+  lock.unlock();
+  publish_locked(channels::kSlamMapPoints, m);  // the answer may come before this returns
+  ++map_requests_;
+}
+
+bool SlamNode::obstacle_ahead(const SlamFrame& f, int64_t t) {
+  std::shared_ptr<const PlanesAnswer> a;
+  {
+    std::lock_guard<std::mutex> lock(map_mutex_);
+    a = answer_;
+  }
+  if (!a || !a->points || !f.has_pose) return false;
+  if (t - a->recv_utime > static_cast<int64_t>(o_.obstacle_max_age_s * 1e6)) return false;
+  const Eigen::Isometry3f T_wr = robot_pose_from_camera(f.T_wc, o_.camera_height_m);
+  return find_obstacles(*a->points, a->segmentation, T_wr, o_.obstacle).blocked;
+}
+
+void SlamNode::process(const motionslam_lcm::rgbd_frame_t& m) {
+  DecodedRgbd im;
+  if (!decode_images(m, im, nullptr)) {
+    ++undecodable_;
+    return;
+  }
+  PinholeRgbd cam;
+  cam.fx = m.fx;
+  cam.fy = m.fy;
+  cam.cx = m.cx;
+  cam.cy = m.cy;
+  cam.width = m.width;
+  cam.height = m.height;
+  cam.depth_factor = m.depth_factor;
+  SlamFrame f;
+  try {
+    f = backend_->track(im, cam, m.utime * 1e-6);
+  } catch (const std::exception&) {
+    ++refused_;
+    return;
+  }
+  ++processed_;
+  slam_pose_t p{};
+  p.utime = m.utime;
+  p.frame_seq = m.seq;
+  p.state = f.state;
+  if (f.has_pose) {
+    const Vec3& c = f.T_wc.translation();
+    const Eigen::Quaterniond& q = f.T_wc.rotation();
+    p.position[0] = c.x(), p.position[1] = c.y(), p.position[2] = c.z();
+    p.orientation[0] = q.w(), p.orientation[1] = q.x(), p.orientation[2] = q.y(),
+    p.orientation[3] = q.z();
+  } else {
+    p.orientation[0] = 1;
+  }
+  p.tracking_ms = static_cast<float>(f.tracking_ms);
+  p.n_inliers = f.inliers;
+  p.frames_dropped = static_cast<int32_t>(std::min<uint64_t>(frames_.dropped(), INT32_MAX));
+  publish_locked(channels::kSlamPose, p);
+
+  const int64_t t = now();
+  if (f.has_pose) {
+    // Without a pose neither the target nor the obstacle test can be placed: no FOLLOW_TARGET,
+    // so the follower's watchdog stops the robot.
+    motionslam_lcm::follow_target_t ft{};
+    ft.utime = m.utime;
+    ft.target_id = -1;
+    if (hook_) {
+      MobileObjects mo = hook_(f, m.utime);
+      motionslam_lcm::mobile_objects_t out{};
+      out.utime = m.utime;
+      out.n = static_cast<int32_t>(mo.objects.size());
+      out.objects = mo.objects;
+      publish_locked(channels::kMobileObjects, out);
+      if (mo.follow >= 0 && size_t(mo.follow) < mo.objects.size()) {
+        const auto& o = mo.objects[size_t(mo.follow)];
+        const Eigen::Isometry3f T_rw = robot_pose_from_camera(f.T_wc, o_.camera_height_m).inverse();
+        const Eigen::Vector3f pw(float(o.position[0]), float(o.position[1]), float(o.position[2]));
+        const Eigen::Vector3f vw(float(o.velocity[0]), float(o.velocity[1]), float(o.velocity[2]));
+        const Eigen::Vector3f pr = T_rw * pw, vr = T_rw.linear() * vw;
+        ft.has_target = true;
+        ft.target_id = o.id;
+        ft.x = pr.x(), ft.y = pr.y(), ft.angle = std::atan2(pr.y(), pr.x());
+        ft.vx = vr.x(), ft.vy = vr.y();
+      }
+    }
+    ft.obstacle_ahead = obstacle_ahead(f, t);
+    if (ft.obstacle_ahead) ++obstacle_frames_;
+    publish_locked(channels::kFollowTarget, ft);
+  }
+  if (f.map_changed) {
+    std::lock_guard<std::mutex> lock(map_mutex_);
+    map_dirty_ = true;
+  }
+  maybe_request_map(t);
+}
+
+bool SlamNode::process_next(int timeout_ms) {
+  std::optional<motionslam_lcm::rgbd_frame_t> m =
+      frames_.wait_take(std::chrono::milliseconds(std::max(0, timeout_ms)));
+  if (!m) {
+    maybe_request_map(now());  // a timed-out request is released even without frames
+    return false;
+  }
+  process(*m);
+  return true;
+}
+
+void SlamNode::start_worker() {
+  if (worker_.joinable()) return;
+  worker_stop_ = false;
+  worker_ = std::thread([this] {
+    while (!worker_stop_.load()) process_next(100);
+  });
+}
+
+void SlamNode::stop_worker() {
+  if (!worker_.joinable()) return;
+  worker_stop_ = true;
+  worker_.join();
+}
+
+void SlamNode::run(const std::atomic<bool>& stop, double duration_s) {
+  start_worker();
+  try {
+    Node::run(stop, 10.0, duration_s);
+  } catch (...) {
+    stop_worker();
+    throw;
+  }
+  stop_worker();
+  backend_->shutdown();
+}
+
+SlamNodeStats SlamNode::stats() const {
+  SlamNodeStats s;
+  s.frames_received = received_;
+  s.frames_dropped = frames_.dropped();
+  s.frames_processed = processed_;
+  s.frames_undecodable = undecodable_;
+  s.frames_refused = refused_;
+  s.map_requests = map_requests_;
+  s.map_answers = map_answers_;
+  s.map_timeouts = map_timeouts_;
+  s.stale_answers = stale_answers_;
+  s.obstacle_frames = obstacle_frames_;
+  return s;
+}
+
+int64_t SlamNode::outstanding_request() const {
+  std::lock_guard<std::mutex> lock(map_mutex_);
+  return outstanding_;
+}
+
+int64_t SlamNode::last_request_seq() const {
+  std::lock_guard<std::mutex> lock(map_mutex_);
+  return seq_;
+}
+
+std::string SlamNode::summary() const {
+  const SlamNodeStats s = stats();
+  std::string line;
+  {
+    std::lock_guard<std::mutex> lock(publish_mutex_);
+    line = stats_line();
+  }
+  return cat("frames ", s.frames_received, " in, ", s.frames_processed, " processed, ",
+             s.frames_dropped, " dropped, ", s.frames_undecodable, " undecodable, ",
+             s.frames_refused, " refused; map requests ", s.map_requests, ", answered ",
+             s.map_answers, ", timed out ", s.map_timeouts, ", stale answers ", s.stale_answers,
+             "; obstacle frames ", s.obstacle_frames, "; ", line);
+}
+
+}  // namespace motionslam::lcmio
