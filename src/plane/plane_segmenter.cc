@@ -234,7 +234,9 @@ class Segmentation {
     return plane_detail::ransac_plane(pts_, scored, p);
   }
 
-  // Planes with nearly the same coefficients whose inliers touch are one plane extracted twice.
+  // Planes with nearly the same coefficients whose inliers touch are one plane extracted twice
+  // (or in layers, when the noise is as large as the threshold): offsets within MergeDistance or
+  // within twice their combined rms thickness.
   void merge_duplicates() {
     const float cos_max = static_cast<float>(std::cos(o_.merge_angle_deg * kDegToRad));
     const float tol = static_cast<float>(o_.cluster_tolerance_m);
@@ -246,8 +248,9 @@ class Segmentation {
           const Plane& a = planes_[i];
           const Plane& b = planes_[j];
           if (std::abs(a.normal.dot(b.normal)) < cos_max) continue;
-          if (std::abs(a.distance(b.centroid)) > o_.merge_distance_m ||
-              std::abs(b.distance(a.centroid)) > o_.merge_distance_m)
+          const float near =
+              std::max(static_cast<float>(o_.merge_distance_m), 2 * (a.rms_m + b.rms_m));
+          if (std::abs(a.distance(b.centroid)) > near || std::abs(b.distance(a.centroid)) > near)
             continue;
           std::vector<int> both = merged(a.inliers, b.inliers);
           if (plane_detail::connected_parts(pts_, both, a.normal, tol).size() != 1) continue;

@@ -68,8 +68,10 @@ struct PlaneOptions {
   /// Planes.ClusterTolerance (m): inliers closer than this belong to one connected plane part;
   /// parts farther apart (in the plane) become separate planes.
   double cluster_tolerance_m = 0.2;
-  double merge_angle_deg = 5.0;    ///< Planes.MergeAngleDeg: near-duplicates differ less (deg)
-  double merge_distance_m = 0.05;  ///< Planes.MergeDistance: ...and their offsets less (m)
+  double merge_angle_deg = 5.0;  ///< Planes.MergeAngleDeg: near-duplicates differ less (deg)
+  /// Planes.MergeDistance: ...and their offsets less than this or than twice their combined rms
+  /// distance (layers of one noisy surface) (m)
+  double merge_distance_m = 0.05;
   /// Planes.Up: the up direction in the cloud's frame (any length; normalised here); zero =
   /// unknown, estimated from the planes. Maps built in the first camera frame (x right, y down,
   /// z forward) of a level camera have up = (0, -1, 0); the synthetic worlds have (0, 0, 1).
