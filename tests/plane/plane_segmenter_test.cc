@@ -198,8 +198,7 @@ TEST(PlaneSegmenter, NoisyPlaneFoundInLayersIsMergedIntoOne) {
   Rng rng(5);
   SyntheticCloud c;
   c.add_rectangle(V(0, 0, 0), V::UnitX(), V::UnitY(), 1.5f, 1.5f, 6000, 0.03f, rng);
-  PlaneOptions o = z_up();
-  o.merge_distance_m = 0.1;
+  PlaneOptions o = z_up();  // default MergeDistance 0.05 m: the layers' rms joins them
   const PlaneSegmentation s = PlaneSegmenter(o).segment(c.points);
   ASSERT_EQ(s.planes.size(), 1u);
   EXPECT_GT(s.planes[0].inliers.size(), 5700u);
