@@ -25,8 +25,9 @@ struct RoomCloud {
   V first_camera_up;  // -y of the first frame's camera, in the world
 };
 
-// Every 6th pixel of 5 frames spread over the sequence, in world coordinates.
-RoomCloud static_room_cloud() {
+// Every 6th pixel of 5 frames spread over the sequence, in world coordinates: the exact depth, or
+// the sensor's (Kinect noise model: sigma 1.2 mm at 0.4 m to 35 mm at 4.6 m, quantised, gaps).
+RoomCloud static_room_cloud(bool sensor_depth = false) {
   const sim::World world(sim::load_scenario(sim::resolve_scenario_path("static_room")));
   sim::Renderer renderer(world);
   const PinholeRgbd& cam = renderer.camera();
@@ -42,7 +43,9 @@ RoomCloud static_room_cloud() {
     const sim::RenderedFrame r = renderer.render(world, t, T_wc, static_cast<uint64_t>(i));
     for (int v = 0; v < r.depth_true_m.rows; v += 6)
       for (int u = 0; u < r.depth_true_m.cols; u += 6) {
-        const float z = r.depth_true_m.at<float>(v, u);
+        const float z = sensor_depth
+                            ? static_cast<float>(r.depth.at<uint16_t>(v, u) / r.depth_factor)
+                            : r.depth_true_m.at<float>(v, u);
         if (!(z > 0) || !std::isfinite(z)) continue;
         out.points.push_back((T_wc * cam.unproject(u, v, z)).cast<float>());
       }
@@ -57,7 +60,8 @@ struct Surface {
   PlaneLabel label;
 };
 
-void expect_room_planes(const RoomCloud& room, const PlaneSegmentation& seg) {
+void expect_room_planes(const RoomCloud& room, const PlaneSegmentation& seg,
+                        float min_inlier_fraction = 0.7f, float visible_band_m = 0.005f) {
   const float hx = static_cast<float>(room.size.x() / 2),
               hy = static_cast<float>(room.size.y() / 2);
   const float top = static_cast<float>(room.size.z());
@@ -72,7 +76,7 @@ void expect_room_planes(const RoomCloud& room, const PlaneSegmentation& seg) {
   int checked_walls = 0;
   for (const Surface& s : surfaces) {
     size_t visible = 0;
-    for (const V& p : room.points) visible += std::abs(s.normal.dot(p) + s.d) < 0.005f;
+    for (const V& p : room.points) visible += std::abs(s.normal.dot(p) + s.d) < visible_band_m;
     if (visible < room.points.size() / 50) continue;  // the camera hardly sees it
     checked_walls += s.label == PlaneLabel::Wall;
     bool found = false;
@@ -84,7 +88,7 @@ void expect_room_planes(const RoomCloud& room, const PlaneSegmentation& seg) {
         continue;
       found = true;
       EXPECT_EQ(p.label, s.label) << s.name << " labelled " << to_string(p.label);
-      EXPECT_GT(p.inliers.size(), visible * 7 / 10) << s.name;
+      EXPECT_GT(static_cast<float>(p.inliers.size()), min_inlier_fraction * visible) << s.name;
     }
     EXPECT_TRUE(found) << s.name << " (" << visible << " points) not found";
   }
@@ -112,6 +116,17 @@ TEST(StaticRoom, FloorAndVisibleWallsFoundAndLabelled) {
   ASSERT_TRUE(est.up_estimated);
   EXPECT_GT(est.up.z(), 0.9999f);
   expect_room_planes(room, est);
+}
+
+TEST(StaticRoom, WithSensorNoiseTheRoomPlanesAreStillFound) {
+  const RoomCloud room = static_room_cloud(true);
+  ASSERT_GT(room.points.size(), 15000u);
+  PlaneOptions o;
+  o.up = V::UnitZ();
+  const PlaneSegmentation seg = PlaneSegmenter(o).segment(room.points);
+  // Far surfaces are several centimetres thick (sigma above the 3 cm threshold at the far wall):
+  // count them within 5 cm and expect 40 % of that in their plane.
+  expect_room_planes(room, seg, 0.4f, 0.05f);
 }
 
 }  // namespace
