@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <fstream>
+#include <iterator>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <thread>
@@ -61,12 +63,28 @@ class TumSource : public FrameSource {
     }
     const SequenceEntry& e = seq_.entry(i_++);
     out.color = read_color_image(e.rgb_path);
-    cv::Mat d = cv::imread(e.depth_path, cv::IMREAD_UNCHANGED);
+    if (out.color.cols != cam_.width || out.color.rows != cam_.height)
+      throw Error(cat(e.rgb_path, ": image of ", out.color.cols, "x", out.color.rows,
+                      " differs from Camera.width/height ", cam_.width, "x", cam_.height));
+    out.depth_png.clear();
+    std::ifstream in(e.depth_path, std::ios::binary);
+    std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(in)),
+                               std::istreambuf_iterator<char>());
+    if (!in.good() && !in.eof()) throw Error(cat(e.depth_path, ": cannot read the depth image"));
+    cv::Mat d;
+    try {
+      if (!bytes.empty()) d = cv::imdecode(bytes, cv::IMREAD_UNCHANGED);
+    } catch (const cv::Exception&) {
+      d.release();
+    }
     if (d.empty()) throw Error(cat(e.depth_path, ": cannot read the depth image"));
     if (d.type() != CV_16UC1) throw Error(cat(e.depth_path, ": depth is not 16-bit, 1 channel"));
     if (d.size() != out.color.size())
       throw Error(cat(e.depth_path, ": depth and colour (", e.rgb_path, ") differ in size"));
     out.depth = d;
+    static const uint8_t kPng[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+    if (bytes.size() > 8 && std::equal(kPng, kPng + 8, bytes.begin()))
+      out.depth_png = std::move(bytes);
     const double shift = pass_ * pass_length_s_;
     out.t_color_s = e.t_rgb + shift;
     out.t_depth_s = e.t_depth + shift;
@@ -161,6 +179,7 @@ class OpenNi2Source : public FrameSource {
     out.t_color_s = double(c.getTimestamp()) * 1e-6;  // device clock, microseconds
     out.t_depth_s = double(d.getTimestamp()) * 1e-6;
     out.depth_index = d.getFrameIndex();
+    out.depth_png.clear();
     return true;
   }
   const PinholeRgbd& camera() const override { return cam_; }
@@ -256,34 +275,39 @@ CameraDriverNode::CameraDriverNode(std::shared_ptr<::lcm::LCM> lcm, const Camera
 
 bool CameraDriverNode::read_next() {
   if (o_.max_frames > 0 && int64_t(frames_published_) >= o_.max_frames) return false;
-  have_frame_ = source_->next(frame_);
-  return have_frame_;
+  return source_->next(frame_);
 }
 
-bool CameraDriverNode::publish_current() {
-  have_frame_ = false;
+void CameraDriverNode::prepare() {
   const DepthCheck v = detector_.check(frame_);
-  if ((v.repeated || v.stale) && o_.drop_suspect_depth) {
+  send_ = !((v.repeated || v.stale) && o_.drop_suspect_depth);
+  if (!send_) {
     ++frames_dropped_;
-    return true;
+    return;
   }
-  motionslam_lcm::rgbd_frame_t m{};
-  encode_images(frame_.color, frame_.depth, o_.encoding, m);
+  motionslam_lcm::rgbd_frame_t& m = msg_;
+  encode_images(frame_.color, frame_.depth, o_.encoding, m, &frame_.depth_png);
   set_intrinsics(source_->camera(), m);
-  m.utime = stamp();
-  m.depth_utime =
-      m.utime + static_cast<int64_t>(std::llround((frame_.t_depth_s - frame_.t_color_s) * 1e6));
-  m.seq = seq_++;
   m.depth_repeated = v.repeated;
   m.depth_stale = v.stale;
   m.repeated_count = static_cast<int32_t>(std::min<uint64_t>(detector_.suspect(), INT32_MAX));
-  if (publish(channels::kRgbdFrame, m)) ++frames_published_;
-  return true;
+}
+
+void CameraDriverNode::send() {
+  if (!send_) return;
+  send_ = false;
+  msg_.utime = stamp();
+  msg_.depth_utime =
+      msg_.utime + static_cast<int64_t>(std::llround((frame_.t_depth_s - frame_.t_color_s) * 1e6));
+  msg_.seq = seq_++;
+  if (publish(channels::kRgbdFrame, msg_)) ++frames_published_;
 }
 
 bool CameraDriverNode::step() {
   if (!read_next()) return false;
-  return publish_current();
+  prepare();
+  send();
+  return true;
 }
 
 void CameraDriverNode::run(const std::atomic<bool>& stop, double duration_s) {
@@ -295,8 +319,10 @@ void CameraDriverNode::run(const std::atomic<bool>& stop, double duration_s) {
   double anchor_t = 0;
   while (!stop.load() && now() < end) {
     if (!read_next()) break;
+    // Read, check and encode before the frame is due, so it goes out on time.
+    prepare();
     if (!source_->live()) {
-      // Publish at anchor + (t - t_anchor) / rate; sleep in slices to see the stop flag.
+      // Due at anchor + (t - t_anchor) / rate; sleep in slices to see the stop flag.
       if (!anchored) {
         anchored = true;
         anchor_clock = now();
@@ -313,7 +339,7 @@ void CameraDriverNode::run(const std::atomic<bool>& stop, double duration_s) {
         anchor_t = frame_.t_color_s;
       }
     }
-    publish_current();
+    send();
     if (progress_ && progress_period_ > 0 && now() >= next_progress) {
       progress_();
       next_progress = now() + progress_period_;

@@ -27,7 +27,7 @@ void set_intrinsics(const PinholeRgbd& cam, rgbd_frame_t& f) {
 }
 
 void encode_images(const cv::Mat& color, const cv::Mat& depth, const RgbdEncoding& e,
-                   rgbd_frame_t& f) {
+                   rgbd_frame_t& f, const std::vector<uint8_t>* depth_png) {
   if (color.type() != CV_8UC3) throw Error("RGBD_FRAME: colour must be 8-bit, 3 channels (BGR)");
   if (depth.type() != CV_16UC1) throw Error("RGBD_FRAME: depth must be 16-bit, 1 channel");
   if (color.size() != depth.size())
@@ -39,11 +39,16 @@ void encode_images(const cv::Mat& color, const cv::Mat& depth, const RgbdEncodin
     f.color_encoding = rgbd_frame_t::COLOR_JPEG;
     f.depth_encoding = rgbd_frame_t::DEPTH_PNG16;
     std::vector<uchar> c, d;
-    if (!cv::imencode(".jpg", color, c, {cv::IMWRITE_JPEG_QUALITY, e.jpeg_quality}) ||
-        !cv::imencode(".png", depth, d, {cv::IMWRITE_PNG_COMPRESSION, e.png_level}))
-      throw Error("RGBD_FRAME: JPEG/PNG encoding failed");
+    if (!cv::imencode(".jpg", color, c, {cv::IMWRITE_JPEG_QUALITY, e.jpeg_quality}))
+      throw Error("RGBD_FRAME: JPEG encoding failed");
     f.color.assign(c.begin(), c.end());
-    f.depth.assign(d.begin(), d.end());
+    if (depth_png && !depth_png->empty()) {
+      f.depth = *depth_png;
+    } else {
+      if (!cv::imencode(".png", depth, d, {cv::IMWRITE_PNG_COMPRESSION, e.png_level}))
+        throw Error("RGBD_FRAME: PNG encoding failed");
+      f.depth.assign(d.begin(), d.end());
+    }
   } else {
     f.color_encoding = rgbd_frame_t::COLOR_RAW_BGR8;
     f.depth_encoding = rgbd_frame_t::DEPTH_RAW_U16;

@@ -13,6 +13,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <opencv2/core.hpp>
 
@@ -33,6 +34,9 @@ struct CameraFrame {
   double t_color_s = 0;      ///< colour capture time (s, source clock)
   double t_depth_s = 0;      ///< depth capture time (s, same clock)
   int64_t depth_index = -1;  ///< device frame number of the depth image; -1 when unknown
+  /// The depth image already encoded as PNG-16 (a sequence's file), sent as is when compressing;
+  /// empty: encoded here.
+  std::vector<uint8_t> depth_png;
 };
 
 /// Where frames come from.
@@ -128,13 +132,17 @@ class CameraDriverNode : public Node {
   std::unique_ptr<FrameSource> source_;
   DepthRepeatDetector detector_;
   CameraFrame frame_;
-  bool have_frame_ = false;  // frame_ read ahead by run() for pacing
+  motionslam_lcm::rgbd_frame_t msg_;  // the prepared message of frame_
+  bool send_ = false;                 // msg_ is to be published (not dropped)
   int64_t seq_ = 0;
   uint64_t frames_published_ = 0, frames_dropped_ = 0;
   int64_t progress_period_ = 0;
   std::function<void()> progress_;
   bool read_next();
-  bool publish_current();
+  /// Checks and encodes frame_ into msg_ (or drops it).
+  void prepare();
+  /// Stamps msg_ with the time now and publishes it.
+  void send();
 };
 
 }  // namespace lcmio

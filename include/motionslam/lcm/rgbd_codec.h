@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include <opencv2/core.hpp>
 
@@ -23,9 +24,11 @@ struct RgbdEncoding {
 };
 
 /// Fills size, encodings and image bytes of `f` from `color` (CV_8UC3, BGR) and `depth`
-/// (CV_16UC1, same size). Throws Error for wrong types or sizes, or when encoding fails.
+/// (CV_16UC1, same size). `depth_png`, when given and compressing, is `depth` already encoded as
+/// PNG-16 and sent as is. Throws Error for wrong types or sizes, or when encoding fails.
 void encode_images(const cv::Mat& color, const cv::Mat& depth, const RgbdEncoding& e,
-                   motionslam_lcm::rgbd_frame_t& f);
+                   motionslam_lcm::rgbd_frame_t& f,
+                   const std::vector<uint8_t>* depth_png = nullptr);
 /// Fills the intrinsics and depth factor of `f` from `cam`.
 void set_intrinsics(const PinholeRgbd& cam, motionslam_lcm::rgbd_frame_t& f);
 
@@ -39,7 +42,8 @@ struct DecodedRgbd {
 /// undecodable JPEG/PNG, or an image of another size or type than the header says.
 bool decode_images(const motionslam_lcm::rgbd_frame_t& f, DecodedRgbd& out, std::string* why);
 
-/// 64-bit FNV-1a of the pixels of `m` (row by row): equal images hash equal.
+/// A 64-bit FNV-1a-style hash of the pixels of `m` (row by row, eight bytes at a step): equal
+/// images hash equal.
 uint64_t image_hash(const cv::Mat& m);
 
 }  // namespace motionslam::lcmio
