@@ -2,10 +2,14 @@
 #pragma once
 /// \file
 /// Multi-plane segmentation of a point cloud (the map's points, a back-projected depth image, any
-/// PLY) with PCL's sample consensus: repeatedly fit a plane (RANSAC) and remove its inliers until
-/// too few points remain or Planes.MaxPlanes is reached; every plane is refined by least squares on
-/// its inliers, split into spatially connected parts (two tables at the same height are two
-/// planes), and near-duplicates that touch are merged. Planes are labelled ground / wall /
+/// PLY) with PCL's sample consensus: repeatedly fit a plane and remove its inliers until too few
+/// points remain, a round finds nothing twice in a row, or Planes.MaxPlanes is reached. Each
+/// round, pcl::RandomSampleConsensus scores hypotheses on Planes.ScoringPoints random remaining
+/// points (2nd and 3rd sample within Planes.SampleRadius of the first); least squares refines the
+/// winner on all remaining points near it; its inliers split into spatially connected parts (two
+/// tables at the same height are two planes); parts that are strips of another plane it cuts
+/// through, or that do not stand out of the points around them (a slab through scattered points),
+/// are not planes. Touching near-duplicates merge at the end. Planes are labelled ground / wall /
 /// horizontal / unlabelled against an up direction that comes from the options (the camera
 /// mounting, Planes.Up) or is estimated from the planes found: the plane normal direction with the
 /// most inliers (the dominant horizontal plane), taken among the directions near Planes.UpHint
@@ -47,9 +51,9 @@ const char* to_string(PlaneLabel label);
 /// Which plane models RANSAC fits.
 enum class PlaneModel {
   Any,   ///< pcl::SampleConsensusModelPlane: planes of any orientation
-  Axis,  ///< with up known: SampleConsensusModelPerpendicularPlane (horizontal) and
-         ///< SampleConsensusModelParallelPlane (vertical), the better of the two each round;
-         ///< without up: as Any
+  Axis,  ///< with Planes.Up given: SampleConsensusModelPerpendicularPlane (horizontal) and
+         ///< SampleConsensusModelParallelPlane (vertical) within Planes.AngleToleranceDeg, the
+         ///< better of the two each round; without Planes.Up: as Any
 };
 
 /// Settings of the segmentation (section Planes.* of the settings file).
