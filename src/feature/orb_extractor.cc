@@ -293,22 +293,31 @@ OrbFeatures OrbExtractor::extract(const cv::Mat& image) const {
     detect(cv::Rect(min_x, min_y, w, h), opt_.ini_th_fast, candidates);
     std::vector<uint8_t> has_strong(static_cast<size_t>(n_rows * n_cols), 0);
     for (const cv::KeyPoint& k : candidates) has_strong[cell_index(k)] = 1;
-    for (int r = 0; r < n_rows; ++r)
-      for (int c = 0; c < n_cols; ++c) {
-        if (has_strong[r * n_cols + c] || opt_.min_th_fast == opt_.ini_th_fast) continue;
-        const int x0 = min_x + c * cw, y0 = min_y + r * ch;
-        const int x1 = std::min(max_x, x0 + cw), y1 = std::min(max_y, y0 + ch);
-        const cv::Rect region(
-            cv::Point(std::max(0, x0 - kFastMargin), std::max(0, y0 - kFastMargin)),
-            cv::Point(std::min(img.cols, x1 + kFastMargin), std::min(img.rows, y1 + kFastMargin)));
-        if (region.width < 7 || region.height < 7) continue;
-        std::vector<cv::KeyPoint> weak;
-        detect(region, opt_.min_th_fast, weak);
-        for (const cv::KeyPoint& k : weak)
-          if (k.pt.x >= x0 && k.pt.x < x1 && k.pt.y >= y0 && k.pt.y < y1 &&
-              cell_index(k) == r * n_cols + c)
-            candidates.push_back(k);
-      }
+    // Consecutive empty cells of a row are searched as one region (one FAST call per run).
+    if (opt_.min_th_fast != opt_.ini_th_fast)
+      for (int r = 0; r < n_rows; ++r)
+        for (int c0 = 0; c0 < n_cols;) {
+          if (has_strong[r * n_cols + c0]) {
+            ++c0;
+            continue;
+          }
+          int c1 = c0;
+          while (c1 + 1 < n_cols && !has_strong[r * n_cols + c1 + 1]) ++c1;
+          const int x0 = min_x + c0 * cw, y0 = min_y + r * ch;
+          const int x1 = std::min(max_x, min_x + (c1 + 1) * cw), y1 = std::min(max_y, y0 + ch);
+          c0 = c1 + 1;
+          const cv::Rect region(
+              cv::Point(std::max(0, x0 - kFastMargin), std::max(0, y0 - kFastMargin)),
+              cv::Point(std::min(img.cols, x1 + kFastMargin),
+                        std::min(img.rows, y1 + kFastMargin)));
+          if (region.width < 7 || region.height < 7) continue;
+          std::vector<cv::KeyPoint> weak;
+          detect(region, opt_.min_th_fast, weak);
+          for (const cv::KeyPoint& k : weak)
+            if (k.pt.x >= x0 && k.pt.x < x1 && k.pt.y >= y0 && k.pt.y < y1 &&
+                !has_strong[cell_index(k)])
+              candidates.push_back(k);
+        }
     std::vector<cv::KeyPoint> kept =
         distribute(candidates, static_cast<float>(min_x), static_cast<float>(min_y),
                    static_cast<float>(max_x), static_cast<float>(max_y), per_level_[level]);
