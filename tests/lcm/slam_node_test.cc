@@ -1,0 +1,402 @@
+// Copyright (c) 2026, the motionslam developers. BSD-3-Clause.
+// slam_node's node over memq:// with a fake SLAM backend: a pose and a follow target (without
+// target: none is invented) per processed frame, newest-only frames with the dropped ones counted,
+// malformed frames (truncated, garbage, absurd array lengths, bad headers, undecodable images)
+// counted and skipped, one map-points request outstanding (answer by seq, stale answers, timeout),
+// obstacle_ahead from a planes answer, the mobile-object hook, and the worker thread under load.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <thread>
+
+#include "lcm_test_support.h"
+#include "motionslam/core/error.h"
+#include "motionslam/lcm/channels.h"
+#include "motionslam/lcm/slam_node.h"
+#include "motionslam_lcm/follow_target_t.hpp"
+#include "motionslam_lcm/map_points_t.hpp"
+#include "motionslam_lcm/slam_pose_t.hpp"
+
+namespace motionslam::lcmio {
+namespace {
+
+using motionslam_lcm::follow_target_t;
+using motionslam_lcm::map_points_t;
+using motionslam_lcm::mobile_objects_t;
+using motionslam_lcm::planes_t;
+using motionslam_lcm::rgbd_frame_t;
+using motionslam_lcm::slam_pose_t;
+using testing::encoded;
+using testing::ManualClock;
+using testing::publish_bytes;
+using testing::Recorder;
+
+/// Poses along +z (camera forward), a keyframe on frame 0 and every 3rd; a fixed map.
+struct FakeBackend : SlamBackend {
+  std::atomic<int> calls{0};
+  int delay_ms = 0;
+  std::vector<Eigen::Vector3f> points;
+  SlamFrame track(const DecodedRgbd& im, const PinholeRgbd& cam, double) override {
+    if (cam.width != im.color.cols) throw Error("size");
+    if (cam.fx == 77) throw Error("refused");  // a frame the backend cannot use
+    if (delay_ms) std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms));
+    const int k = calls++;
+    SlamFrame f;
+    f.has_pose = true;
+    f.T_wc = SE3(Eigen::Quaterniond::Identity(), Vec3(0, 0, 0.1 * k));
+    f.state = slam_pose_t::STATE_OK;
+    f.inliers = 100 + k;
+    f.map_changed = k % 3 == 0;
+    f.tracking_ms = 5;
+    return f;
+  }
+  std::vector<Eigen::Vector3f> map_points() override { return points; }
+};
+
+rgbd_frame_t frame(int64_t seq, int w = 32, int h = 24) {
+  rgbd_frame_t f{};
+  cv::Mat color(h, w, CV_8UC3, cv::Scalar(10, 20, 30)), depth(h, w, CV_16UC1, cv::Scalar(5000));
+  RgbdEncoding e;
+  e.compress = false;
+  encode_images(color, depth, e, f);
+  f.fx = f.fy = 30;
+  f.cx = w / 2.0;
+  f.cy = h / 2.0;
+  f.depth_factor = 5000;
+  f.seq = seq;
+  f.utime = 1000000 + seq * 33333;
+  f.depth_utime = f.utime;
+  return f;
+}
+
+void deliver(::lcm::LCM& lc) {
+  while (lc.handleTimeout(0) > 0) {
+  }
+}
+
+SlamNodeOptions quick_options() {
+  SlamNodeOptions o;
+  o.map_min_interval_s = 0;
+  o.map_request_timeout_s = 2;
+  return o;
+}
+
+struct Fixture {
+  std::shared_ptr<::lcm::LCM> lc = connect("memq://");
+  ManualClock clock;
+  FakeBackend* backend = nullptr;
+  std::unique_ptr<SlamNode> node;
+  Recorder<slam_pose_t> poses{*lc, channels::kSlamPose};
+  Recorder<follow_target_t> targets{*lc, channels::kFollowTarget};
+  Recorder<map_points_t> requests{*lc, channels::kSlamMapPoints};
+  Recorder<mobile_objects_t> objects{*lc, channels::kMobileObjects};
+  explicit Fixture(const SlamNodeOptions& o = quick_options()) {
+    auto b = std::make_unique<FakeBackend>();
+    backend = b.get();
+    node = std::make_unique<SlamNode>(lc, o, std::move(b), clock, clock);
+  }
+  void send(const rgbd_frame_t& f) { lc->publish(channels::kRgbdFrame, &f); }
+  void answer(int64_t seq, std::vector<motionslam_lcm::plane_t> planes = {}) {
+    planes_t a{};
+    a.seq = seq;
+    a.n_planes = int32_t(planes.size());
+    a.planes = std::move(planes);
+    lc->publish(channels::kSlamPlanes, &a);
+  }
+};
+
+TEST(LcmSlamNode, PoseAndTargetWithoutTargetForEveryFrame) {
+  Fixture fx;
+  for (int i = 0; i < 3; ++i) {
+    fx.send(frame(i));
+    deliver(*fx.lc);
+    EXPECT_TRUE(fx.node->process_next(0));
+  }
+  EXPECT_FALSE(fx.node->process_next(0));  // nothing waiting
+  deliver(*fx.lc);
+  ASSERT_EQ(fx.poses.got.size(), 3u);
+  ASSERT_EQ(fx.targets.got.size(), 3u);
+  for (int i = 0; i < 3; ++i) {
+    const slam_pose_t& p = fx.poses.got[size_t(i)];
+    EXPECT_EQ(p.frame_seq, i);
+    EXPECT_EQ(p.utime, frame(i).utime);
+    EXPECT_EQ(p.state, +slam_pose_t::STATE_OK);
+    EXPECT_NEAR(p.position[2], 0.1 * i, 1e-12);
+    EXPECT_DOUBLE_EQ(p.orientation[0], 1);
+    EXPECT_FLOAT_EQ(p.tracking_ms, 5);
+    EXPECT_EQ(p.frames_dropped, 0);
+    const follow_target_t& t = fx.targets.got[size_t(i)];
+    EXPECT_EQ(t.utime, frame(i).utime);
+    EXPECT_FALSE(t.has_target);  // no mobile-object tracker: no target invented
+    EXPECT_EQ(t.target_id, -1);
+    EXPECT_FALSE(t.obstacle_ahead);  // no planes yet
+  }
+  EXPECT_TRUE(fx.objects.got.empty());  // MOBILE_OBJECTS only with a tracker hook
+  EXPECT_EQ(fx.node->stats().frames_processed, 3u);
+}
+
+TEST(LcmSlamNode, KeepsOnlyTheNewestFrameAndCountsTheDropped) {
+  Fixture fx;
+  for (int i = 0; i < 5; ++i) fx.send(frame(i));
+  deliver(*fx.lc);
+  EXPECT_TRUE(fx.node->process_next(0));
+  EXPECT_FALSE(fx.node->process_next(0));
+  deliver(*fx.lc);
+  ASSERT_EQ(fx.poses.got.size(), 1u);
+  EXPECT_EQ(fx.poses.got[0].frame_seq, 4);
+  EXPECT_EQ(fx.poses.got[0].frames_dropped, 4);
+  const SlamNodeStats s = fx.node->stats();
+  EXPECT_EQ(s.frames_received, 5u);
+  EXPECT_EQ(s.frames_dropped, 4u);
+  EXPECT_EQ(s.frames_processed, 1u);
+}
+
+TEST(LcmSlamNode, MalformedFramesAreCountedAndSkipped) {
+  Fixture fx;
+  const rgbd_frame_t good = frame(0);
+  std::vector<uint8_t> bytes = encoded(good);
+  publish_bytes(*fx.lc, channels::kRgbdFrame, encoded(good, 100));               // truncated
+  publish_bytes(*fx.lc, channels::kRgbdFrame, std::vector<uint8_t>(300, 0x5a));  // garbage
+  publish_bytes(*fx.lc, channels::kRgbdFrame, {});                               // empty
+  // color_size (offset 88) claims 2 GB: refused before any allocation.
+  std::vector<uint8_t> huge = bytes;
+  huge[88] = 0x7f, huge[89] = 0xff, huge[90] = 0xff, huge[91] = 0xf0;
+  publish_bytes(*fx.lc, channels::kRgbdFrame, huge);
+  std::vector<uint8_t> negative = bytes;
+  negative[88] = 0xff;  // color_size < 0
+  publish_bytes(*fx.lc, channels::kRgbdFrame, negative);
+  rgbd_frame_t f = good;
+  f.width = 33;  // raw colour no longer width x height x 3
+  fx.send(f);
+  f = good;
+  f.color_encoding = 9;
+  fx.send(f);
+  f = good;
+  f.fx = NAN;
+  fx.send(f);
+  f = good;
+  f.width = 0;
+  fx.send(f);
+  deliver(*fx.lc);
+  EXPECT_EQ(fx.node->stats().frames_received, 0u);
+  EXPECT_EQ(fx.node->stats_line().find("RGBD_FRAME 9 received (9 malformed)") != std::string::npos,
+            true)
+      << fx.node->stats_line();
+  // Well-formed header, undecodable JPEG: taken, then counted on the worker; no pose.
+  f = good;
+  f.color_encoding = rgbd_frame_t::COLOR_JPEG;
+  f.color.assign(50, 0x11);
+  f.color_size = 50;
+  fx.send(f);
+  deliver(*fx.lc);
+  EXPECT_TRUE(fx.node->process_next(0));
+  f = good;
+  f.fx = 77;  // the backend refuses it
+  fx.send(f);
+  deliver(*fx.lc);
+  EXPECT_TRUE(fx.node->process_next(0));
+  fx.send(good);  // and a good frame still goes through
+  deliver(*fx.lc);
+  EXPECT_TRUE(fx.node->process_next(0));
+  deliver(*fx.lc);
+  EXPECT_EQ(fx.node->stats().frames_undecodable, 1u);
+  EXPECT_EQ(fx.node->stats().frames_refused, 1u);
+  ASSERT_EQ(fx.poses.got.size(), 1u);
+  EXPECT_EQ(fx.poses.got[0].frame_seq, 0);
+}
+
+TEST(LcmSlamNode, OneMapRequestOutstandingAnsweredBySeq) {
+  Fixture fx;
+  fx.backend->points = {{0, 0, 1}, {1, 0, 1}, {0, 1, 1}};
+  auto step = [&](int i) {
+    fx.send(frame(i));
+    deliver(*fx.lc);
+    ASSERT_TRUE(fx.node->process_next(0));
+    deliver(*fx.lc);
+    fx.clock.advance_s(0.033);
+  };
+  step(0);  // keyframe: request 1
+  ASSERT_EQ(fx.requests.got.size(), 1u);
+  EXPECT_EQ(fx.requests.got[0].seq, 1);
+  EXPECT_EQ(fx.requests.got[0].n, 3);
+  EXPECT_FLOAT_EQ(fx.requests.got[0].xyz[1][0], 1.0f);
+  EXPECT_EQ(fx.node->outstanding_request(), 1);
+  for (int i = 1; i <= 6; ++i) step(i);  // keyframes 3 and 6 wait: request 1 is outstanding
+  EXPECT_EQ(fx.requests.got.size(), 1u);
+  EXPECT_EQ(fx.poses.got.size(), 7u);  // tracking went on meanwhile
+  fx.answer(99);                       // not the answer we wait for
+  deliver(*fx.lc);
+  EXPECT_EQ(fx.node->stats().stale_answers, 1u);
+  EXPECT_EQ(fx.node->outstanding_request(), 1);
+  fx.answer(1);
+  deliver(*fx.lc);
+  EXPECT_EQ(fx.node->outstanding_request(), -1);
+  EXPECT_EQ(fx.node->stats().map_answers, 1u);
+  step(7);  // the map changed meanwhile: the next request goes out now
+  ASSERT_EQ(fx.requests.got.size(), 2u);
+  EXPECT_EQ(fx.requests.got[1].seq, 2);
+  // No answer: after the timeout the request no longer blocks.
+  fx.clock.advance_s(2.5);
+  step(8);
+  step(9);  // keyframe
+  ASSERT_EQ(fx.requests.got.size(), 3u);
+  EXPECT_EQ(fx.requests.got[2].seq, 3);
+  EXPECT_EQ(fx.node->stats().map_timeouts, 1u);
+  fx.answer(2);  // the late answer to the timed-out request
+  deliver(*fx.lc);
+  EXPECT_EQ(fx.node->stats().stale_answers, 2u);
+  EXPECT_EQ(fx.node->outstanding_request(), 3);
+}
+
+TEST(LcmSlamNode, MinimumIntervalBetweenRequests) {
+  SlamNodeOptions o = quick_options();
+  o.map_min_interval_s = 1.0;
+  Fixture fx(o);
+  fx.send(frame(0));
+  deliver(*fx.lc);
+  fx.node->process_next(0);
+  deliver(*fx.lc);
+  fx.answer(1);
+  deliver(*fx.lc);
+  for (int i = 1; i <= 3; ++i) {  // keyframe 3 comes 0.1 s later: too soon
+    fx.clock.advance_s(0.033);
+    fx.send(frame(i));
+    deliver(*fx.lc);
+    fx.node->process_next(0);
+  }
+  deliver(*fx.lc);
+  EXPECT_EQ(fx.requests.got.size(), 1u);
+  fx.clock.advance_s(1.0);
+  fx.node->process_next(0);  // no frame, but the dirty map is sent once the interval passed
+  deliver(*fx.lc);
+  EXPECT_EQ(fx.requests.got.size(), 2u);
+}
+
+motionslam_lcm::plane_t plane_msg(std::vector<int32_t> inliers, int8_t label) {
+  motionslam_lcm::plane_t p{};
+  p.normal[1] = -1;
+  p.d = 0.2f;
+  p.label = label;
+  p.n_inliers = int32_t(inliers.size());
+  p.inlier_indices = std::move(inliers);
+  return p;
+}
+
+TEST(LcmSlamNode, ObstacleAheadFromThePlanesAnswer) {
+  Fixture fx;
+  // World = first camera frame (y down); the camera is 0.2 m above the ground (y = +0.2).
+  std::vector<Eigen::Vector3f> pts;
+  std::vector<int32_t> ground;
+  for (int i = 0; i < 40; ++i) {
+    ground.push_back(int32_t(pts.size()));
+    pts.emplace_back(-1.0f + 0.05f * i, 0.2f, 0.2f + 0.05f * i);
+  }
+  for (int i = 0; i < 8; ++i) pts.emplace_back(0.01f * i, 0.05f, 0.6f);  // 15 cm high, 0.6 m ahead
+  fx.backend->points = pts;
+  fx.send(frame(0));
+  deliver(*fx.lc);
+  fx.node->process_next(0);
+  deliver(*fx.lc);
+  ASSERT_EQ(fx.requests.got.size(), 1u);
+  EXPECT_FALSE(fx.targets.got.back().obstacle_ahead);
+  // An answer with an inlier index outside the request is refused (malformed).
+  fx.answer(1, {plane_msg({0, 1, 5000}, motionslam_lcm::plane_t::LABEL_GROUND)});
+  deliver(*fx.lc);
+  EXPECT_EQ(fx.node->outstanding_request(), 1);
+  EXPECT_EQ(fx.node->malformed_total(), 1u);
+  fx.answer(1, {plane_msg(ground, motionslam_lcm::plane_t::LABEL_GROUND)});
+  deliver(*fx.lc);
+  EXPECT_EQ(fx.node->outstanding_request(), -1);
+  fx.send(frame(1));  // camera at z = 0.1: the points are 0.5 m ahead, inside the corridor
+  deliver(*fx.lc);
+  fx.node->process_next(0);
+  deliver(*fx.lc);
+  EXPECT_TRUE(fx.targets.got.back().obstacle_ahead);
+  EXPECT_FALSE(fx.targets.got.back().has_target);
+  EXPECT_EQ(fx.node->stats().obstacle_frames, 1u);
+  // Once the answer is older than Lcm.Slam.ObstacleMaxAgeS it no longer counts.
+  fx.clock.advance_s(6);
+  fx.send(frame(2));
+  deliver(*fx.lc);
+  fx.node->process_next(0);
+  deliver(*fx.lc);
+  EXPECT_FALSE(fx.targets.got.back().obstacle_ahead);
+}
+
+TEST(LcmSlamNode, MobileObjectHookGivesTheTargetInTheRobotFrame) {
+  Fixture fx;
+  fx.node->set_mobile_object_hook([](const SlamFrame& f, int64_t) {
+    MobileObjects mo;
+    motionslam_lcm::mobile_object_t o{};
+    o.id = 7;
+    // 1 m in front of the first camera, on the ground; walking to the camera's right (+x).
+    o.position[0] = 0, o.position[1] = 0.2, o.position[2] = 1.0 + f.T_wc.translation().z() * 0;
+    o.velocity[0] = 0.3;
+    o.n_points = 20;
+    mo.objects.push_back(o);
+    mo.follow = 0;
+    return mo;
+  });
+  fx.send(frame(0));
+  deliver(*fx.lc);
+  fx.node->process_next(0);
+  deliver(*fx.lc);
+  ASSERT_EQ(fx.objects.got.size(), 1u);
+  EXPECT_EQ(fx.objects.got[0].n, 1);
+  ASSERT_EQ(fx.targets.got.size(), 1u);
+  const follow_target_t& t = fx.targets.got[0];
+  EXPECT_TRUE(t.has_target);
+  EXPECT_EQ(t.target_id, 7);
+  EXPECT_NEAR(t.x, 1.0, 1e-5);  // forward
+  EXPECT_NEAR(t.y, 0.0, 1e-5);
+  EXPECT_NEAR(t.angle, 0.0, 1e-5);
+  EXPECT_NEAR(t.vx, 0.0, 1e-5);
+  EXPECT_NEAR(t.vy, -0.3, 1e-5);  // camera right = robot -y
+}
+
+TEST(LcmSlamNode, WorkerThreadTakesTheNewestWhenBehind) {
+  auto lc = connect("memq://");
+  auto b = std::make_unique<FakeBackend>();
+  b->delay_ms = 15;  // slower than the frames come
+  FakeBackend* backend = b.get();
+  SlamNode node(lc, quick_options(), std::move(b));
+  Recorder<slam_pose_t> poses(*lc, channels::kSlamPose);
+  std::atomic<bool> stop{false};
+  std::thread lcm_thread([&] { node.run(stop, 30.0); });
+  const int n = 100;
+  for (int i = 0; i < n; ++i) {
+    const rgbd_frame_t f = frame(i);
+    lc->publish(channels::kRgbdFrame, &f);
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  stop = true;
+  lcm_thread.join();
+  const SlamNodeStats s = node.stats();
+  EXPECT_EQ(s.frames_received, uint64_t(n));
+  EXPECT_EQ(s.frames_processed + s.frames_dropped, uint64_t(n));
+  EXPECT_EQ(s.frames_processed, uint64_t(backend->calls.load()));
+  EXPECT_GT(s.frames_dropped, 0u);  // 15 ms a frame against one every ~2 ms
+  EXPECT_GT(s.frames_processed, 1u);
+  // Nothing was processed twice or out of order.
+  deliver(*lc);
+  EXPECT_EQ(poses.got.size(), s.frames_processed);
+  for (size_t i = 1; i < poses.got.size(); ++i)
+    EXPECT_GT(poses.got[i].frame_seq, poses.got[i - 1].frame_seq);
+}
+
+TEST(LcmSlamNode, RobotFrameOfALevelCamera) {
+  const Eigen::Isometry3f T_wr = robot_pose_from_camera(SE3(), 0.2);
+  // Robot origin on the ground below the camera (+y down); robot x = camera z, y = -x, z = -y.
+  EXPECT_TRUE(T_wr.translation().isApprox(Eigen::Vector3f(0, 0.2f, 0)));
+  EXPECT_TRUE((T_wr.linear() * Eigen::Vector3f::UnitX()).isApprox(Eigen::Vector3f::UnitZ()));
+  EXPECT_TRUE((T_wr.linear() * Eigen::Vector3f::UnitY()).isApprox(-Eigen::Vector3f::UnitX()));
+  EXPECT_TRUE((T_wr.linear() * Eigen::Vector3f::UnitZ()).isApprox(-Eigen::Vector3f::UnitY()));
+  SlamNodeOptions o;
+  o.map_request_timeout_s = 0;
+  EXPECT_THROW(o.validate(), Error);
+}
+
+}  // namespace
+}  // namespace motionslam::lcmio
