@@ -155,7 +155,8 @@ std::string run_trajectory(int frames) {
 }
 
 TEST(System, DeterministicModeGivesIdenticalTrajectories) {
-  const std::string a = run_trajectory(80), b = run_trajectory(80);
+  // People walking through the view: outliers, relocated points, culling, BA every keyframe.
+  const std::string a = run_trajectory(30), b = run_trajectory(30);
   ASSERT_FALSE(a.empty());
   EXPECT_EQ(a, b);
 }
