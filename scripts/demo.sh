@@ -4,8 +4,9 @@
 # scripts/demo.sh [--scenario NAME] [--frames N] [--seed S] [--out DIR]
 #
 # Installs what is missing, builds the programs (Release, build/), generates the built-in
-# synthetic dynamic sequence (default: walking_xyz, 300 frames) into build/demo/NAME and prints
-# its ground-truth summary. Idempotent.
+# synthetic dynamic sequence (default: walking_xyz, 300 frames) into build/demo/NAME, runs
+# rgbd_slam on it (deterministic mode; no keypoint filter yet, so the walking people are
+# tracked as if static) and prints the ATE / RPE. Results in build/demo/NAME-slam. Idempotent.
 set -euo pipefail
 
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -19,7 +20,7 @@ while (($#)); do
     --frames) frames=$2; shift ;;
     --seed) seed=$2; shift ;;
     --out) out=$2; shift ;;
-    -h | --help) sed -n '4,9p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h | --help) sed -n '4,10p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "demo.sh: unknown argument $1 (see --help)" >&2; exit 2 ;;
   esac
   shift
@@ -33,10 +34,14 @@ fi
 
 "$root/scripts/setup_deps.sh" "$root/build"
 cmake -S "$root" -B "$root/build" -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
-cmake --build "$root/build" --target make_sequence evaluate -j "$(nproc 2>/dev/null || echo 2)"
+cmake --build "$root/build" --target make_sequence evaluate rgbd_slam -j "$(nproc 2>/dev/null || echo 2)"
 
 echo "demo: generating synthetic sequence '$scenario' ($frames frames, seed $seed) into $out"
 "$root/build/bin/make_sequence" --scenario "$scenario_file" --out "$out" --frames "$frames" --seed "$seed"
 echo
-echo "demo: sequence ready in $out (TUM layout: rgb/ depth/ rgb.txt depth.txt associations.txt"
-echo "      groundtruth.txt settings.yaml; ground truth in gt/, simulated perception in perception/)"
+echo
+echo "demo: rgbd_slam on $out (unfiltered)"
+"$root/build/bin/rgbd_slam" --settings "$out/settings.yaml" --sequence "$out" --out "$out-slam" \
+  --deterministic
+echo
+echo "demo: trajectories, map.ply, timings.json, ate.json and trajectory.png in $out-slam"

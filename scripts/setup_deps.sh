@@ -20,7 +20,7 @@ packages=(
   libpcl-dev libflann-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   default-jdk-headless libjchart2d-java
-  iproute2 python3-venv
+  iproute2 python3-venv time
 )
 python_packages=(evo==1.38.1)
 
