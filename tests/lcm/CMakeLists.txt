@@ -10,6 +10,12 @@ if(TARGET motionslam::lcm)
   if(TARGET motionslam::lcm_slam)
     motionslam_add_test(lcm slam_node LABEL unit LIBS motionslam::lcm_slam opencv_imgcodecs)
     motionslam_add_test(lcm plane_node LABEL unit LIBS motionslam::lcm_slam)
+    # A listener for the pipeline test: counts and latencies (not a test by itself).
+    add_executable(lcm_pipeline_probe pipeline_probe.cc)
+    target_link_libraries(lcm_pipeline_probe PRIVATE motionslam::lcm)
+    target_compile_options(lcm_pipeline_probe PRIVATE ${MOTIONSLAM_WARNINGS})
+    set_target_properties(lcm_pipeline_probe PROPERTIES RUNTIME_OUTPUT_DIRECTORY
+                                                        ${PROJECT_BINARY_DIR}/tests)
   endif()
   if(TARGET mbot_sim AND TARGET mbot_follower)
     motionslam_add_test(lcm multiprocess LABEL integration LIBS motionslam::core TIMEOUT 120)

@@ -1,0 +1,164 @@
+#!/usr/bin/env bash
+# Copyright (c) 2026, the motionslam developers. BSD-3-Clause.
+#
+# scripts/run_pipeline.sh [options]
+#
+# Starts the whole LCM pipeline and records it with lcm-logger:
+#   camera_driver (a TUM-layout sequence) -> slam_node -> plane_node -> mbot_follower -> mbot_sim
+# or, with --sim-camera, mbot_sim renders the robot camera itself (the closed camera loop; no
+# camera_driver). Every program's output goes to OUT/<program>.log, the recording to
+# OUT/pipeline.lcmlog (renamed from pipeline.lcmlog.part once the logger has closed it).
+#
+# Options:
+#   --sequence DIR    TUM-layout folder for camera_driver (e.g. from make_sequence)
+#   --sim-camera      no camera_driver: mbot_sim --perception camera
+#   --settings FILE   settings for every program (camera_driver needs Camera.*; default
+#                     DIR/settings.yaml when the sequence has one)
+#   --set KEY=VALUE   passed to every program (repeatable)
+#   --duration S      stop everything after S seconds (default: when camera_driver ends, or 60)
+#   --rate X          camera_driver replay speed (default 1)
+#   --loop            camera_driver starts the sequence over (needs --duration or Ctrl-C)
+#   --netns           run everything inside a private network namespace (unshare -n; loopback
+#                     only, multicast routed to it): nothing leaves the namespace
+#   --url URL         LCM provider (default udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304)
+#   --bin DIR         the programs (default build/bin)
+#   --out DIR         logs and recording (default pipeline-<date>)
+#   --no-log          no lcm-logger
+#   --also CMD        one more command to run alongside (same namespace, stopped like the others)
+#
+# Prints "alive <program> 1|0" and "rc <program> N" for every program at the end, and exits
+# non-zero when a program died before the end or exited with an error.
+set -u
+
+root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+bin=$root/build/bin
+url='udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304'
+sequence="" sim_camera=0 settings="" duration="" rate=1 loop=0 netns=0 out="" log=1 also=""
+sets=()
+orig_args=("$@")
+
+usage() { sed -n '3,30p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
+die() { echo "run_pipeline: error: $*" >&2; exit 2; }
+
+while (($#)); do
+  case $1 in
+    --sequence) sequence=${2:?--sequence needs a folder}; shift ;;
+    --sim-camera) sim_camera=1 ;;
+    --settings) settings=${2:?--settings needs a file}; shift ;;
+    --set) sets+=(--set "${2:?--set needs KEY=VALUE}"); shift ;;
+    --duration) duration=${2:?--duration needs seconds}; shift ;;
+    --rate) rate=${2:?--rate needs a factor}; shift ;;
+    --loop) loop=1 ;;
+    --netns) netns=1 ;;
+    --in-netns) netns=2 ;;  # internal: already inside the namespace
+    --url) url=${2:?--url needs a URL}; shift ;;
+    --bin) bin=${2:?--bin needs a folder}; shift ;;
+    --out) out=${2:?--out needs a folder}; shift ;;
+    --no-log) log=0 ;;
+    --also) also=${2:?--also needs a command}; shift ;;
+    -h|--help) usage; exit 0 ;;
+    *) die "unknown option $1 (see --help)" ;;
+  esac
+  shift
+done
+
+[[ -n $sequence || $sim_camera = 1 ]] || die "give --sequence DIR or --sim-camera"
+[[ -n $sequence && $sim_camera = 1 ]] && die "--sequence and --sim-camera exclude each other"
+[[ -z $sequence || -d $sequence ]] || die "no sequence folder $sequence"
+if [[ -z $settings && -n $sequence && -f $sequence/settings.yaml ]]; then
+  settings=$sequence/settings.yaml
+fi
+[[ -z $settings || -f $settings ]] || die "no settings file $settings"
+for p in slam_node plane_node mbot_follower mbot_sim; do
+  [[ -x $bin/$p ]] || die "$bin/$p not built (cmake --build build)"
+done
+[[ $sim_camera = 1 || -x $bin/camera_driver ]] || die "$bin/camera_driver not built"
+[[ $loop = 0 || -n $duration ]] || echo "run_pipeline: --loop without --duration: stop with Ctrl-C"
+((log == 0)) || command -v lcm-logger >/dev/null || die "lcm-logger not found (liblcm-bin)"
+[[ -n $out ]] || out=pipeline-$(date +%Y%m%d-%H%M%S)
+
+if ((netns == 1)); then
+  # Re-run this script inside a new network namespace (root: unshare -n; else a user namespace).
+  command -v unshare >/dev/null || die "unshare not found (util-linux)"
+  if [[ $(id -u) = 0 ]]; then ns=(unshare -n); else ns=(unshare -rn); fi
+  exec "${ns[@]}" bash "${BASH_SOURCE[0]}" "${orig_args[@]/#--netns/--in-netns}"
+fi
+if ((netns == 2)); then
+  [[ $(ip -o link | wc -l) = 1 ]] || die "--in-netns: this is not a fresh network namespace"
+  ip link set lo up && ip route add 224.0.0.0/4 dev lo || die "cannot set up loopback multicast"
+fi
+
+mkdir -p "$out" || die "cannot create $out"
+common=(--lcm-url "$url")
+[[ -n $settings ]] && common+=(--settings "$settings")
+common+=("${sets[@]}")
+
+names=() pids=()
+start() {  # start NAME CMD...: in the background, output to OUT/NAME.log
+  local name=$1; shift
+  "$@" >"$out/$name.log" 2>&1 &
+  names+=("$name"); pids+=($!)
+}
+
+stop_all() {
+  local i
+  for ((i = ${#pids[@]} - 1; i >= 0; i--)); do kill -TERM "${pids[i]}" 2>/dev/null; done
+}
+trap 'echo "run_pipeline: stopping"; stopping=1; stop_all' INT TERM
+stopping=0
+
+if ((log)); then
+  start lcm-logger lcm-logger --lcm-url="$url" -f "$out/pipeline.lcmlog.part"
+fi
+[[ -n $also ]] && start also bash -c "exec $also"
+start plane_node "$bin/plane_node" "${common[@]}" --stats-interval 5
+start slam_node "$bin/slam_node" "${common[@]}" --stats-interval 5
+start mbot_follower "$bin/mbot_follower" "${common[@]}" --stats-interval 5
+if ((sim_camera)); then
+  start mbot_sim "$bin/mbot_sim" "${common[@]}" --perception camera --stats-interval 5
+else
+  start mbot_sim "$bin/mbot_sim" "${common[@]}" --perception none --stats-interval 5
+fi
+sleep 1  # let the subscribers come up before the first frame
+camera_pid=""
+if ((!sim_camera)); then
+  cam=("$bin/camera_driver" "${common[@]}" --rate "$rate" "$sequence")
+  ((loop)) && cam+=(--loop)
+  start camera_driver "${cam[@]}"
+  camera_pid=${pids[-1]}
+fi
+
+# Run until --duration, or until the camera driver has published its sequence.
+t0=$SECONDS
+limit=${duration:-60}
+[[ -z $duration && -n $camera_pid ]] && limit=1000000000
+while ((!stopping)); do
+  if [[ -n $camera_pid && -z $duration ]] && ! kill -0 "$camera_pid" 2>/dev/null; then
+    sleep 2  # the last frames through SLAM, the last answer from plane_node
+    break
+  fi
+  ((SECONDS - t0 >= limit)) && break
+  sleep 0.2
+done
+
+status=0
+declare -A alive
+for i in "${!pids[@]}"; do
+  if kill -0 "${pids[i]}" 2>/dev/null; then alive[${names[i]}]=1; else alive[${names[i]}]=0; fi
+done
+stop_all
+for i in "${!pids[@]}"; do
+  wait "${pids[i]}"
+  rc=$?
+  n=${names[i]}
+  echo "alive $n ${alive[$n]}"
+  echo "rc $n $rc"
+  # camera_driver may end on its own (end of the sequence); everything else must run to the end.
+  if [[ $n != camera_driver && ${alive[$n]} = 0 && $stopping = 0 ]]; then status=1; fi
+  if ((rc != 0)); then status=1; fi
+done
+if ((log)) && [[ -f $out/pipeline.lcmlog.part ]]; then
+  mv -f "$out/pipeline.lcmlog.part" "$out/pipeline.lcmlog" && echo "recording $out/pipeline.lcmlog"
+fi
+echo "logs $out"
+exit $status

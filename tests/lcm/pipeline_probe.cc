@@ -1,0 +1,113 @@
+// Copyright (c) 2026, the motionslam developers. BSD-3-Clause.
+// pipeline_probe: a listener for the multi-process pipeline test and the latency figure. Counts
+// the pipeline's channels and, at SIGINT/SIGTERM (or --duration), prints one "key value" per
+// line: frames, frames with a pose, planes answers matching requests, motor commands, and the
+// latency from RGBD_FRAME publish (its utime, wall clock) to the SLAM_POSE / FOLLOW_TARGET of
+// that frame as received here, next to slam_node's tracking time of those frames.
+#include <algorithm>
+#include <cstdio>
+#include <set>
+#include <vector>
+
+#include "motionslam/core/cli.h"
+#include "motionslam/lcm/channels.h"
+#include "motionslam/lcm/nested_types.h"
+#include "motionslam/lcm/node.h"
+#include "motionslam_lcm/follow_target_t.hpp"
+#include "motionslam_lcm/map_points_t.hpp"
+#include "motionslam_lcm/mbot_motor_command_t.hpp"
+#include "motionslam_lcm/rgbd_frame_t.hpp"
+#include "motionslam_lcm/slam_pose_t.hpp"
+
+using namespace motionslam;
+using namespace motionslam::lcmio;
+
+namespace {
+class Probe : public Node {
+ public:
+  explicit Probe(std::shared_ptr<::lcm::LCM> lc) : Node(std::move(lc)) {
+    subscribe<motionslam_lcm::rgbd_frame_t>(channels::kRgbdFrame,
+                                            [this](const motionslam_lcm::rgbd_frame_t& m, int64_t) {
+                                              frame_utimes.insert(m.utime);
+                                              return true;
+                                            });
+    subscribe<motionslam_lcm::slam_pose_t>(
+        channels::kSlamPose, [this](const motionslam_lcm::slam_pose_t& m, int64_t) {
+          const int64_t now = wall_utime();
+          if (frame_utimes.count(m.utime)) pose_latency_ms.push_back((now - m.utime) * 1e-3);
+          tracking_ms.push_back(m.tracking_ms);
+          if (m.state == motionslam_lcm::slam_pose_t::STATE_OK ||
+              m.state == motionslam_lcm::slam_pose_t::STATE_RELOCALISED)
+            posed.insert(m.frame_seq);
+          frames_dropped = m.frames_dropped;
+          return true;
+        });
+    subscribe<motionslam_lcm::follow_target_t>(
+        channels::kFollowTarget, [this](const motionslam_lcm::follow_target_t& m, int64_t) {
+          if (frame_utimes.count(m.utime))
+            target_latency_ms.push_back((wall_utime() - m.utime) * 1e-3);
+          ++targets;
+          obstacles += m.obstacle_ahead;
+          return true;
+        });
+    subscribe<motionslam_lcm::map_points_t>(channels::kSlamMapPoints,
+                                            [this](const motionslam_lcm::map_points_t& m, int64_t) {
+                                              requests.insert(m.seq);
+                                              return true;
+                                            });
+    subscribe<motionslam_lcm::planes_t>(channels::kSlamPlanes,
+                                        [this](const motionslam_lcm::planes_t& m, int64_t) {
+                                          if (requests.count(m.seq)) ++answers;
+                                          planes_last = m.n_planes;
+                                          return true;
+                                        });
+    subscribe<motionslam_lcm::mbot_motor_command_t>(
+        channels::kMotorCommand, [this](const motionslam_lcm::mbot_motor_command_t& m, int64_t) {
+          ++commands;
+          moving += m.trans_v != 0 || m.angular_v != 0;
+          return true;
+        });
+  }
+  std::set<int64_t> frame_utimes, posed, requests;
+  std::vector<double> pose_latency_ms, target_latency_ms, tracking_ms;
+  int64_t targets = 0, obstacles = 0, answers = 0, commands = 0, moving = 0, planes_last = -1;
+  int64_t frames_dropped = 0;
+};
+
+double quantile(std::vector<double> v, double q) {
+  if (v.empty()) return -1;
+  std::sort(v.begin(), v.end());
+  return v[std::min(v.size() - 1, static_cast<size_t>(q * double(v.size() - 1) + 0.5))];
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  return run_main(
+      "pipeline_probe",
+      [&]() {
+        ArgParser args("pipeline_probe", "[options]", "Counts and latencies of the pipeline.");
+        args.option("lcm-url", "URL", "LCM provider", kDefaultLcmUrl);
+        args.option("duration", "S", "stop after S seconds (0: at SIGINT/SIGTERM)", "0");
+        if (!args.parse(argc, argv)) return 0;
+        install_stop_signals();
+        Probe p(connect(args.get("lcm-url")));
+        p.run(stop_requested(), 10.0, args.get_double("duration", 0, 1e9));
+        std::printf("frames %zu\nframes_with_pose %zu\nposes %zu\nframes_dropped %lld\n",
+                    p.frame_utimes.size(), p.posed.size(), p.tracking_ms.size(),
+                    static_cast<long long>(p.frames_dropped));
+        std::printf("targets %lld\nobstacle_frames %lld\nmap_requests %zu\nplanes_answers %lld\n",
+                    static_cast<long long>(p.targets), static_cast<long long>(p.obstacles),
+                    p.requests.size(), static_cast<long long>(p.answers));
+        std::printf("motor_commands %lld\nmoving_commands %lld\nmalformed %llu\n",
+                    static_cast<long long>(p.commands), static_cast<long long>(p.moving),
+                    static_cast<unsigned long long>(p.malformed_total()));
+        std::printf("pose_latency_median_ms %.2f\npose_latency_p90_ms %.2f\n",
+                    quantile(p.pose_latency_ms, 0.5), quantile(p.pose_latency_ms, 0.9));
+        std::printf("target_latency_median_ms %.2f\ntarget_latency_p90_ms %.2f\n",
+                    quantile(p.target_latency_ms, 0.5), quantile(p.target_latency_ms, 0.9));
+        std::printf("tracking_median_ms %.2f\ntracking_p90_ms %.2f\n", quantile(p.tracking_ms, 0.5),
+                    quantile(p.tracking_ms, 0.9));
+        return 0;
+      },
+      2);
+}
