@@ -16,6 +16,13 @@ if(TARGET motionslam::lcm)
     target_compile_options(lcm_pipeline_probe PRIVATE ${MOTIONSLAM_WARNINGS})
     set_target_properties(lcm_pipeline_probe PROPERTIES RUNTIME_OUTPUT_DIRECTORY
                                                         ${PROJECT_BINARY_DIR}/tests)
+    if(TARGET camera_driver AND TARGET slam_node AND TARGET plane_node AND TARGET make_sequence
+       AND TARGET mbot_sim AND TARGET mbot_follower)
+      motionslam_add_test(lcm pipeline_multiprocess LABEL integration LIBS motionslam::core
+                          TIMEOUT 240)
+      add_dependencies(test_lcm_pipeline_multiprocess camera_driver slam_node plane_node
+                       make_sequence mbot_sim mbot_follower lcm_pipeline_probe)
+    endif()
   endif()
   if(TARGET mbot_sim AND TARGET mbot_follower)
     motionslam_add_test(lcm multiprocess LABEL integration LIBS motionslam::core TIMEOUT 120)

@@ -1,0 +1,92 @@
+// Copyright (c) 2026, the motionslam developers. BSD-3-Clause.
+// The whole pipeline as separate processes over udpm://, inside a private network namespace that
+// scripts/run_pipeline.sh --netns creates (loopback only, multicast routed to it; no packet leaves
+// the test): camera_driver (a synthetic static_room sequence of 60 frames, replayed at 7.5 Hz so
+// that a loaded machine keeps up) -> slam_node -> plane_node -> mbot_follower -> mbot_sim, with
+// lcm-logger recording and pipeline_probe listening. Asserts poses for >= 95 % of the frames,
+// planes answered, motor commands issued, every program alive at the end and a clean exit.
+// Skipped where unshare is not permitted.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <regex>
+#include <string>
+
+#include "test_support.h"
+
+namespace {
+
+using motionslam::testing::binary_dir;
+using motionslam::testing::read_file;
+using motionslam::testing::scratch_dir;
+using motionslam::testing::source_dir;
+
+std::string unshare_cmd() {
+  return getuid() == 0 ? "unshare -n" : "unshare -rn";
+}
+
+/// The number after "label " on the last line that has it; -1e9 when none.
+double value(const std::string& text, const std::string& label) {
+  std::smatch m;
+  const std::regex re("(^|\\n)" + label + " (-?[0-9.]+)");
+  std::string last;
+  for (auto it = std::sregex_iterator(text.begin(), text.end(), re); it != std::sregex_iterator();
+       ++it)
+    last = (*it)[2];
+  return last.empty() ? -1e9 : std::atof(last.c_str());
+}
+
+TEST(LcmPipeline, CameraToMotorsInAPrivateNetworkNamespace) {
+  if (std::system((unshare_cmd() + " true >/dev/null 2>&1").c_str()) != 0)
+    GTEST_SKIP() << "unshare -n is not permitted here";
+  if (std::system("command -v lcm-logger >/dev/null 2>&1") != 0)
+    GTEST_SKIP() << "lcm-logger (liblcm-bin) is not installed";
+  const std::string dir = scratch_dir("lcm_pipeline");
+  const std::string bin = binary_dir() + "/bin";
+  const std::string seq = dir + "/seq", out = dir + "/out";
+  ASSERT_EQ(std::system(("'" + bin + "/make_sequence' --scenario static_room --frames 60 --out '" +
+                         seq + "' > '" + dir + "/make_sequence.log' 2>&1")
+                            .c_str()),
+            0)
+      << read_file(dir + "/make_sequence.log");
+  const std::string url = "udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304";
+  const std::string probe = "'" + binary_dir() + "/tests/lcm_pipeline_probe' --lcm-url '" + url +
+                            "' > '" + out + "/probe.txt'";
+  const std::string cmd = "cd '" + dir + "' && timeout 150 '" + source_dir() +
+                          "/scripts/run_pipeline.sh' --netns --bin '" + bin + "' --sequence '" +
+                          seq + "' --rate 0.25 --out '" + out +
+                          "' --set Planes.UpHint=0,-1,0 --also \"" + probe + "\" > result.txt 2>&1";
+  const int rc = std::system(cmd.c_str());
+  const std::string result = read_file(dir + "/result.txt");
+  const std::string p = read_file(out + "/probe.txt");
+  std::printf("%s--- probe\n%s", result.c_str(), p.c_str());
+  for (const char* n : {"camera_driver", "slam_node", "plane_node", "mbot_follower", "mbot_sim"})
+    std::printf("--- %s.log\n%s", n, read_file(out + "/" + n + ".log").c_str());
+  ASSERT_EQ(rc, 0);
+  for (const char* n : {"slam_node", "plane_node", "mbot_follower", "mbot_sim", "lcm-logger"}) {
+    EXPECT_EQ(value(result, std::string("alive ") + n), 1) << n;  // alive at the end
+    EXPECT_EQ(value(result, std::string("rc ") + n), 0) << n;     // clean exit on SIGTERM
+  }
+  EXPECT_EQ(value(result, "rc camera_driver"), 0);
+  const double frames = value(p, "frames");
+  EXPECT_EQ(frames, 60);
+  EXPECT_GE(value(p, "frames_with_pose"), 0.95 * 60);
+  EXPECT_GE(value(p, "planes_answers"), 1);
+  EXPECT_EQ(value(p, "planes_answers"), value(p, "map_requests"));  // every request answered
+  EXPECT_GE(value(p, "targets"), 0.95 * 60);
+  EXPECT_GT(value(p, "motor_commands"), 50);
+  EXPECT_GT(value(p, "moving_commands"), 0);  // Explore: the robot was driven
+  EXPECT_EQ(value(p, "malformed"), 0);
+  // The recording was closed and renamed; nothing half-written is left.
+  EXPECT_TRUE(std::filesystem::exists(out + "/pipeline.lcmlog"));
+  EXPECT_FALSE(std::filesystem::exists(out + "/pipeline.lcmlog.part"));
+  std::printf("latency frame -> pose: median %.1f ms (p90 %.1f); tracking median %.1f ms\n",
+              value(p, "pose_latency_median_ms"), value(p, "pose_latency_p90_ms"),
+              value(p, "tracking_median_ms"));
+  std::filesystem::remove(out + "/pipeline.lcmlog");  // 30 MB
+}
+
+}  // namespace
