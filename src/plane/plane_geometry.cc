@@ -18,18 +18,35 @@ struct Moments {
   size_t n = 0;
 };
 
-// Two passes (mean, then centred products) so that far-away clouds keep their precision.
+// One pass over the points shifted by the first one (so that far-away clouds keep their
+// precision), in double.
 Moments moments(const Points& points, const std::vector<int>& idx) {
   Moments m;
   m.n = idx.size();
   if (idx.empty()) return m;
-  for (int i : idx) m.mean += points[i].cast<double>();
-  m.mean /= static_cast<double>(idx.size());
+  const Eigen::Vector3d o = points[idx.front()].cast<double>();
+  double sx = 0, sy = 0, sz = 0, xx = 0, xy = 0, xz = 0, yy = 0, yz = 0, zz = 0;
   for (int i : idx) {
-    const Eigen::Vector3d q = points[i].cast<double>() - m.mean;
-    m.cov.noalias() += q * q.transpose();
+    const double x = points[i].x() - o.x(), y = points[i].y() - o.y(), z = points[i].z() - o.z();
+    sx += x;
+    sy += y;
+    sz += z;
+    xx += x * x;
+    xy += x * y;
+    xz += x * z;
+    yy += y * y;
+    yz += y * z;
+    zz += z * z;
   }
-  m.cov /= static_cast<double>(idx.size());
+  const double inv = 1.0 / static_cast<double>(idx.size());
+  const Eigen::Vector3d mean(sx * inv, sy * inv, sz * inv);
+  m.cov << xx * inv - mean.x() * mean.x(), xy * inv - mean.x() * mean.y(),
+      xz * inv - mean.x() * mean.z(), 0, yy * inv - mean.y() * mean.y(),
+      yz * inv - mean.y() * mean.z(), 0, 0, zz * inv - mean.z() * mean.z();
+  m.cov(1, 0) = m.cov(0, 1);
+  m.cov(2, 0) = m.cov(0, 2);
+  m.cov(2, 1) = m.cov(1, 2);
+  m.mean = o + mean;
   return m;
 }
 
@@ -42,8 +59,8 @@ int find(std::vector<int>& parent, int i) {
 }
 
 int32_t cell_of(float x, float inv_cell) {
-  const double c = std::floor(static_cast<double>(x) * inv_cell);
-  return static_cast<int32_t>(std::clamp(c, -1.0e9, 1.0e9));
+  const float c = std::floor(x * inv_cell);
+  return static_cast<int32_t>(std::clamp(c, -1.0e9f, 1.0e9f));  // NaN cannot reach here
 }
 
 // Cell coordinates are within +-1e9, so that the neighbours of a cell never wrap around.

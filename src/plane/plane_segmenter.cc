@@ -144,11 +144,14 @@ class Segmentation {
       // its sample checks on degenerate triples).
       const Eigen::Vector3d ev = plane_detail::spread(pts_, scored);
       if (!(ev[2] > 0) || ev[1] <= 1e-10 * ev[2]) break;
-      plane_detail::RansacPlane best = propose(scored, o_.sample_radius_m, rng);
+      // After a round without a plane the rest is mostly scattered points, where drawing samples
+      // near each other costs many radius searches: draw them anywhere then.
+      plane_detail::RansacPlane best =
+          propose(scored, empty_rounds > 0 ? 0.0 : o_.sample_radius_m, rng);
       std::vector<int> inliers;
       Eigen::Vector3f n = best.normal;
       float d = best.d;
-      if (!best.found && o_.sample_radius_m > 0) {
+      if (!best.found && o_.sample_radius_m > 0 && empty_rounds == 0) {
         // No sample triple within the radius (a sparse cloud): hypotheses from anywhere instead.
         best = propose(scored, 0.0, rng);
         n = best.normal;
