@@ -211,9 +211,15 @@ uint64_t PartGrid::key(const Eigen::Vector3f& p) const {
 }
 
 std::vector<size_t> PartGrid::count(const Points& points, const std::vector<int>& others) const {
+  // A cell counts for a part when it or one of its 8 neighbours holds the part's points: the area
+  // the part connects, also where it is sparse.
   std::vector<size_t> counts(parts_.size(), 0);
   for (int i : others) {
-    const int c = table_.find(key(points[i]));
+    const Eigen::Vector3f& p = points[i];
+    const int32_t cx = cell_of(u_.dot(p), inv_), cy = cell_of(v_.dot(p), inv_);
+    int c = table_.find(cell_key(cx, cy));
+    for (int dx = -1; dx <= 1 && c < 0; ++dx)
+      for (int dy = -1; dy <= 1 && c < 0; ++dy) c = table_.find(cell_key(cx + dx, cy + dy));
     if (c >= 0) ++counts[part_of_cell_[c]];
   }
   return counts;

@@ -62,7 +62,7 @@ class PartGrid {
            float tolerance);
   /// Ascending inside (when idx is), largest first (ties: smallest first index).
   const std::vector<std::vector<int>>& parts() const { return parts_; }
-  /// Per part: how many of points[others] lie in its cells.
+  /// Per part: how many of points[others] lie in its cells or their 8 neighbours.
   std::vector<size_t> count(const Points& points, const std::vector<int>& others) const;
 
  private:

@@ -177,6 +177,22 @@ TEST(PlaneSegmenter, BenchmarkSceneMeetsTheAccuracyTargets) {
   }
 }
 
+TEST(PlaneSegmenter, ScatteredOutliersMakeNoPlane) {
+  // A slab through uniform outliers holds as many points as the band around it: never a plane,
+  // however the seed falls (the RANSAC winner is the densest slab it met).
+  for (uint64_t seed : {1u, 2u, 3u, 2026u}) {
+    const SyntheticCloud c = testing::benchmark_cloud(1, 20000, 0.2, seed);
+    PlaneOptions o;
+    o.seed = seed;
+    const PlaneSegmentation s = PlaneSegmenter(o).segment(c.points);
+    EXPECT_EQ(s.planes.size(), 1u) << "seed " << seed;
+  }
+  Rng rng(4);
+  SyntheticCloud only;
+  only.add_outliers(V(0, 0, 0), V(3, 3, 3), 20000, rng);
+  EXPECT_TRUE(PlaneSegmenter().segment(only.points).planes.empty());
+}
+
 TEST(PlaneSegmenter, SameInputSameSeedSamePlanes) {
   std::vector<int> id;
   const SyntheticCloud c = room(id);
