@@ -17,6 +17,7 @@
 #   --set KEY=VALUE   passed to every program (repeatable)
 #   --duration S      stop everything after S seconds (default: when camera_driver ends, or 60)
 #   --rate X          camera_driver replay speed (default 1)
+#   --raw-depth       camera_driver sends JPEG colour and raw depth (no PNG on the latency path)
 #   --loop            camera_driver starts the sequence over (needs --duration or Ctrl-C)
 #   --netns           run everything inside a private network namespace (unshare -n; loopback
 #                     only, multicast routed to it): nothing leaves the namespace
@@ -33,11 +34,11 @@ set -u
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 bin=$root/build/bin
 url='udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304'
-sequence="" sim_camera=0 settings="" duration="" rate=1 loop=0 netns=0 out="" log=1 also=""
+raw_depth=0 sequence="" sim_camera=0 settings="" duration="" rate=1 loop=0 netns=0 out="" log=1 also=""
 sets=()
 orig_args=("$@")
 
-usage() { sed -n '3,30p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '3,/^set -u/p' "${BASH_SOURCE[0]}" | grep '^#' | sed 's/^# \{0,1\}//'; }
 die() { echo "run_pipeline: error: $*" >&2; exit 2; }
 
 while (($#)); do
@@ -49,6 +50,7 @@ while (($#)); do
     --duration) duration=${2:?--duration needs seconds}; shift ;;
     --rate) rate=${2:?--rate needs a factor}; shift ;;
     --loop) loop=1 ;;
+    --raw-depth) raw_depth=1 ;;
     --netns) netns=1 ;;
     --in-netns) netns=2 ;;  # internal: already inside the namespace
     --url) url=${2:?--url needs a URL}; shift ;;
@@ -124,6 +126,7 @@ camera_pid=""
 if ((!sim_camera)); then
   cam=("$bin/camera_driver" "${common[@]}" --rate "$rate" "$sequence")
   ((loop)) && cam+=(--loop)
+  ((raw_depth)) && cam+=(--raw-depth)
   start camera_driver "${cam[@]}"
   camera_pid=${pids[-1]}
 fi

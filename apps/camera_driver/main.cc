@@ -30,6 +30,7 @@ int main(int argc, char** argv) {
         args.option("rate", "X", "replay speed factor of a sequence (2: twice as fast)", "1");
         args.flag("loop", "start the sequence over at its end (until SIGINT/SIGTERM)");
         args.flag("raw", "raw BGR8 colour and u16 depth (Lcm.Camera.Compress=0)");
+        args.flag("raw-depth", "JPEG colour but raw u16 depth (Lcm.Camera.RawDepth=1)");
         args.flag("drop-repeated", "do not publish frames with repeated or stale depth");
         args.option("max-frames", "N", "stop after publishing N frames (0: no limit)", "0");
         args.option("duration", "S", "stop after S seconds (0: no limit)", "0");
@@ -44,6 +45,7 @@ int main(int argc, char** argv) {
         opt.rate = args.get_double("rate", 1e-3, 1000);
         opt.max_frames = args.get_int("max-frames", 0, 1LL << 40);
         if (args.has("raw")) opt.encoding.compress = false;
+        if (args.has("raw-depth")) opt.encoding.raw_depth = true;
         if (args.has("drop-repeated")) opt.drop_suspect_depth = true;
         const std::string url = lcmio::lcm_url(args, settings);
 

@@ -108,6 +108,9 @@ std::vector<KeySpec> schema_part_control() {
              "1: JPEG colour and PNG-16 depth in RGBD_FRAME; 0: raw BGR8 and u16 (1.5 MB a "
              "640x480 frame)"),
       number("Lcm.Camera.JpegQuality", K::Int, "90", 1, 100, "JPEG quality of the colour image"),
+      number("Lcm.Camera.RawDepth", K::Bool, "0", 0, 1,
+             "1: with compression, depth raw u16 all the same (no PNG work on the latency path; "
+             "0.6 MB a 640x480 depth image)"),
       number("Lcm.Camera.MaxDepthLagS", K::Real, "0.05", 1e-6, 1e6,
              "depth captured more than this before or after the colour is flagged stale (s)"),
       number("Lcm.Camera.DropRepeated", K::Bool, "0", 0, 1,

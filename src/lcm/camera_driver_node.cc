@@ -33,6 +33,7 @@ CameraDriverOptions CameraDriverOptions::from_settings(const Settings& s) {
   CameraDriverOptions o;
   o.encoding.compress = s.get_bool("Lcm.Camera.Compress");
   o.encoding.jpeg_quality = s.get_int("Lcm.Camera.JpegQuality");
+  o.encoding.raw_depth = s.get_bool("Lcm.Camera.RawDepth");
   o.max_depth_lag_s = s.get_real("Lcm.Camera.MaxDepthLagS");
   o.drop_suspect_depth = s.get_bool("Lcm.Camera.DropRepeated");
   o.validate();

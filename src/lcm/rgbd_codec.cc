@@ -2,6 +2,8 @@
 #include "motionslam/lcm/rgbd_codec.h"
 
 #include <cstring>
+#include <functional>
+#include <future>
 #include <opencv2/imgcodecs.hpp>
 #include <vector>
 
@@ -35,25 +37,31 @@ void encode_images(const cv::Mat& color, const cv::Mat& depth, const RgbdEncodin
                     "x", depth.rows, " differ in size"));
   f.width = color.cols;
   f.height = color.rows;
+  f.color_encoding = e.compress ? rgbd_frame_t::COLOR_JPEG : rgbd_frame_t::COLOR_RAW_BGR8;
+  f.depth_encoding =
+      e.compress && !e.raw_depth ? rgbd_frame_t::DEPTH_PNG16 : rgbd_frame_t::DEPTH_RAW_U16;
   if (e.compress) {
-    f.color_encoding = rgbd_frame_t::COLOR_JPEG;
-    f.depth_encoding = rgbd_frame_t::DEPTH_PNG16;
-    std::vector<uchar> c, d;
+    std::vector<uchar> c;
     if (!cv::imencode(".jpg", color, c, {cv::IMWRITE_JPEG_QUALITY, e.jpeg_quality}))
       throw Error("RGBD_FRAME: JPEG encoding failed");
     f.color.assign(c.begin(), c.end());
+  } else {
+    const cv::Mat c = color.isContinuous() ? color : color.clone();
+    f.color.assign(c.data, c.data + c.total() * c.elemSize());
+  }
+  if (f.depth_encoding == rgbd_frame_t::DEPTH_PNG16) {
     if (depth_png && !depth_png->empty()) {
       f.depth = *depth_png;
     } else {
-      if (!cv::imencode(".png", depth, d, {cv::IMWRITE_PNG_COMPRESSION, e.png_level}))
+      // Huffman only: the same size as the default strategy on noisy depth, ~1.5x faster.
+      std::vector<uchar> d;
+      if (!cv::imencode(".png", depth, d,
+                        {cv::IMWRITE_PNG_COMPRESSION, e.png_level, cv::IMWRITE_PNG_STRATEGY,
+                         cv::IMWRITE_PNG_STRATEGY_HUFFMAN_ONLY}))
         throw Error("RGBD_FRAME: PNG encoding failed");
       f.depth.assign(d.begin(), d.end());
     }
   } else {
-    f.color_encoding = rgbd_frame_t::COLOR_RAW_BGR8;
-    f.depth_encoding = rgbd_frame_t::DEPTH_RAW_U16;
-    const cv::Mat c = color.isContinuous() ? color : color.clone();
-    f.color.assign(c.data, c.data + c.total() * c.elemSize());
     f.depth.resize(depth.total() * 2);
     size_t k = 0;
     for (int r = 0; r < depth.rows; ++r) {
@@ -75,32 +83,49 @@ bool fail(std::string* why, const std::string& msg) {
 }
 }  // namespace
 
+namespace {
+cv::Mat decode_or_empty(const std::vector<uint8_t>& bytes, int flags) {
+  try {
+    return cv::imdecode(bytes, flags);
+  } catch (const cv::Exception&) {
+    return cv::Mat();
+  }
+}
+}  // namespace
+
 bool decode_images(const rgbd_frame_t& f, DecodedRgbd& out, std::string* why) {
   if (f.width < 1 || f.height < 1 || f.width > 16384 || f.height > 16384)
     return fail(why, cat("image size ", f.width, "x", f.height, " out of range"));
   if (f.color_size != static_cast<int32_t>(f.color.size()) ||
       f.depth_size != static_cast<int32_t>(f.depth.size()))
     return fail(why, "array sizes disagree with their length fields");
-  const size_t pixels = size_t(f.width) * size_t(f.height);
-  cv::Mat color, depth;
-  if (f.color_encoding == rgbd_frame_t::COLOR_RAW_BGR8) {
-    if (f.color.size() != pixels * 3)
-      return fail(why, cat("raw colour has ", f.color.size(), " bytes, ", pixels * 3, " expected"));
-    color = cv::Mat(f.height, f.width, CV_8UC3, const_cast<uint8_t*>(f.color.data())).clone();
-  } else if (f.color_encoding == rgbd_frame_t::COLOR_JPEG) {
-    if (f.color.empty()) return fail(why, "empty JPEG colour");
-    try {
-      color = cv::imdecode(f.color, cv::IMREAD_COLOR);
-    } catch (const cv::Exception&) {
-      color.release();
-    }
-    if (color.empty()) return fail(why, "undecodable JPEG colour");
-  } else {
+  const bool jpeg = f.color_encoding == rgbd_frame_t::COLOR_JPEG;
+  const bool png = f.depth_encoding == rgbd_frame_t::DEPTH_PNG16;
+  if (!jpeg && f.color_encoding != rgbd_frame_t::COLOR_RAW_BGR8)
     return fail(why, cat("unknown colour encoding ", int(f.color_encoding)));
-  }
-  if (f.depth_encoding == rgbd_frame_t::DEPTH_RAW_U16) {
-    if (f.depth.size() != pixels * 2)
-      return fail(why, cat("raw depth has ", f.depth.size(), " bytes, ", pixels * 2, " expected"));
+  if (!png && f.depth_encoding != rgbd_frame_t::DEPTH_RAW_U16)
+    return fail(why, cat("unknown depth encoding ", int(f.depth_encoding)));
+  const size_t pixels = size_t(f.width) * size_t(f.height);
+  if (!jpeg && f.color.size() != pixels * 3)
+    return fail(why, cat("raw colour has ", f.color.size(), " bytes, ", pixels * 3, " expected"));
+  if (!png && f.depth.size() != pixels * 2)
+    return fail(why, cat("raw depth has ", f.depth.size(), " bytes, ", pixels * 2, " expected"));
+  if (jpeg && f.color.empty()) return fail(why, "empty JPEG colour");
+  if (png && f.depth.empty()) return fail(why, "empty PNG depth");
+
+  // Both compressed: the JPEG decodes on a second thread while this one inflates the PNG.
+  std::future<cv::Mat> color_job;
+  cv::Mat color, depth;
+  if (jpeg && png)
+    color_job =
+        std::async(std::launch::async, decode_or_empty, std::cref(f.color), cv::IMREAD_COLOR);
+  else if (jpeg)
+    color = decode_or_empty(f.color, cv::IMREAD_COLOR);
+  else
+    color = cv::Mat(f.height, f.width, CV_8UC3, const_cast<uint8_t*>(f.color.data())).clone();
+  if (png) {
+    depth = decode_or_empty(f.depth, cv::IMREAD_UNCHANGED);
+  } else {
     depth.create(f.height, f.width, CV_16UC1);
     size_t k = 0;
     for (int r = 0; r < depth.rows; ++r) {
@@ -108,18 +133,11 @@ bool decode_images(const rgbd_frame_t& f, DecodedRgbd& out, std::string* why) {
       for (int x = 0; x < depth.cols; ++x, k += 2)
         p[x] = static_cast<uint16_t>(f.depth[k] | (uint16_t(f.depth[k + 1]) << 8));
     }
-  } else if (f.depth_encoding == rgbd_frame_t::DEPTH_PNG16) {
-    if (f.depth.empty()) return fail(why, "empty PNG depth");
-    try {
-      depth = cv::imdecode(f.depth, cv::IMREAD_UNCHANGED);
-    } catch (const cv::Exception&) {
-      depth.release();
-    }
-    if (depth.empty()) return fail(why, "undecodable PNG depth");
-    if (depth.type() != CV_16UC1) return fail(why, "PNG depth is not 16-bit, 1 channel");
-  } else {
-    return fail(why, cat("unknown depth encoding ", int(f.depth_encoding)));
   }
+  if (color_job.valid()) color = color_job.get();
+  if (color.empty()) return fail(why, "undecodable JPEG colour");
+  if (depth.empty()) return fail(why, "undecodable PNG depth");
+  if (depth.type() != CV_16UC1) return fail(why, "PNG depth is not 16-bit, 1 channel");
   if (color.cols != f.width || color.rows != f.height || depth.cols != f.width ||
       depth.rows != f.height)
     return fail(why, cat("decoded images differ from the declared size ", f.width, "x", f.height));

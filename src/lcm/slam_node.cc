@@ -165,8 +165,8 @@ SlamNode::~SlamNode() {
   }
 }
 
-bool SlamNode::on_frame(const motionslam_lcm::rgbd_frame_t& m, int64_t) {
-  // Cheap header checks here; the images are decoded on the worker.
+bool SlamNode::on_frame(const motionslam_lcm::rgbd_frame_t& m, int64_t t) {
+  // Header checks, then the images are decoded here, in parallel with the worker's tracking.
   using F = motionslam_lcm::rgbd_frame_t;
   if (m.width < 1 || m.height < 1 || m.width > 16384 || m.height > 16384) return false;
   if (!(std::isfinite(m.fx) && m.fx > 0 && std::isfinite(m.fy) && m.fy > 0 && std::isfinite(m.cx) &&
@@ -177,8 +177,26 @@ bool SlamNode::on_frame(const motionslam_lcm::rgbd_frame_t& m, int64_t) {
   const size_t px = size_t(m.width) * size_t(m.height);
   if (m.color_encoding == F::COLOR_RAW_BGR8 && m.color.size() != px * 3) return false;
   if (m.depth_encoding == F::DEPTH_RAW_U16 && m.depth.size() != px * 2) return false;
+  PendingFrame f;
+  const auto c0 = std::chrono::steady_clock::now();
+  if (!decode_images(m, f.images, nullptr)) {
+    ++undecodable_;
+    return false;
+  }
+  f.decode_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - c0).count();
+  f.utime = m.utime;
+  f.seq = m.seq;
+  f.recv_utime = t;
+  f.camera.fx = m.fx;
+  f.camera.fy = m.fy;
+  f.camera.cx = m.cx;
+  f.camera.cy = m.cy;
+  f.camera.width = m.width;
+  f.camera.height = m.height;
+  f.camera.depth_factor = m.depth_factor;
   ++received_;
-  frames_.put(m);
+  frames_.put(std::move(f));
   return true;
 }
 
@@ -272,26 +290,23 @@ bool SlamNode::obstacle_ahead(const SlamFrame& f, int64_t t) {
   return find_obstacles(*a->points, a->segmentation, T_wr, o_.obstacle).blocked;
 }
 
-void SlamNode::process(const motionslam_lcm::rgbd_frame_t& m) {
-  DecodedRgbd im;
-  if (!decode_images(m, im, nullptr)) {
-    ++undecodable_;
-    return;
-  }
-  PinholeRgbd cam;
-  cam.fx = m.fx;
-  cam.fy = m.fy;
-  cam.cx = m.cx;
-  cam.cy = m.cy;
-  cam.width = m.width;
-  cam.height = m.height;
-  cam.depth_factor = m.depth_factor;
+void SlamNode::process(const PendingFrame& m) {
+  using Ms = std::chrono::duration<double, std::milli>;
+  const int64_t t_start = now();
+  const auto c1 = std::chrono::steady_clock::now();
   SlamFrame f;
   try {
-    f = backend_->track(im, cam, m.utime * 1e-6);
+    f = backend_->track(m.images, m.camera, m.utime * 1e-6);
   } catch (const std::exception&) {
     ++refused_;
     return;
+  }
+  const auto c2 = std::chrono::steady_clock::now();
+  {
+    std::lock_guard<std::mutex> lock(timing_mutex_);
+    wait_ms_sum_ += std::max(0.0, (t_start - m.recv_utime) * 1e-3 - m.decode_ms);
+    decode_ms_sum_ += m.decode_ms;
+    track_ms_sum_ += Ms(c2 - c1).count();
   }
   ++processed_;
   slam_pose_t p{};
@@ -350,7 +365,7 @@ void SlamNode::process(const motionslam_lcm::rgbd_frame_t& m) {
 }
 
 bool SlamNode::process_next(int timeout_ms) {
-  std::optional<motionslam_lcm::rgbd_frame_t> m =
+  std::optional<PendingFrame> m =
       frames_.wait_take(std::chrono::milliseconds(std::max(0, timeout_ms)));
   if (!m) {
     maybe_request_map(now());  // a timed-out request is released even without frames
@@ -398,6 +413,11 @@ SlamNodeStats SlamNode::stats() const {
   s.map_timeouts = map_timeouts_;
   s.stale_answers = stale_answers_;
   s.obstacle_frames = obstacle_frames_;
+  std::lock_guard<std::mutex> lock(timing_mutex_);
+  const double n = s.frames_processed > 0 ? double(s.frames_processed) : 1.0;
+  s.wait_ms_mean = wait_ms_sum_ / n;
+  s.decode_ms_mean = decode_ms_sum_ / n;
+  s.track_ms_mean = track_ms_sum_ / n;
   return s;
 }
 
@@ -422,7 +442,10 @@ std::string SlamNode::summary() const {
              s.frames_dropped, " dropped, ", s.frames_undecodable, " undecodable, ",
              s.frames_refused, " refused; map requests ", s.map_requests, ", answered ",
              s.map_answers, ", timed out ", s.map_timeouts, ", stale answers ", s.stale_answers,
-             "; obstacle frames ", s.obstacle_frames, "; ", line);
+             "; obstacle frames ", s.obstacle_frames, "; per frame: wait ",
+             format_number(std::round(s.wait_ms_mean * 100) / 100), " ms, decode ",
+             format_number(std::round(s.decode_ms_mean * 100) / 100), " ms, track ",
+             format_number(std::round(s.track_ms_mean * 100) / 100), " ms; ", line);
 }
 
 }  // namespace motionslam::lcmio

@@ -213,6 +213,13 @@ TEST(LcmCameraDriver, CodecRefusesBadFrames) {
   g = f;
   g.height = 24;  // decodes, but to another size than declared
   EXPECT_FALSE(decode_images(g, im, &why));
+  RgbdEncoding raw_depth;
+  raw_depth.raw_depth = true;  // JPEG colour, raw depth
+  encode_images(color_image(0), depth_image(3), raw_depth, f);
+  EXPECT_EQ(f.color_encoding, +rgbd_frame_t::COLOR_JPEG);
+  EXPECT_EQ(f.depth_encoding, +rgbd_frame_t::DEPTH_RAW_U16);
+  ASSERT_TRUE(decode_images(f, im, &why)) << why;
+  EXPECT_EQ(cv::norm(im.depth, depth_image(3), cv::NORM_INF), 0);
   EXPECT_THROW(encode_images(color_image(0), cv::Mat(kH, kW, CV_32FC1), jpeg, f), Error);
   EXPECT_THROW(encode_images(color_image(0), cv::Mat(10, 10, CV_16UC1), jpeg, f), Error);
 }

@@ -16,7 +16,10 @@
 namespace motionslam::lcmio {
 
 struct RgbdEncoding {
-  bool compress = true;   ///< JPEG colour and PNG-16 depth (else raw BGR8 and raw u16)
+  bool compress = true;  ///< JPEG colour and PNG-16 depth (else raw BGR8 and raw u16)
+  /// With compress: depth raw u16 all the same (JPEG + raw: ~0.7 MB a 640x480 frame; saves the
+  /// PNG encoding and decoding, ~10-40 ms a noisy depth image, on the latency path).
+  bool raw_depth = false;
   int jpeg_quality = 90;  ///< [1, 100]
   int png_level = 1;      ///< zlib level of the depth PNG, [0, 9] (1: fast)
   /// Throws Error for a value out of range.

@@ -2,9 +2,10 @@
 #pragma once
 /// \file
 /// SLAM over LCM (program slam_node). Two threads:
-///  - the LCM thread (run()/handle()) only decodes: RGBD_FRAME goes into a newest-only mailbox
-///    (a frame replaced before the worker took it is counted as dropped), SLAM_PLANES answers
-///    are matched to the outstanding map-points request by seq;
+///  - the LCM thread (run()/handle()) decodes: RGBD_FRAME images (JPEG/PNG, while the worker
+///    tracks the previous frame) go into a newest-only mailbox (a frame replaced before the
+///    worker took it is counted as dropped); SLAM_PLANES answers are matched to the outstanding
+///    map-points request by seq;
 ///  - the worker thread takes the newest frame, tracks it (SlamBackend: System in the program)
 ///    and publishes SLAM_POSE for every processed frame, FOLLOW_TARGET, MOBILE_OBJECTS (only with
 ///    a mobile-object hook) and, after map updates, SLAM_MAP_POINTS with a sequence number.
@@ -96,16 +97,20 @@ struct SlamNodeOptions {
 
 /// Counters (all since start).
 struct SlamNodeStats {
-  uint64_t frames_received = 0;     ///< RGBD_FRAME messages accepted into the mailbox
-  uint64_t frames_dropped = 0;      ///< replaced in the mailbox before the worker took them
-  uint64_t frames_processed = 0;    ///< tracked (a SLAM_POSE each)
-  uint64_t frames_undecodable = 0;  ///< JPEG/PNG that did not decode, or a wrong image size
-  uint64_t frames_refused = 0;      ///< the backend refused them (e.g. other intrinsics)
-  uint64_t map_requests = 0;        ///< SLAM_MAP_POINTS sent
-  uint64_t map_answers = 0;         ///< SLAM_PLANES answering the outstanding request
-  uint64_t map_timeouts = 0;        ///< requests given up after the timeout
-  uint64_t stale_answers = 0;       ///< SLAM_PLANES with another seq (late or foreign)
-  uint64_t obstacle_frames = 0;     ///< FOLLOW_TARGET with obstacle_ahead raised
+  uint64_t frames_received = 0;   ///< RGBD_FRAME messages decoded into the mailbox
+  uint64_t frames_dropped = 0;    ///< replaced in the mailbox before the worker took them
+  uint64_t frames_processed = 0;  ///< tracked (a SLAM_POSE each)
+  /// JPEG/PNG that did not decode, or a wrong image size (also counted as malformed)
+  uint64_t frames_undecodable = 0;
+  uint64_t frames_refused = 0;   ///< the backend refused them (e.g. other intrinsics)
+  uint64_t map_requests = 0;     ///< SLAM_MAP_POINTS sent
+  uint64_t map_answers = 0;      ///< SLAM_PLANES answering the outstanding request
+  uint64_t map_timeouts = 0;     ///< requests given up after the timeout
+  uint64_t stale_answers = 0;    ///< SLAM_PLANES with another seq (late or foreign)
+  uint64_t obstacle_frames = 0;  ///< FOLLOW_TARGET with obstacle_ahead raised
+  double wait_ms_mean = 0;       ///< processed frames: receive -> worker start (mailbox), ms
+  double decode_ms_mean = 0;     ///< processed frames: JPEG/PNG decoding, ms
+  double track_ms_mean = 0;      ///< processed frames: the backend's track() call, ms
 };
 
 class SlamNode : public Node {
@@ -142,9 +147,15 @@ class SlamNode : public Node {
     PlaneSegmentation segmentation;
     int64_t recv_utime = 0;
   };
+  struct PendingFrame {  // a frame decoded on the LCM thread, waiting for the worker
+    int64_t utime = 0, seq = 0, recv_utime = 0;
+    PinholeRgbd camera;
+    DecodedRgbd images;
+    double decode_ms = 0;
+  };
   bool on_frame(const motionslam_lcm::rgbd_frame_t& m, int64_t t);
   bool on_planes(const motionslam_lcm::planes_t& m, int64_t t);
-  void process(const motionslam_lcm::rgbd_frame_t& m);
+  void process(const PendingFrame& m);
   void maybe_request_map(int64_t now);
   bool obstacle_ahead(const SlamFrame& f, int64_t now);
   template <class Msg>
@@ -153,7 +164,7 @@ class SlamNode : public Node {
   SlamNodeOptions o_;
   std::unique_ptr<SlamBackend> backend_;
   MobileObjectHook hook_;
-  LatestMailbox<motionslam_lcm::rgbd_frame_t> frames_;
+  LatestMailbox<PendingFrame> frames_;
   std::thread worker_;
   std::atomic<bool> worker_stop_{false};
   mutable std::mutex publish_mutex_;  // publishing (worker) vs the counters in stats_line()
@@ -168,6 +179,8 @@ class SlamNode : public Node {
   std::atomic<uint64_t> received_{0}, processed_{0}, undecodable_{0}, refused_{0};
   std::atomic<uint64_t> map_requests_{0}, map_answers_{0}, map_timeouts_{0}, stale_answers_{0};
   std::atomic<uint64_t> obstacle_frames_{0};
+  mutable std::mutex timing_mutex_;
+  double wait_ms_sum_ = 0, decode_ms_sum_ = 0, track_ms_sum_ = 0;
 };
 
 /// T_wr from T_wc for a level camera `height_m` above the ground looking along the robot's x.
