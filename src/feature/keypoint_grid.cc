@@ -25,13 +25,21 @@ KeypointGrid::KeypointGrid(const std::vector<cv::Point2f>& points, const std::ve
 std::vector<int> KeypointGrid::in_area(float u, float v, float radius, int min_level,
                                        int max_level) const {
   std::vector<int> out;
-  if (cells_.empty() || !std::isfinite(u) || !std::isfinite(v) || !(radius >= 0)) return out;
+  in_area(u, v, radius, min_level, max_level, out);
+  return out;
+}
+
+void KeypointGrid::in_area(float u, float v, float radius, int min_level, int max_level,
+                           std::vector<int>& out) const {
+  out.clear();
+  if (cells_.empty() || !std::isfinite(u) || !std::isfinite(v) || !(radius >= 0)) return;
   const int c0 = std::max(0, static_cast<int>(std::floor((u - radius - x0_) * inv_cell_w_)));
   const int c1 =
       std::min(cols_ - 1, static_cast<int>(std::floor((u + radius - x0_) * inv_cell_w_)));
   const int r0 = std::max(0, static_cast<int>(std::floor((v - radius - y0_) * inv_cell_h_)));
   const int r1 =
       std::min(rows_ - 1, static_cast<int>(std::floor((v + radius - y0_) * inv_cell_h_)));
+  if (c0 > c1 || r0 > r1) return;
   for (int r = r0; r <= r1; ++r)
     for (int c = c0; c <= c1; ++c)
       for (int i : cells_[r * cols_ + c]) {
@@ -41,7 +49,6 @@ std::vector<int> KeypointGrid::in_area(float u, float v, float radius, int min_l
           out.push_back(i);
       }
   std::sort(out.begin(), out.end());
-  return out;
 }
 
 }  // namespace motionslam

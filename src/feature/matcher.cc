@@ -95,6 +95,7 @@ ProjectionMatchResult match_by_projection(const std::vector<ProjectionQuery>& qu
   res.keypoint.assign(queries.size(), -1);
   res.distance.assign(queries.size(), -1);
   std::vector<int> owner(keypoints.size(), -1);  // query currently holding each keypoint
+  std::vector<int> cands;                        // reused by every query
 
   for (int q = 0; q < static_cast<int>(queries.size()); ++q) {
     const ProjectionQuery& query = queries[q];
@@ -102,9 +103,8 @@ ProjectionMatchResult match_by_projection(const std::vector<ProjectionQuery>& qu
     const int level = std::clamp(query.level, 0, n_levels - 1);
     const float r = opt.radius_px * static_cast<float>(scale_factors[level]) * query.radius_scale;
     const bool own_range = query.min_level >= 0 && query.max_level >= 0;
-    const std::vector<int> cands = grid.in_area(
-        query.uv.x, query.uv.y, r, own_range ? query.min_level : level - opt.level_slack,
-        own_range ? query.max_level : level + opt.level_slack);
+    grid.in_area(query.uv.x, query.uv.y, r, own_range ? query.min_level : level - opt.level_slack,
+                 own_range ? query.max_level : level + opt.level_slack, cands);
     int best = 257, best2 = 257, best_idx = -1, best_level = -1, best_level2 = -1;
     for (int c : cands) {
       if (usable && !(*usable)[c]) continue;

@@ -146,17 +146,19 @@ void describe(const cv::Mat& smooth, const cv::KeyPoint& kp_level,
   const float a = kp_level.angle * static_cast<float>(CV_PI / 180.0);
   const float c = std::cos(a), s = std::sin(a);
   const int cx = cvRound(kp_level.pt.x), cy = cvRound(kp_level.pt.y);
-  auto value = [&](const cv::Point& p) {
-    const int x = cx + cvRound(p.x * c - p.y * s);
-    const int y = cy + cvRound(p.x * s + p.y * c);
-    return smooth.at<uint8_t>(y, x);
-  };
+  const uint8_t* center = smooth.ptr<uint8_t>(cy) + cx;
+  const int step = static_cast<int>(smooth.step1());
+  // Rotated test positions first (a tight loop the compiler can pipeline), then the tests.
+  int offset[512];
+  for (int k = 0; k < 512; ++k) {
+    const float x = static_cast<float>(pattern[k].x), y = static_cast<float>(pattern[k].y);
+    offset[k] = cvRound(x * s + y * c) * step + cvRound(x * c - y * s);
+  }
   for (int byte = 0; byte < 32; ++byte) {
+    const int* o = offset + 16 * byte;
     uint8_t v = 0;
-    for (int bit = 0; bit < 8; ++bit) {
-      const int k = 2 * (byte * 8 + bit);
-      v |= static_cast<uint8_t>((value(pattern[k]) < value(pattern[k + 1])) << bit);
-    }
+    for (int bit = 0; bit < 8; ++bit)
+      v |= static_cast<uint8_t>((center[o[2 * bit]] < center[o[2 * bit + 1]]) << bit);
     desc[byte] = v;
   }
 }

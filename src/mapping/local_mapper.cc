@@ -5,6 +5,8 @@
 #include <cmath>
 #include <map>
 
+#include <pthread.h>
+
 #include <Eigen/SVD>
 
 #include "motionslam/core/error.h"
@@ -122,7 +124,10 @@ void LocalMapper::process_all() {
 void LocalMapper::start() {
   if (worker_.joinable()) return;
   stop_ = false;
-  worker_ = std::thread([this] { run(); });
+  worker_ = std::thread([this] {
+    pthread_setname_np(pthread_self(), "ms-mapping");  // visible in top, perf and gdb
+    run();
+  });
 }
 
 void LocalMapper::stop() {

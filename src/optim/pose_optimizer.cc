@@ -12,48 +12,19 @@
 namespace motionslam {
 namespace {
 
-// The pose T_cw as one block [qx qy qz qw tx ty tz], updated on the left:
-// Plus(x, [rho; phi]) = (so3_exp(phi) R, so3_exp(phi) t + rho). PlusJacobian is [I6; 0], so the
-// cost function reports its Jacobian directly in the 6-dim tangent space (columns 0-5).
-class LeftSe3Manifold : public ceres::Manifold {
- public:
-  int AmbientSize() const override { return 7; }
-  int TangentSize() const override { return 6; }
-  bool Plus(const double* x, const double* delta, double* x_plus_delta) const override {
-    const Eigen::Map<const Eigen::Quaterniond> q(x);
-    const Eigen::Map<const Vec3> t(x + 4), rho(delta), phi(delta + 3);
-    const Eigen::Quaterniond dq(so3_exp(phi));
-    Eigen::Map<Eigen::Quaterniond> q_out(x_plus_delta);
-    Eigen::Map<Vec3> t_out(x_plus_delta + 4);
-    q_out = (dq * q).normalized();
-    t_out = dq * t + rho;
-    return true;
-  }
-  bool PlusJacobian(const double*, double* jacobian) const override {
-    Eigen::Map<Eigen::Matrix<double, 7, 6, Eigen::RowMajor>> J(jacobian);
-    J.setZero();
-    J.topRows<6>().setIdentity();
-    return true;
-  }
-  bool Minus(const double* y, const double* x, double* y_minus_x) const override {
-    const Eigen::Map<const Eigen::Quaterniond> qy(y), qx(x);
-    const Eigen::Map<const Vec3> ty(y + 4), tx(x + 4);
-    const Eigen::Quaterniond dq = qy * qx.conjugate();
-    Eigen::Map<Vec3> rho(y_minus_x), phi(y_minus_x + 3);
-    phi = so3_log(dq.toRotationMatrix());
-    rho = ty - dq * tx;
-    return true;
-  }
-  bool MinusJacobian(const double*, double* jacobian) const override {
-    Eigen::Map<Eigen::Matrix<double, 6, 7, Eigen::RowMajor>> J(jacobian);
-    J.setZero();
-    J.leftCols<6>().setIdentity();
-    return true;
-  }
-};
+// The pose of a round is T(delta) = (so3_exp(phi) R0, so3_exp(phi) t0 + rho) for a 6-vector
+// delta = [rho; phi] around the round's start T0 = (R0, t0): a plain Euclidean parameter block,
+// so Ceres needs no manifold (and no 7 x 6 Jacobian product per evaluation). The cost function
+// uses the left-perturbation Jacobian at T(delta), exact at delta = 0 and within O(|delta|) of
+// it nearby; the residuals themselves are exact, so the optimum is the same.
+SE3 apply_delta(const SE3& T0, const double* delta) {
+  const Eigen::Map<const Vec3> rho(delta), phi(delta + 3);
+  const Eigen::Quaterniond dq(so3_exp(phi));
+  return SE3((dq * T0.rotation()).normalized(), dq * T0.translation() + rho);
+}
 
 // All observations of a round in one residual block (three rows each; the third is zero without
-// depth), analytic Jacobian in the tangent space of LeftSe3Manifold (d p_c / d rho = I,
+// depth), analytic Jacobian with respect to the round's delta (d p_c / d rho = I,
 // d p_c / d phi = -[p_c]x). One block instead of hundreds keeps Ceres' per-block overhead out of
 // the tracker's budget. With `robust`, each observation's rows are scaled so that their squared
 // norm is Huber's rho(s) of its whitened squared error s (threshold a^2 = the chi-square value),
@@ -64,23 +35,24 @@ class PoseBatchResidual : public ceres::CostFunction {
                     std::vector<double> huber_a, bool robust)
       : p_(std::move(points)), m_(std::move(meas)), a_(std::move(huber_a)), robust_(robust) {
     set_num_residuals(3 * static_cast<int>(p_.size()));
-    mutable_parameter_block_sizes()->push_back(7);
+    mutable_parameter_block_sizes()->push_back(6);
   }
+  void set_origin(const SE3& T0) { T0_ = T0; }
 
   bool Evaluate(double const* const* params, double* r, double** jac) const override {
-    const Eigen::Map<const Eigen::Quaterniond> q(params[0]);
-    const Eigen::Map<const Vec3> t(params[0] + 4);
-    const Mat3 R = q.toRotationMatrix();
+    const SE3 T = apply_delta(T0_, params[0]);
+    const Mat3 R = T.rotation_matrix();
+    const Vec3& t = T.translation();
     const bool want_j = jac && jac[0];
     for (size_t i = 0; i < p_.size(); ++i) {
       const optim_detail::RgbdMeasurement& m = m_[i];
       double* ri = r + 3 * i;
-      double* ji = want_j ? jac[0] + 21 * i : nullptr;  // 3 rows x 7 columns, row-major
+      double* ji = want_j ? jac[0] + 18 * i : nullptr;  // 3 rows x 6 columns, row-major
       const Vec3 pc = R * p_[i] + t;
       if (pc.z() <= 1e-6) {  // behind the camera: a large constant residual, no gradient
         ri[0] = ri[1] = 1e3;
         ri[2] = m.stereo() ? 1e3 : 0.0;
-        if (ji) std::fill(ji, ji + 21, 0.0);
+        if (ji) std::fill(ji, ji + 18, 0.0);
         continue;
       }
       const double iz = 1.0 / pc.z(), iz2 = iz * iz;
@@ -112,9 +84,8 @@ class PoseBatchResidual : public ceres::CostFunction {
       }
       ri[0] = e[0], ri[1] = e[1], ri[2] = e[2];
       if (ji) {
-        Eigen::Map<Eigen::Matrix<double, 3, 7, Eigen::RowMajor>> out(ji);
-        out.leftCols<6>() = J;
-        out.col(6).setZero();
+        Eigen::Map<Eigen::Matrix<double, 3, 6, Eigen::RowMajor>> out(ji);
+        out = J;
       }
     }
     return true;
@@ -125,6 +96,7 @@ class PoseBatchResidual : public ceres::CostFunction {
   std::vector<optim_detail::RgbdMeasurement> m_;
   std::vector<double> a_;
   bool robust_;
+  SE3 T0_;
 };
 
 }  // namespace
@@ -157,10 +129,7 @@ PoseOptimizationResult optimize_pose(const SE3& T_cw_init, const std::vector<Pos
   res.chi2.assign(obs.size(), 0.0);
   if (!T_cw_init.is_finite()) throw Error("pose optimisation: the initial pose is not finite");
 
-  Eigen::Matrix<double, 7, 1> x;  // [qx qy qz qw tx ty tz] of T_cw
-  x.head<4>() = T_cw_init.rotation().coeffs();
-  x.tail<3>() = T_cw_init.translation();
-  auto pose_of = [&] { return SE3(Eigen::Quaterniond(x[3], x[0], x[1], x[2]), x.tail<3>()); };
+  SE3 T_cw = T_cw_init;
   auto threshold = [&](const PoseObservation& o) {
     return o.u_right >= 0 ? opt.chi2_stereo : opt.chi2_mono;
   };
@@ -169,10 +138,8 @@ PoseOptimizationResult optimize_pose(const SE3& T_cw_init, const std::vector<Pos
     int n_in = 0;
     for (uint8_t f : res.inlier) n_in += f;
     if (n_in < opt.min_inliers) break;
-    ceres::Problem::Options popt;
-    popt.manifold_ownership = ceres::TAKE_OWNERSHIP;
-    ceres::Problem problem(popt);
-    problem.AddParameterBlock(x.data(), 7, new LeftSe3Manifold);
+    ceres::Problem problem;
+    double delta[6] = {0, 0, 0, 0, 0, 0};  // update of this round around T_cw
     std::vector<Vec3> pts;
     std::vector<optim_detail::RgbdMeasurement> meas;
     std::vector<double> huber_a;
@@ -183,9 +150,10 @@ PoseOptimizationResult optimize_pose(const SE3& T_cw_init, const std::vector<Pos
       meas.emplace_back(o.uv.x(), o.uv.y(), o.u_right, o.inv_sigma2, cam);
       huber_a.push_back(std::sqrt(threshold(o)));
     }
-    problem.AddResidualBlock(new PoseBatchResidual(std::move(pts), std::move(meas),
-                                                   std::move(huber_a), round < opt.robust_rounds),
-                             nullptr, x.data());
+    auto* cost = new PoseBatchResidual(std::move(pts), std::move(meas), std::move(huber_a),
+                                       round < opt.robust_rounds);
+    cost->set_origin(T_cw);
+    problem.AddResidualBlock(cost, nullptr, delta);
     ceres::Solver::Options so;
     so.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
     so.max_num_iterations = opt.iterations_per_round;
@@ -194,7 +162,8 @@ PoseOptimizationResult optimize_pose(const SE3& T_cw_init, const std::vector<Pos
     ceres::Solver::Summary summary;
     ceres::Solve(so, &problem, &summary);
     res.converged = true;
-    const SE3 T = pose_of();
+    T_cw = apply_delta(T_cw, delta);
+    const SE3& T = T_cw;
     // Re-classify every observation, the current outliers too: they may come back.
     for (size_t i = 0; i < obs.size(); ++i) {
       res.chi2[i] = observation_chi2(T, obs[i], cam);
@@ -202,7 +171,7 @@ PoseOptimizationResult optimize_pose(const SE3& T_cw_init, const std::vector<Pos
     }
   }
   if (res.converged) {
-    res.T_cw = pose_of();
+    res.T_cw = T_cw;
   } else {
     for (size_t i = 0; i < obs.size(); ++i) res.chi2[i] = observation_chi2(res.T_cw, obs[i], cam);
   }

@@ -46,7 +46,9 @@ SequenceRunReport run_sequence(System& slam, const TumSequence& seq,
     ++rep.frames;
     rep.orb_extraction.add(r.timings.orb_extraction_ms);
     rep.tracking.add(r.timings.tracking_ms);
+    if (r.timings.initial_pose_ms > 0) rep.initial_pose.add(r.timings.initial_pose_ms);
     if (r.timings.local_map_ms > 0) rep.local_map_tracking.add(r.timings.local_map_ms);
+    if (r.timings.keyframe_ms > 0) rep.keyframe.add(r.timings.keyframe_ms);
     if (r.timings.mapping_ms > 0) rep.mapping.add(r.timings.mapping_ms);
     if (r.has_pose) {
       ++rep.tracked;
@@ -104,7 +106,9 @@ std::string timings_json(const SequenceRunReport& r) {
   o << "  \"stages\": {\n";
   stage(o, "orb_extraction", r.orb_extraction, true);
   stage(o, "tracking", r.tracking, true);
+  stage(o, "initial_pose", r.initial_pose, true);
   stage(o, "local_map_tracking", r.local_map_tracking, true);
+  stage(o, "keyframe", r.keyframe, true);
   stage(o, "mapping", r.mapping, true);
   if (r.reference_orb.count() > 0) stage(o, "reference_orb", r.reference_orb, true);
   stage(o, "image_io", r.image_io, false);

@@ -145,6 +145,8 @@ TrackResult System::track(const RgbdImage& image) {
   if (out.new_keyframe) d.mapper.insert(out.new_keyframe);
   res.timings.tracking_ms = total.elapsed_ms();
   res.timings.local_map_ms = out.local_map_ms;
+  res.timings.initial_pose_ms = out.initial_pose_ms;
+  res.timings.keyframe_ms = out.keyframe_ms;
   if (d.deterministic && out.new_keyframe) {
     Stopwatch ms;
     d.mapper.process_all();

@@ -644,6 +644,7 @@ TrackOutput Tracker::track(const std::shared_ptr<Frame>& frame, const MapperStat
       if (p && p->is_bad()) p = p->replaced_by();
 
   bool ok = false;
+  Stopwatch stage;
   if (state_ == TrackingState::Ok || state_ == TrackingState::Relocalized) {
     const bool just_relocalized = d.ever_relocalized && f.id() < d.last_reloc_frame_id + 2;
     if (d.has_velocity && !just_relocalized && d.last && d.last->has_pose())
@@ -653,6 +654,7 @@ TrackOutput Tracker::track(const std::shared_ptr<Frame>& frame, const MapperStat
     ok = d.relocalize(f);
     out.relocalized = ok;
   }
+  out.initial_pose_ms = stage.elapsed_ms();
   if (ok) {
     Stopwatch sw;
     ok = d.track_local_map(f);
@@ -669,7 +671,9 @@ TrackOutput Tracker::track(const std::shared_ptr<Frame>& frame, const MapperStat
     }
     out.has_pose = true;
     out.matches = d.inliers;
+    stage.restart();
     if (d.need_keyframe(f, mapper)) out.new_keyframe = d.create_keyframe(f);
+    out.keyframe_ms = stage.elapsed_ms();
     // Temporary visual-odometry matches are not carried to the next frame.
     for (auto& p : f.map_points())
       if (p && p->n_observations() == 0 && !p->is_bad() && p->id() == UINT64_MAX) p.reset();

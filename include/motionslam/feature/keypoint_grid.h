@@ -22,6 +22,9 @@ class KeypointGrid {
   /// [min_level, max_level] (max_level < 0: no upper bound). Ascending index order.
   std::vector<int> in_area(float u, float v, float radius, int min_level = 0,
                            int max_level = -1) const;
+  /// The same into a caller's buffer (cleared first), for loops that query many times.
+  void in_area(float u, float v, float radius, int min_level, int max_level,
+               std::vector<int>& out) const;
 
   size_t size() const { return points_.size(); }
 

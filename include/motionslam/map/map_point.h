@@ -56,8 +56,9 @@ class MapPoint {
   void update_normal_and_depth();
   /// Recomputes the distinctive descriptor from the observing keyframes' descriptors.
   void compute_distinctive_descriptor();
-  /// Sets the descriptor directly (temporary points that no keyframe observes).
-  void set_descriptor(const cv::Mat& d) { descriptor_ = d.clone(); }
+  /// Sets the descriptor directly (temporary points that no keyframe observes); shares the
+  /// data of `d` (e.g. a row of the frame that owns the temporary point).
+  void set_descriptor(const cv::Mat& d) { descriptor_ = d; }
   /// Distance range (m) over which the point can be matched: [min, max].
   float min_distance() const { return 0.8f * min_distance_; }
   float max_distance() const { return 1.2f * max_distance_; }

@@ -26,7 +26,8 @@ struct SequenceRunOptions {
 struct SequenceRunReport {
   size_t frames = 0, tracked = 0, lost = 0, relocalizations = 0, keyframes_inserted = 0;
   size_t first_lost = SIZE_MAX;  ///< index of the first frame without a pose after the start
-  TimingStats orb_extraction, tracking, local_map_tracking, mapping, reference_orb, image_io;
+  TimingStats orb_extraction, tracking, initial_pose, local_map_tracking, keyframe, mapping,
+      reference_orb, image_io;
   double wall_s = 0;       ///< whole run
   double peak_rss_mb = 0;  ///< of the process, at the end of the run
   std::string error;       ///< non-empty when the run stopped at a bad frame
@@ -37,7 +38,8 @@ struct SequenceRunReport {
 SequenceRunReport run_sequence(System& slam, const TumSequence& seq,
                                const SequenceRunOptions& opt = {});
 
-/// timings.json: per stage (orb_extraction, tracking, local_map_tracking, mapping,
+/// timings.json: per stage (orb_extraction, tracking, initial_pose, local_map_tracking, keyframe,
+/// mapping,
 /// reference_orb when timed, image_io) the count, median, mean, p95 and max in ms, plus frame
 /// counts, peak RSS and, with reference_orb, the ratio of the medians.
 std::string timings_json(const SequenceRunReport& r);

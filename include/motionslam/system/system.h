@@ -41,7 +41,9 @@ enum class KeypointVerdict : uint8_t {
 struct TrackTimings {
   double orb_extraction_ms = 0;  ///< ORB extraction alone
   double tracking_ms = 0;        ///< the whole per-frame tracking, extraction included
+  double initial_pose_ms = 0;    ///< motion model or fallbacks (part of tracking_ms)
   double local_map_ms = 0;       ///< local-map tracking (part of tracking_ms)
+  double keyframe_ms = 0;        ///< keyframe decision and creation (part of tracking_ms)
   double mapping_ms = 0;         ///< local mapping done on the calling thread (deterministic mode)
 };
 

@@ -70,9 +70,11 @@ struct TrackOutput {
   std::vector<OutlierMatch> position_outliers;
   /// A keyframe made from this frame, for the local mapper (null: none).
   KeyFramePtr new_keyframe;
-  KeyFramePtr reference;     ///< reference keyframe of this frame (trajectory bookkeeping)
-  double local_map_ms = 0;   ///< local-map tracking time
-  bool relocalized = false;  ///< the pose came from relocalisation
+  KeyFramePtr reference;       ///< reference keyframe of this frame (trajectory bookkeeping)
+  double initial_pose_ms = 0;  ///< motion model / reference keyframe / relocalisation
+  double local_map_ms = 0;     ///< local-map tracking time
+  double keyframe_ms = 0;      ///< keyframe decision and creation
+  bool relocalized = false;    ///< the pose came from relocalisation
 };
 
 class Tracker {
