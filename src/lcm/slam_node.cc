@@ -166,7 +166,7 @@ SlamNode::~SlamNode() {
 }
 
 bool SlamNode::on_frame(const motionslam_lcm::rgbd_frame_t& m, int64_t t) {
-  // Header checks, then the images are decoded here, in parallel with the worker's tracking.
+  // Header checks only; the decoder thread decodes.
   using F = motionslam_lcm::rgbd_frame_t;
   if (m.width < 1 || m.height < 1 || m.width > 16384 || m.height > 16384) return false;
   if (!(std::isfinite(m.fx) && m.fx > 0 && std::isfinite(m.fy) && m.fy > 0 && std::isfinite(m.cx) &&
@@ -177,26 +177,8 @@ bool SlamNode::on_frame(const motionslam_lcm::rgbd_frame_t& m, int64_t t) {
   const size_t px = size_t(m.width) * size_t(m.height);
   if (m.color_encoding == F::COLOR_RAW_BGR8 && m.color.size() != px * 3) return false;
   if (m.depth_encoding == F::DEPTH_RAW_U16 && m.depth.size() != px * 2) return false;
-  PendingFrame f;
-  const auto c0 = std::chrono::steady_clock::now();
-  if (!decode_images(m, f.images, nullptr)) {
-    ++undecodable_;
-    return false;
-  }
-  f.decode_ms =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - c0).count();
-  f.utime = m.utime;
-  f.seq = m.seq;
-  f.recv_utime = t;
-  f.camera.fx = m.fx;
-  f.camera.fy = m.fy;
-  f.camera.cx = m.cx;
-  f.camera.cy = m.cy;
-  f.camera.width = m.width;
-  f.camera.height = m.height;
-  f.camera.depth_factor = m.depth_factor;
   ++received_;
-  frames_.put(std::move(f));
+  raw_.put(RawFrame{m, t});
   return true;
 }
 
@@ -324,7 +306,8 @@ void SlamNode::process(const PendingFrame& m) {
   }
   p.tracking_ms = static_cast<float>(f.tracking_ms);
   p.n_inliers = f.inliers;
-  p.frames_dropped = static_cast<int32_t>(std::min<uint64_t>(frames_.dropped(), INT32_MAX));
+  p.frames_dropped =
+      static_cast<int32_t>(std::min<uint64_t>(raw_.dropped() + frames_.dropped(), INT32_MAX));
   publish_locked(channels::kSlamPose, p);
 
   const int64_t t = now();
@@ -364,12 +347,47 @@ void SlamNode::process(const PendingFrame& m) {
   maybe_request_map(t);
 }
 
+bool SlamNode::decode_next(int timeout_ms) {
+  std::optional<RawFrame> r = raw_.wait_take(std::chrono::milliseconds(std::max(0, timeout_ms)));
+  if (!r) return false;
+  const motionslam_lcm::rgbd_frame_t& m = r->msg;
+  PendingFrame f;
+  const auto c0 = std::chrono::steady_clock::now();
+  if (!decode_images(m, f.images, nullptr)) {
+    ++undecodable_;
+    return true;
+  }
+  f.decode_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - c0).count();
+  f.utime = m.utime;
+  f.seq = m.seq;
+  f.recv_utime = r->recv_utime;
+  f.camera.fx = m.fx;
+  f.camera.fy = m.fy;
+  f.camera.cx = m.cx;
+  f.camera.cy = m.cy;
+  f.camera.width = m.width;
+  f.camera.height = m.height;
+  f.camera.depth_factor = m.depth_factor;
+  frames_.put(std::move(f));
+  return true;
+}
+
 bool SlamNode::process_next(int timeout_ms) {
-  std::optional<PendingFrame> m =
-      frames_.wait_take(std::chrono::milliseconds(std::max(0, timeout_ms)));
+  std::optional<PendingFrame> m;
+  bool took = false;
+  if (decoder_.joinable()) {
+    m = frames_.wait_take(std::chrono::milliseconds(std::max(0, timeout_ms)));
+  } else {
+    m = frames_.take();
+    if (!m) {
+      took = decode_next(timeout_ms);
+      m = frames_.take();
+    }
+  }
   if (!m) {
     maybe_request_map(now());  // a timed-out request is released even without frames
-    return false;
+    return took;               // an undecodable frame was taken (and counted)
   }
   process(*m);
   return true;
@@ -378,6 +396,9 @@ bool SlamNode::process_next(int timeout_ms) {
 void SlamNode::start_worker() {
   if (worker_.joinable()) return;
   worker_stop_ = false;
+  decoder_ = std::thread([this] {
+    while (!worker_stop_.load()) decode_next(100);
+  });
   worker_ = std::thread([this] {
     while (!worker_stop_.load()) process_next(100);
   });
@@ -386,6 +407,7 @@ void SlamNode::start_worker() {
 void SlamNode::stop_worker() {
   if (!worker_.joinable()) return;
   worker_stop_ = true;
+  decoder_.join();
   worker_.join();
 }
 
@@ -404,7 +426,7 @@ void SlamNode::run(const std::atomic<bool>& stop, double duration_s) {
 SlamNodeStats SlamNode::stats() const {
   SlamNodeStats s;
   s.frames_received = received_;
-  s.frames_dropped = frames_.dropped();
+  s.frames_dropped = raw_.dropped() + frames_.dropped();
   s.frames_processed = processed_;
   s.frames_undecodable = undecodable_;
   s.frames_refused = refused_;

@@ -183,15 +183,14 @@ TEST(LcmSlamNode, MalformedFramesAreCountedAndSkipped) {
   EXPECT_EQ(fx.node->stats_line().find("RGBD_FRAME 9 received (9 malformed)") != std::string::npos,
             true)
       << fx.node->stats_line();
-  // Well-formed header, undecodable JPEG: refused when decoded (malformed, and undecodable).
+  // Well-formed header, undecodable JPEG: taken, then counted by the decoder; no pose.
   f = good;
   f.color_encoding = rgbd_frame_t::COLOR_JPEG;
   f.color.assign(50, 0x11);
   f.color_size = 50;
   fx.send(f);
   deliver(*fx.lc);
-  EXPECT_FALSE(fx.node->process_next(0));
-  EXPECT_EQ(fx.node->malformed_total(), 10u);
+  EXPECT_TRUE(fx.node->process_next(0));
   f = good;
   f.fx = 77;  // the backend refuses it
   fx.send(f);

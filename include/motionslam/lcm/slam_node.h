@@ -2,10 +2,12 @@
 #pragma once
 /// \file
 /// SLAM over LCM (program slam_node). Two threads:
-///  - the LCM thread (run()/handle()) decodes: RGBD_FRAME images (JPEG/PNG, while the worker
-///    tracks the previous frame) go into a newest-only mailbox (a frame replaced before the
-///    worker took it is counted as dropped); SLAM_PLANES answers are matched to the outstanding
-///    map-points request by seq;
+///  - the LCM thread (run()/handle()) only checks headers and copies: RGBD_FRAME goes into a
+///    newest-only mailbox, SLAM_PLANES answers are matched to the outstanding map-points request
+///    by seq; it never waits for decoding or tracking, so nothing queues up inside LCM;
+///  - a decoder thread decodes the newest frame's JPEG/PNG (while the worker tracks the previous
+///    frame) into a second newest-only mailbox; a frame replaced in either before it was taken is
+///    counted as dropped;
 ///  - the worker thread takes the newest frame, tracks it (SlamBackend: System in the program)
 ///    and publishes SLAM_POSE for every processed frame, FOLLOW_TARGET, MOBILE_OBJECTS (only with
 ///    a mobile-object hook) and, after map updates, SLAM_MAP_POINTS with a sequence number.
@@ -97,20 +99,19 @@ struct SlamNodeOptions {
 
 /// Counters (all since start).
 struct SlamNodeStats {
-  uint64_t frames_received = 0;   ///< RGBD_FRAME messages decoded into the mailbox
-  uint64_t frames_dropped = 0;    ///< replaced in the mailbox before the worker took them
-  uint64_t frames_processed = 0;  ///< tracked (a SLAM_POSE each)
-  /// JPEG/PNG that did not decode, or a wrong image size (also counted as malformed)
-  uint64_t frames_undecodable = 0;
-  uint64_t frames_refused = 0;   ///< the backend refused them (e.g. other intrinsics)
-  uint64_t map_requests = 0;     ///< SLAM_MAP_POINTS sent
-  uint64_t map_answers = 0;      ///< SLAM_PLANES answering the outstanding request
-  uint64_t map_timeouts = 0;     ///< requests given up after the timeout
-  uint64_t stale_answers = 0;    ///< SLAM_PLANES with another seq (late or foreign)
-  uint64_t obstacle_frames = 0;  ///< FOLLOW_TARGET with obstacle_ahead raised
-  double wait_ms_mean = 0;       ///< processed frames: receive -> worker start (mailbox), ms
-  double decode_ms_mean = 0;     ///< processed frames: JPEG/PNG decoding, ms
-  double track_ms_mean = 0;      ///< processed frames: the backend's track() call, ms
+  uint64_t frames_received = 0;     ///< RGBD_FRAME messages decoded into the mailbox
+  uint64_t frames_dropped = 0;      ///< replaced in the mailbox before the worker took them
+  uint64_t frames_processed = 0;    ///< tracked (a SLAM_POSE each)
+  uint64_t frames_undecodable = 0;  ///< JPEG/PNG that did not decode, or a wrong image size
+  uint64_t frames_refused = 0;      ///< the backend refused them (e.g. other intrinsics)
+  uint64_t map_requests = 0;        ///< SLAM_MAP_POINTS sent
+  uint64_t map_answers = 0;         ///< SLAM_PLANES answering the outstanding request
+  uint64_t map_timeouts = 0;        ///< requests given up after the timeout
+  uint64_t stale_answers = 0;       ///< SLAM_PLANES with another seq (late or foreign)
+  uint64_t obstacle_frames = 0;     ///< FOLLOW_TARGET with obstacle_ahead raised
+  double wait_ms_mean = 0;          ///< processed frames: receive -> worker start (mailbox), ms
+  double decode_ms_mean = 0;        ///< processed frames: JPEG/PNG decoding, ms
+  double track_ms_mean = 0;         ///< processed frames: the backend's track() call, ms
 };
 
 class SlamNode : public Node {
@@ -125,7 +126,8 @@ class SlamNode : public Node {
   void set_mobile_object_hook(MobileObjectHook hook) { hook_ = std::move(hook); }
 
   /// Worker step: waits up to `timeout_ms` for a frame, tracks the newest and publishes. Returns
-  /// false when no frame came. Called by the worker thread, or directly by a test.
+  /// false when no frame came. Called by the worker thread, or directly by a test (without the
+  /// threads it decodes the newest frame itself first).
   bool process_next(int timeout_ms);
   void start_worker();
   /// Lets the worker finish its frame and joins it; idempotent.
@@ -147,7 +149,11 @@ class SlamNode : public Node {
     PlaneSegmentation segmentation;
     int64_t recv_utime = 0;
   };
-  struct PendingFrame {  // a frame decoded on the LCM thread, waiting for the worker
+  struct RawFrame {  // a frame as received, waiting for the decoder
+    motionslam_lcm::rgbd_frame_t msg;
+    int64_t recv_utime = 0;
+  };
+  struct PendingFrame {  // a decoded frame, waiting for the worker
     int64_t utime = 0, seq = 0, recv_utime = 0;
     PinholeRgbd camera;
     DecodedRgbd images;
@@ -156,6 +162,8 @@ class SlamNode : public Node {
   bool on_frame(const motionslam_lcm::rgbd_frame_t& m, int64_t t);
   bool on_planes(const motionslam_lcm::planes_t& m, int64_t t);
   void process(const PendingFrame& m);
+  /// Decoder step: the newest raw frame into frames_; false when none came.
+  bool decode_next(int timeout_ms);
   void maybe_request_map(int64_t now);
   bool obstacle_ahead(const SlamFrame& f, int64_t now);
   template <class Msg>
@@ -164,8 +172,9 @@ class SlamNode : public Node {
   SlamNodeOptions o_;
   std::unique_ptr<SlamBackend> backend_;
   MobileObjectHook hook_;
+  LatestMailbox<RawFrame> raw_;
   LatestMailbox<PendingFrame> frames_;
-  std::thread worker_;
+  std::thread decoder_, worker_;
   std::atomic<bool> worker_stop_{false};
   mutable std::mutex publish_mutex_;  // publishing (worker) vs the counters in stats_line()
 
