@@ -43,3 +43,37 @@ if(TARGET motionslam_lcmtypes_jar AND Java_JAVAC_EXECUTABLE)
   set_tests_properties(lcm/lcm_spy_check_needs_types lcm/lcm_spy_bad_option
                        PROPERTIES WILL_FAIL TRUE)
 endif()
+
+# The programs' command lines: --help, bad options and values (exit 2), a clean timed run on
+# memq:// (no network), a bad settings value (exit 1), and camera_driver --device without a
+# camera (a clear error, exit 1).
+set(_expect ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.sh)
+function(lcm_cli_test name code regex)
+  add_test(NAME lcm/${name} COMMAND ${_expect} ${code} ${regex} ${ARGN})
+  set_tests_properties(lcm/${name} PROPERTIES LABELS unit TIMEOUT 30)
+endfunction()
+foreach(prog camera_driver slam_node plane_node)
+  if(TARGET ${prog})
+    lcm_cli_test(${prog}_help 0 "--lcm-url" $<TARGET_FILE:${prog}> --help)
+    lcm_cli_test(${prog}_bad_option 2 "error: unknown option --no-such-option"
+                 $<TARGET_FILE:${prog}> --no-such-option)
+  endif()
+endforeach()
+foreach(prog slam_node plane_node)
+  if(TARGET ${prog})
+    lcm_cli_test(${prog}_timed_run 0 "published" $<TARGET_FILE:${prog}> --lcm-url memq://
+                 --duration 0.3)
+    lcm_cli_test(${prog}_bad_value 1 "Lcm.Slam.MapRequestTimeoutS" $<TARGET_FILE:${prog}>
+                 --lcm-url memq:// --set Lcm.Slam.MapRequestTimeoutS=-1)
+  endif()
+endforeach()
+if(TARGET camera_driver)
+  set(_cam $<TARGET_FILE:camera_driver> --lcm-url memq://)
+  lcm_cli_test(camera_driver_device_without_camera 1
+               "no OpenNI2 device attached|built without OpenNI2" ${_cam} --device)
+  lcm_cli_test(camera_driver_needs_a_source 2 "give either a sequence folder or --device" ${_cam})
+  lcm_cli_test(camera_driver_bad_rate 2 "--rate" ${_cam} --rate 0 /tmp)
+  lcm_cli_test(camera_driver_missing_sequence 1 "no/such/sequence" ${_cam} --set Camera.fx=500
+               --set Camera.fy=500 --set Camera.cx=320 --set Camera.cy=240 --set Camera.bf=40
+               ${PROJECT_BINARY_DIR}/no/such/sequence)
+endif()
