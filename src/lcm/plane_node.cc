@@ -68,6 +68,7 @@ PlaneNode::PlaneNode(std::shared_ptr<::lcm::LCM> lcm, const PlaneNodeOptions& o,
                                             if (m.n < 0 || m.n > o_.max_points || m.seq < 0)
                                               return false;
                                             ++received_;
+                                            newest_seq_ = m.seq;
                                             requests_.put(m);
                                             return true;
                                           });
@@ -129,6 +130,7 @@ PlaneNodeStats PlaneNode::stats() const {
   PlaneNodeStats s;
   s.requests = received_;
   s.dropped = requests_.dropped();
+  s.newest_seq = newest_seq_;
   std::lock_guard<std::mutex> lock(mutex_);
   s.answered = answered_;
   s.last_seq = last_seq_;
@@ -140,7 +142,8 @@ std::string PlaneNode::summary() const {
   const PlaneNodeStats s = stats();
   std::lock_guard<std::mutex> lock(mutex_);
   return cat("requests ", s.requests, ", answered ", s.answered, ", dropped ", s.dropped,
-             ", last seq ", s.last_seq, " (", s.last_ms, " ms); ", stats_line());
+             ", last seq ", s.last_seq, " (", s.last_ms, " ms), newest seq ", s.newest_seq, "; ",
+             stats_line());
 }
 
 }  // namespace motionslam::lcmio

@@ -16,6 +16,11 @@ if(TARGET motionslam::lcm)
     target_compile_options(lcm_pipeline_probe PRIVATE ${MOTIONSLAM_WARNINGS})
     set_target_properties(lcm_pipeline_probe PROPERTIES RUNTIME_OUTPUT_DIRECTORY
                                                         ${PROJECT_BINARY_DIR}/tests)
+    if(TARGET plane_node)
+      motionslam_add_test(lcm plane_node_burst_multiprocess LABEL integration
+                          LIBS motionslam::core TIMEOUT 120)
+      add_dependencies(test_lcm_plane_node_burst_multiprocess plane_node lcm_pipeline_probe)
+    endif()
     if(TARGET camera_driver AND TARGET slam_node AND TARGET plane_node AND TARGET make_sequence
        AND TARGET mbot_sim AND TARGET mbot_follower)
       motionslam_add_test(lcm pipeline_multiprocess LABEL integration LIBS motionslam::core

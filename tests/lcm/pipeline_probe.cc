@@ -59,6 +59,7 @@ class Probe : public Node {
                                         [this](const motionslam_lcm::planes_t& m, int64_t) {
                                           if (requests.count(m.seq)) ++answers;
                                           planes_last = m.n_planes;
+                                          planes_last_seq = m.seq;
                                           return true;
                                         });
     subscribe<motionslam_lcm::mbot_motor_command_t>(
@@ -71,6 +72,7 @@ class Probe : public Node {
   std::set<int64_t> frame_utimes, posed, requests;
   std::vector<double> pose_latency_ms, target_latency_ms, tracking_ms;
   int64_t targets = 0, obstacles = 0, answers = 0, commands = 0, moving = 0, planes_last = -1;
+  int64_t planes_last_seq = -1;
   int64_t frames_dropped = 0;
 };
 
@@ -88,9 +90,34 @@ int main(int argc, char** argv) {
         ArgParser args("pipeline_probe", "[options]", "Counts and latencies of the pipeline.");
         args.option("lcm-url", "URL", "LCM provider", kDefaultLcmUrl);
         args.option("duration", "S", "stop after S seconds (0: at SIGINT/SIGTERM)", "0");
+        args.option("burst", "N", "after 0.5 s, publish N SLAM_MAP_POINTS as fast as possible",
+                    "0");
+        args.option("points", "P", "points per burst request", "2000");
         if (!args.parse(argc, argv)) return 0;
+        const long long burst = args.get_int("burst", 0, 1000000);
+        const long long points = args.get_int("points", 0, 10000000);
         install_stop_signals();
-        Probe p(connect(args.get("lcm-url")));
+        auto lc = connect(args.get("lcm-url"));
+        Probe p(lc);
+        if (burst > 0) {
+          p.run(stop_requested(), 10.0, 0.5);
+          // A plane (z = 0) and a wall (x = 2), the same points in every request.
+          motionslam_lcm::map_points_t m{};
+          for (long long i = 0; i < points; ++i) {
+            const float a = float(i % 100) * 0.04f, b = float(i / 100 % 100) * 0.03f;
+            m.xyz.push_back(i % 2 ? std::vector<float>{a - 2, b - 1.5f, 0.0f}
+                                  : std::vector<float>{2.0f, a - 2, b});
+          }
+          m.n = static_cast<int32_t>(m.xyz.size());
+          std::vector<uint8_t> buf(static_cast<size_t>(m.getEncodedSize()));
+          for (long long s = 1; s <= burst; ++s) {
+            m.seq = s;
+            m.utime = wall_utime();
+            m.encode(buf.data(), 0, static_cast<int>(buf.size()));
+            lc->publish(channels::kSlamMapPoints, buf.data(), static_cast<unsigned>(buf.size()));
+          }
+          std::printf("burst_sent %lld\n", burst);
+        }
         p.run(stop_requested(), 10.0, args.get_double("duration", 0, 1e9));
         std::printf("frames %zu\nframes_with_pose %zu\nposes %zu\nframes_dropped %lld\n",
                     p.frame_utimes.size(), p.posed.size(), p.tracking_ms.size(),
@@ -98,6 +125,7 @@ int main(int argc, char** argv) {
         std::printf("targets %lld\nobstacle_frames %lld\nmap_requests %zu\nplanes_answers %lld\n",
                     static_cast<long long>(p.targets), static_cast<long long>(p.obstacles),
                     p.requests.size(), static_cast<long long>(p.answers));
+        std::printf("planes_last_seq %lld\n", static_cast<long long>(p.planes_last_seq));
         std::printf("motor_commands %lld\nmoving_commands %lld\nmalformed %llu\n",
                     static_cast<long long>(p.commands), static_cast<long long>(p.moving),
                     static_cast<unsigned long long>(p.malformed_total()));

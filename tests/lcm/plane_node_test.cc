@@ -110,6 +110,7 @@ TEST(LcmPlaneNode, KeepsOnlyTheNewestRequest) {
   EXPECT_EQ(node.stats().requests, 5u);
   EXPECT_EQ(node.stats().dropped, 4u);
   EXPECT_EQ(node.stats().last_seq, 5);
+  EXPECT_EQ(node.stats().newest_seq, 5);
 }
 
 TEST(LcmPlaneNode, MalformedRequestsAreCountedAndSkipped) {

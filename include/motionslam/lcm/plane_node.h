@@ -38,11 +38,12 @@ motionslam_lcm::planes_t to_lcm(const PlaneSegmentation& seg, int64_t seq, doubl
                                 int64_t utime);
 
 struct PlaneNodeStats {
-  uint64_t requests = 0;  ///< well-formed requests taken into the mailbox
-  uint64_t dropped = 0;   ///< replaced by a newer one before being segmented
-  uint64_t answered = 0;  ///< SLAM_PLANES published
-  int64_t last_seq = -1;  ///< seq of the last answer
-  double last_ms = 0;     ///< its segmentation time
+  uint64_t requests = 0;    ///< well-formed requests taken into the mailbox
+  uint64_t dropped = 0;     ///< replaced by a newer one before being segmented
+  uint64_t answered = 0;    ///< SLAM_PLANES published
+  int64_t last_seq = -1;    ///< seq of the last answer
+  int64_t newest_seq = -1;  ///< seq of the newest request taken (== last_seq once caught up)
+  double last_ms = 0;       ///< its segmentation time
 };
 
 class PlaneNode : public Node {
@@ -70,6 +71,7 @@ class PlaneNode : public Node {
   std::atomic<bool> worker_stop_{false};
   mutable std::mutex mutex_;  // publishing and the answer counters vs stats()/summary()
   std::atomic<uint64_t> received_{0};
+  std::atomic<int64_t> newest_seq_{-1};
   uint64_t answered_ = 0;
   int64_t last_seq_ = -1;
   double last_ms_ = 0;
