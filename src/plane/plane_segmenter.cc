@@ -22,9 +22,13 @@ namespace {
 
 constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
 constexpr float kBand = 4.0f;  // refinement looks at points within 4 thresholds of the proposal
-constexpr int kMaxEmptyRounds = 2;
-constexpr double kContrast = 2.0;  // a plane part has 2x the points of the band around it  //
-                                   // rounds in a row without a plane end the search
+constexpr int kMaxEmptyRounds = 2;  // rounds in a row without a plane end the search
+// A plane part stands out of the band of the same width around it: at least 1.5x its points (a
+// slab through scattered points has about 1x, a plane with noise sigma = threshold 2.5x, 1.5
+// thresholds 1.6x) and 6 Poisson standard deviations more (the RANSAC winner is the densest slab
+// it met, which biases a slab's count up by a few).
+constexpr double kContrast = 1.5;
+constexpr double kSignificance = 6.0;
 const float kPartCos = static_cast<float>(std::cos(2.0 * kDegToRad));  // a part lies in it
 
 std::vector<int> minus(const std::vector<int>& a, const std::vector<int>& b) {
@@ -198,7 +202,11 @@ class Segmentation {
       for (size_t k = 0; k < parts.size(); ++k) {
         const auto& part = parts[k];
         if (part.size() < min_inliers || static_cast<int>(planes_.size()) >= o_.max_planes) break;
-        if (static_cast<double>(part.size()) < kContrast * static_cast<double>(around[k])) continue;
+        const double inside = static_cast<double>(part.size());
+        const double outside = static_cast<double>(around[k]);
+        if (inside < kContrast * outside ||
+            inside - outside < kSignificance * std::sqrt(outside + 1))
+          continue;
         Plane p = make_plane(pts_, part, n, d);
         if (!taken.empty() && (std::abs(p.normal.dot(n)) < kPartCos || is_strip(pts_, p, 2 * thr)))
           continue;

@@ -9,4 +9,10 @@ if(TARGET motionslam::plane)
       LIBS motionslam::plane motionslam::io motionslam::core)
     add_dependencies(test_plane_segment_planes_cli segment_planes)
   endif()
+  # The map that rgbd_slam builds from the synthetic static_room (about 20 s).
+  if(TARGET rgbd_slam AND TARGET make_sequence AND NOT MOTIONSLAM_UNIT_TESTS_ONLY)
+    motionslam_add_test(plane rgbd_slam_map LABEL integration
+      LIBS motionslam::plane motionslam::io motionslam::core)
+    add_dependencies(test_plane_rgbd_slam_map rgbd_slam make_sequence)
+  endif()
 endif()
