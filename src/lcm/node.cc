@@ -101,6 +101,10 @@ void Node::set_report(double interval_s, std::function<void()> fn) {
   report_ = std::move(fn);
 }
 
+namespace {
+constexpr int kMaxPendingPerWake = 256;
+}  // namespace
+
 void Node::run(const std::atomic<bool>& stop, double tick_hz, double duration_s) {
   if (!(tick_hz > 0)) throw Error(cat("Node::run: tick rate ", tick_hz, " Hz must be > 0"));
   const int64_t period = std::max<int64_t>(1, static_cast<int64_t>(1e6 / tick_hz));
@@ -124,10 +128,15 @@ void Node::run(const std::atomic<bool>& stop, double tick_hz, double duration_s)
     // Wake at the next tick, and at least every 100 ms to see the stop flag.
     const int64_t wait_us = std::clamp<int64_t>(next - t, 0, 100000);
     errno = 0;
-    if (handle(static_cast<int>((wait_us + 999) / 1000)) < 0) {
+    const int r = handle(static_cast<int>((wait_us + 999) / 1000));
+    if (r < 0) {
       // A signal (SIGINT/SIGTERM: the stop flag) interrupts the wait: not an error.
       if (stop.load() || errno == EINTR) continue;
       throw Error("LCM: handling messages failed (provider error)");
+    }
+    // Then whatever else is pending (bounded, so that a flood cannot starve the ticks): a slow
+    // tick must not leave messages queued inside LCM, where they age and overflow.
+    for (int k = 0; r > 0 && k < kMaxPendingPerWake && handle(0) > 0; ++k) {
     }
   }
 }
