@@ -52,6 +52,11 @@ install(DIRECTORY config/ DESTINATION ${CMAKE_INSTALL_DATADIR}/motionslam/config
 include(CMakePackageConfigHelpers)
 set(MOTIONSLAM_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/motionslam)
 install(EXPORT motionslamTargets NAMESPACE motionslam:: DESTINATION ${MOTIONSLAM_CMAKE_DIR})
+if(TARGET PkgConfig::OPENNI2 AND TARGET motionslam_lcm)
+  set(MOTIONSLAM_WITH_OPENNI2 TRUE)
+else()
+  set(MOTIONSLAM_WITH_OPENNI2 FALSE)
+endif()
 configure_package_config_file(cmake/motionslamConfig.cmake.in
   ${PROJECT_BINARY_DIR}/motionslamConfig.cmake INSTALL_DESTINATION ${MOTIONSLAM_CMAKE_DIR})
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/motionslamConfigVersion.cmake
