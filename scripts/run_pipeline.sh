@@ -25,7 +25,8 @@
 #   --bin DIR         the programs (default build/bin)
 #   --out DIR         logs and recording (default pipeline-<date>)
 #   --no-log          no lcm-logger
-#   --also CMD        one more command to run alongside (same namespace, stopped like the others)
+#   --also CMD        one more command to run alongside (same namespace, stopped like the others;
+#                     repeatable)
 #
 # Prints "alive <program> 1|0" and "rc <program> N" for every program at the end, and exits
 # non-zero when a program died before the end or exited with an error.
@@ -34,8 +35,8 @@ set -u
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 bin=$root/build/bin
 url='udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304'
-raw_depth=0 sequence="" sim_camera=0 settings="" duration="" rate=1 loop=0 netns=0 out="" log=1 also=""
-sets=()
+raw_depth=0 sequence="" sim_camera=0 settings="" duration="" rate=1 loop=0 netns=0 out="" log=1
+sets=() also=()
 orig_args=("$@")
 
 usage() { sed -n '3,/^set -u/p' "${BASH_SOURCE[0]}" | grep '^#' | sed 's/^# \{0,1\}//'; }
@@ -57,7 +58,7 @@ while (($#)); do
     --bin) bin=${2:?--bin needs a folder}; shift ;;
     --out) out=${2:?--out needs a folder}; shift ;;
     --no-log) log=0 ;;
-    --also) also=${2:?--also needs a command}; shift ;;
+    --also) also+=("${2:?--also needs a command}"); shift ;;
     -h|--help) usage; exit 0 ;;
     *) die "unknown option $1 (see --help)" ;;
   esac
@@ -112,7 +113,7 @@ stopping=0
 if ((log)); then
   start lcm-logger lcm-logger --lcm-url="$url" -f "$out/pipeline.lcmlog.part"
 fi
-[[ -n $also ]] && start also bash -c "exec $also"
+for i in "${!also[@]}"; do start "also$((i + 1))" bash -c "exec ${also[i]}"; done
 start plane_node "$bin/plane_node" "${common[@]}" --stats-interval 5
 start slam_node "$bin/slam_node" "${common[@]}" --stats-interval 5
 start mbot_follower "$bin/mbot_follower" "${common[@]}" --stats-interval 5

@@ -108,6 +108,7 @@ void SlamNodeOptions::validate() const {
     throw Error(cat("Lcm.Slam.MapPointsMinIntervalS ", map_min_interval_s, " must be >= 0"));
   if (!(camera_height_m >= 0))
     throw Error(cat("Lcm.Slam.CameraHeightM ", camera_height_m, " must be >= 0"));
+  if (seq_base < -1) throw Error(cat("slam node: seq base ", seq_base, " < -1"));
   if (!(obstacle_max_age_s > 0))
     throw Error(cat("Lcm.Slam.ObstacleMaxAgeS ", obstacle_max_age_s, " must be > 0"));
   obstacle.validate();
@@ -149,6 +150,7 @@ SlamNode::SlamNode(std::shared_ptr<::lcm::LCM> lcm, const SlamNodeOptions& o,
       backend_(std::move(backend)) {
   o_.validate();
   if (!backend_) throw Error("slam node: no SLAM backend");
+  seq_ = o_.seq_base >= 0 ? o_.seq_base : std::max<int64_t>(0, this->stamp());
   subscribe<motionslam_lcm::rgbd_frame_t>(
       channels::kRgbdFrame,
       [this](const motionslam_lcm::rgbd_frame_t& m, int64_t t) { return on_frame(m, t); });
@@ -279,8 +281,10 @@ void SlamNode::process(const PendingFrame& m) {
   SlamFrame f;
   try {
     f = backend_->track(m.images, m.camera, m.utime * 1e-6);
-  } catch (const std::exception&) {
+  } catch (const std::exception& e) {
     ++refused_;
+    std::lock_guard<std::mutex> lock(timing_mutex_);
+    last_refusal_ = e.what();
     return;
   }
   const auto c2 = std::chrono::steady_clock::now();
@@ -440,6 +444,7 @@ SlamNodeStats SlamNode::stats() const {
   s.wait_ms_mean = wait_ms_sum_ / n;
   s.decode_ms_mean = decode_ms_sum_ / n;
   s.track_ms_mean = track_ms_sum_ / n;
+  s.last_refusal = last_refusal_;
   return s;
 }
 
@@ -467,7 +472,8 @@ std::string SlamNode::summary() const {
              "; obstacle frames ", s.obstacle_frames, "; per frame: wait ",
              format_number(std::round(s.wait_ms_mean * 100) / 100), " ms, decode ",
              format_number(std::round(s.decode_ms_mean * 100) / 100), " ms, track ",
-             format_number(std::round(s.track_ms_mean * 100) / 100), " ms; ", line);
+             format_number(std::round(s.track_ms_mean * 100) / 100), " ms; ", line,
+             s.last_refusal.empty() ? "" : "; last refusal: " + s.last_refusal);
 }
 
 }  // namespace motionslam::lcmio

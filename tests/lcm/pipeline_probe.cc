@@ -6,6 +6,7 @@
 // that frame as received here, next to slam_node's tracking time of those frames.
 #include <algorithm>
 #include <cstdio>
+#include <random>
 #include <set>
 #include <vector>
 
@@ -93,14 +94,39 @@ int main(int argc, char** argv) {
         args.option("burst", "N", "after 0.5 s, publish N SLAM_MAP_POINTS as fast as possible",
                     "0");
         args.option("points", "P", "points per burst request", "2000");
+        args.option("garbage", "N",
+                    "after 0.5 s, publish N random and N truncated messages on each pipeline "
+                    "channel (never on MBOT_MOTOR_COMMAND)",
+                    "0");
         if (!args.parse(argc, argv)) return 0;
         const long long burst = args.get_int("burst", 0, 1000000);
         const long long points = args.get_int("points", 0, 10000000);
+        const long long garbage = args.get_int("garbage", 0, 1000000);
         install_stop_signals();
         auto lc = connect(args.get("lcm-url"));
         Probe p(lc);
+        if (burst > 0 || garbage > 0) p.run(stop_requested(), 10.0, 0.5);
+        if (garbage > 0) {
+          std::mt19937 rng(7);
+          const char* chans[] = {channels::kRgbdFrame,  channels::kSlamMapPoints,
+                                 channels::kSlamPlanes, channels::kFollowTarget,
+                                 channels::kEncoders,   channels::kSlamPose};
+          motionslam_lcm::map_points_t mp{};
+          mp.n = 1000;
+          mp.xyz.assign(1000, {0.f, 0.f, 0.f});
+          std::vector<uint8_t> real(static_cast<size_t>(mp.getEncodedSize()));
+          mp.encode(real.data(), 0, static_cast<int>(real.size()));
+          for (long long i = 0; i < garbage; ++i)
+            for (const char* ch : chans) {
+              std::vector<uint8_t> b(rng() % 3000);
+              for (auto& x : b) x = static_cast<uint8_t>(rng());
+              lc->publish(ch, b.data(), static_cast<unsigned>(b.size()));
+              // A real message cut short: right fingerprint, missing tail.
+              lc->publish(ch, real.data(), static_cast<unsigned>(rng() % real.size()));
+            }
+          std::printf("garbage_sent %lld\n", garbage * 2 * 6);
+        }
         if (burst > 0) {
-          p.run(stop_requested(), 10.0, 0.5);
           // A plane (z = 0) and a wall (x = 2), the same points in every request.
           motionslam_lcm::map_points_t m{};
           for (long long i = 0; i < points; ++i) {

@@ -79,6 +79,7 @@ SlamNodeOptions quick_options() {
   SlamNodeOptions o;
   o.map_min_interval_s = 0;
   o.map_request_timeout_s = 2;
+  o.seq_base = 0;
   return o;
 }
 
@@ -202,6 +203,8 @@ TEST(LcmSlamNode, MalformedFramesAreCountedAndSkipped) {
   deliver(*fx.lc);
   EXPECT_EQ(fx.node->stats().frames_undecodable, 1u);
   EXPECT_EQ(fx.node->stats().frames_refused, 1u);
+  EXPECT_EQ(fx.node->stats().last_refusal, "refused");
+  EXPECT_NE(fx.node->summary().find("last refusal: refused"), std::string::npos);
   ASSERT_EQ(fx.poses.got.size(), 1u);
   EXPECT_EQ(fx.poses.got[0].frame_seq, 0);
 }
@@ -384,6 +387,22 @@ TEST(LcmSlamNode, WorkerThreadTakesTheNewestWhenBehind) {
   EXPECT_EQ(poses.got.size(), s.frames_processed);
   for (size_t i = 1; i < poses.got.size(); ++i)
     EXPECT_GT(poses.got[i].frame_seq, poses.got[i - 1].frame_seq);
+}
+
+TEST(LcmSlamNode, RequestSeqStartsAtTheClockByDefault) {
+  SlamNodeOptions o = quick_options();
+  o.seq_base = -1;
+  auto lc = connect("memq://");
+  ManualClock clock;  // 1 s
+  SlamNode node(lc, o, std::make_unique<FakeBackend>(), clock, clock);
+  Recorder<map_points_t> requests(*lc, channels::kSlamMapPoints);
+  const rgbd_frame_t f = frame(0);
+  lc->publish(channels::kRgbdFrame, &f);
+  deliver(*lc);
+  node.process_next(0);
+  deliver(*lc);
+  ASSERT_EQ(requests.got.size(), 1u);
+  EXPECT_EQ(requests.got[0].seq, 1000001);
 }
 
 TEST(LcmSlamNode, RobotFrameOfALevelCamera) {

@@ -93,6 +93,10 @@ struct SlamNodeOptions {
   double camera_height_m = 0.2;        ///< Lcm.Slam.CameraHeightM
   double obstacle_max_age_s = 5.0;     ///< Lcm.Slam.ObstacleMaxAgeS
   ObstacleOptions obstacle;            ///< Planes.Obstacle.*: the corridor ahead of the robot
+  /// The first SLAM_MAP_POINTS request is seq_base + 1. -1: the stamp clock's microseconds at
+  /// construction, so that a restarted slam_node never takes a late answer to its predecessor's
+  /// request for its own.
+  int64_t seq_base = -1;
   void validate() const;
   static SlamNodeOptions from_settings(const Settings& s);
 };
@@ -112,6 +116,7 @@ struct SlamNodeStats {
   double wait_ms_mean = 0;          ///< processed frames: receive -> worker start (mailbox), ms
   double decode_ms_mean = 0;        ///< processed frames: JPEG/PNG decoding, ms
   double track_ms_mean = 0;         ///< processed frames: the backend's track() call, ms
+  std::string last_refusal;         ///< why the backend refused the last refused frame
 };
 
 class SlamNode : public Node {
@@ -138,7 +143,7 @@ class SlamNode : public Node {
   SlamNodeStats stats() const;
   /// The outstanding map-points request's seq, -1 when none.
   int64_t outstanding_request() const;
-  /// The last published map-points seq (0 before the first).
+  /// The last published map-points seq (seq base before the first).
   int64_t last_request_seq() const;
   /// "frames N in, P processed, D dropped; map requests ..." for logs (thread-safe).
   std::string summary() const;
@@ -190,6 +195,7 @@ class SlamNode : public Node {
   std::atomic<uint64_t> obstacle_frames_{0};
   mutable std::mutex timing_mutex_;
   double wait_ms_sum_ = 0, decode_ms_sum_ = 0, track_ms_sum_ = 0;
+  std::string last_refusal_;
 };
 
 /// T_wr from T_wc for a level camera `height_m` above the ground looking along the robot's x.
