@@ -11,7 +11,10 @@
 #include <thread>
 
 #include "lcm_test_support.h"
+#include "motionslam/control/mbot_sim.h"
 #include "motionslam/core/error.h"
+#include "motionslam/core/settings.h"
+#include "motionslam/lcm/camera_perception.h"
 #include "motionslam/lcm/channels.h"
 #include "motionslam/lcm/slam_node.h"
 #include "motionslam_lcm/follow_target_t.hpp"
@@ -403,6 +406,53 @@ TEST(LcmSlamNode, RequestSeqStartsAtTheClockByDefault) {
   deliver(*lc);
   ASSERT_EQ(requests.got.size(), 1u);
   EXPECT_EQ(requests.got[0].seq, 1000001);
+}
+
+// The real System behind the node, on frames of mbot_sim's camera (the robot turning on the
+// spot): poses from the frames' intrinsics (no Camera.* in the settings), the turn measured, and
+// a frame with other intrinsics refused with a reason.
+TEST(LcmSlamNode, SystemBackendTracksRenderedFrames) {
+  control::MbotSimOptions so;
+  so.target_path.clear();  // an empty room
+  control::MbotSim sim(so);
+  CameraPerceptionOptions co;
+  co.compress = false;
+  CameraPerception cam(so, co);
+  auto lc = connect("memq://");
+  ManualClock clock;
+  SlamNode node(lc, quick_options(), make_system_backend(Settings()), clock, clock);
+  Recorder<slam_pose_t> poses(*lc, channels::kSlamPose);
+  sim.set_command({0.0, 0.6});
+  const int n = 12;
+  rgbd_frame_t f;
+  for (int i = 0; i < n; ++i) {
+    for (int k = 0; k < 4; ++k) sim.step(1.0 / 120);
+    f = cam.render(sim, 1000000 + i * 33333);
+    lc->publish(channels::kRgbdFrame, &f);
+    deliver(*lc);
+    ASSERT_TRUE(node.process_next(0));
+    deliver(*lc);
+  }
+  ASSERT_EQ(poses.got.size(), size_t(n)) << node.summary();
+  int ok = 0;
+  for (const auto& p : poses.got) ok += p.state == slam_pose_t::STATE_OK;
+  EXPECT_GE(ok, n - 1) << node.summary();
+  // The camera turned with the robot: compare the rotation angles of the first and last poses.
+  const auto q = [](const slam_pose_t& p) {
+    return Eigen::Quaterniond(p.orientation[0], p.orientation[1], p.orientation[2],
+                              p.orientation[3]);
+  };
+  const double slam_turn = q(poses.got.front()).angularDistance(q(poses.got.back()));
+  const double true_turn = std::abs(sim.pose().theta - (so.start.theta));
+  EXPECT_GT(true_turn, 0.05);
+  EXPECT_NEAR(slam_turn, true_turn, 0.03) << "the first frame was rendered after one step";
+  f.fx *= 1.1;
+  lc->publish(channels::kRgbdFrame, &f);
+  deliver(*lc);
+  node.process_next(0);
+  EXPECT_EQ(node.stats().frames_refused, 1u);
+  EXPECT_NE(node.stats().last_refusal.find("differs from the camera"), std::string::npos)
+      << node.stats().last_refusal;
 }
 
 TEST(LcmSlamNode, RobotFrameOfALevelCamera) {
