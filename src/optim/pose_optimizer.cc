@@ -14,9 +14,7 @@ namespace {
 
 // The pose of a round is T(delta) = (so3_exp(phi) R0, so3_exp(phi) t0 + rho) for a 6-vector
 // delta = [rho; phi] around the round's start T0 = (R0, t0): a plain Euclidean parameter block,
-// so Ceres needs no manifold (and no 7 x 6 Jacobian product per evaluation). The cost function
-// uses the left-perturbation Jacobian at T(delta), exact at delta = 0 and within O(|delta|) of
-// it nearby; the residuals themselves are exact, so the optimum is the same.
+// so Ceres needs no manifold (and no 7 x 6 Jacobian product per evaluation).
 SE3 apply_delta(const SE3& T0, const double* delta) {
   const Eigen::Map<const Vec3> rho(delta), phi(delta + 3);
   const Eigen::Quaterniond dq(so3_exp(phi));
@@ -24,11 +22,11 @@ SE3 apply_delta(const SE3& T0, const double* delta) {
 }
 
 // All observations of a round in one residual block (three rows each; the third is zero without
-// depth), analytic Jacobian with respect to the round's delta (d p_c / d rho = I,
-// d p_c / d phi = -[p_c]x). One block instead of hundreds keeps Ceres' per-block overhead out of
-// the tracker's budget. With `robust`, each observation's rows are scaled so that their squared
-// norm is Huber's rho(s) of its whitened squared error s (threshold a^2 = the chi-square value),
-// with the exact Jacobian of that scaling: the same objective as ceres::HuberLoss.
+// depth), analytic Jacobian with respect to the round's delta. One block instead of hundreds keeps
+// Ceres' per-block overhead out of the tracker's budget. With `robust`, each observation's rows are
+// scaled so that their squared norm is Huber's rho(s) of its whitened squared error s (threshold
+// a^2 = the chi-square value), with the exact Jacobian of that scaling: the same objective as
+// ceres::HuberLoss.
 class PoseBatchResidual : public ceres::CostFunction {
  public:
   PoseBatchResidual(std::vector<Vec3> points, std::vector<optim_detail::RgbdMeasurement> meas,
@@ -43,6 +41,15 @@ class PoseBatchResidual : public ceres::CostFunction {
     const SE3 T = apply_delta(T0_, params[0]);
     const Mat3 R = T.rotation_matrix();
     const Vec3& t = T.translation();
+    // p_c = exp(phi) q + rho with q = R0 p + t0: d p_c / d rho = I and
+    // d p_c / d phi = -[exp(phi) q]x J_l(phi) = -[p_c - rho]x J_l(phi), J_l the left Jacobian
+    // of SO(3); exact for every delta, so Levenberg-Marquardt converges as fast as it can.
+    const Eigen::Map<const Vec3> rho(params[0]), phi(params[0] + 3);
+    const double th = phi.norm();
+    const Mat3 W = skew(phi);
+    const Mat3 Jl = th < 1e-8 ? Mat3(Mat3::Identity() + 0.5 * W)
+                              : Mat3(Mat3::Identity() + (1 - std::cos(th)) / (th * th) * W +
+                                     (th - std::sin(th)) / (th * th * th) * W * W);
     const bool want_j = jac && jac[0];
     for (size_t i = 0; i < p_.size(); ++i) {
       const optim_detail::RgbdMeasurement& m = m_[i];
@@ -67,7 +74,7 @@ class PoseBatchResidual : public ceres::CostFunction {
         if (!m.stereo()) dproj.row(2).setZero();
         Eigen::Matrix<double, 3, 6> dpc;
         dpc.leftCols<3>().setIdentity();
-        dpc.rightCols<3>() = -skew(pc);
+        dpc.rightCols<3>() = -skew(pc - rho) * Jl;
         J = m.weight * dproj * dpc;
       }
       const double s = e.squaredNorm(), a = a_[i];

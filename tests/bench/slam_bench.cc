@@ -10,6 +10,7 @@
 // as ratios of medians measured in this run, never as absolute pass/fail.
 #include <cstdio>
 #include <iostream>
+#include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/rgbd.hpp>
 #include <sstream>
@@ -92,7 +93,12 @@ int main(int argc, char** argv) {
     args.repeated("set", "KEY=VALUE", "override a setting");
     args.flag("no-peers", "skip the OpenCV odometries");
     args.option("json", "FILE", "write the results as JSON");
+    args.option("opencv-threads", "N",
+                "OpenCV's internal worker threads (resize, blur, FAST); 1 keeps tracking and the "
+                "reference ORB on one thread, as the speed target is stated",
+                "1");
     if (!args.parse(argc, argv)) return 0;
+    cv::setNumThreads(static_cast<int>(args.get_int("opencv-threads", 0, 256)));
 
     Settings settings = Settings::load(args.require("settings"));
     for (const auto& kv : args.get_all("set")) settings.set_assignment(kv);
@@ -125,8 +131,8 @@ int main(int argc, char** argv) {
     }
 
     const double ratio = rep.tracking.median() / rep.reference_orb.median();
-    std::printf("sequence %s, %zu frames (%zu tracked, %zu lost)\n\n", seq.dir().c_str(), n,
-                rep.tracked, rep.lost);
+    std::printf("sequence %s, %zu frames (%zu tracked, %zu lost), OpenCV threads %d\n\n",
+                seq.dir().c_str(), n, rep.tracked, rep.lost, cv::getNumThreads());
     std::printf("| method | ATE RMSE (m) | poses | time per frame median (ms) |\n");
     std::printf("|---|---|---|---|\n");
     std::printf("| motionslam | %.4f | %zu | %.2f (tracking) |\n", ev.ate.trans.rmse,
