@@ -1,12 +1,14 @@
 #!/usr/bin/env bash
 # Copyright (c) 2026, the motionslam developers. BSD-3-Clause.
 #
-# scripts/bench.sh [--frames N] [--runs R] [--out DIR]
+# scripts/bench.sh [--frames N] [--runs R] [--threaded] [--out DIR]
 #
 # Tracking benchmarks, every figure a ratio or a comparison measured in one run:
 #  1. slam_bench on ../shared/data/sevenscenes_redkitchen (config/sevenscenes.yaml): motionslam
-#     against OpenCV's RgbdOdometry and RgbdICPOdometry on the same frames (ATE), tracking time
-#     over cv::ORB time of the same frames, peak RSS (also from /usr/bin/time -v);
+#     (deterministic mode: mapping in order after each frame's tracking, so the figures repeat;
+#     --threaded for the default mapping thread) against OpenCV's RgbdOdometry and
+#     RgbdICPOdometry on the same frames (ATE), tracking time over cv::ORB time of the same
+#     frames (both on one thread), peak RSS (also from /usr/bin/time -v);
 #  2. orb_bench: our ORB extractor against cv::ORB on a real frame;
 #  3. determinism: R runs of rgbd_slam --deterministic on the same sequence, byte-compared.
 # Results (JSON, text) in DIR (default build/bench-results).
@@ -16,12 +18,14 @@ root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 frames=300
 runs=3
 out=$root/build/bench-results
+deterministic=1
 while (($#)); do
   case $1 in
+    --threaded) deterministic=0 ;;
     --frames) frames=$2; shift ;;
     --runs) runs=$2; shift ;;
     --out) out=$2; shift ;;
-    -h | --help) sed -n '4,13p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h | --help) sed -n '4,15p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "bench.sh: unknown argument $1 (see --help)" >&2; exit 2 ;;
   esac
   shift
@@ -40,7 +44,8 @@ mkdir -p "$out"
 echo "== slam_bench: 7-Scenes redkitchen, $frames frames =="
 /usr/bin/time -v -o "$out/slam_bench.time" "$root/build/bench/slam_bench" \
   --settings "$root/config/sevenscenes.yaml" --sequence "$seq" --max-frames "$frames" \
-  --json "$out/slam_bench.json" | tee "$out/slam_bench.txt"
+  --set "System.Deterministic=$deterministic" --json "$out/slam_bench.json" \
+  | tee "$out/slam_bench.txt"
 grep -E "Maximum resident set size" "$out/slam_bench.time" | sed 's/^\s*/\/usr\/bin\/time: /'
 
 echo
