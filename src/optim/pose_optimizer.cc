@@ -1,7 +1,7 @@
 // Copyright (c) 2026, the motionslam developers. BSD-3-Clause.
 #include "motionslam/optim/pose_optimizer.h"
 
-#include <ceres/ceres.h>
+#include <ceres/tiny_solver.h>
 
 #include <cmath>
 #include <limits>
@@ -13,53 +13,63 @@ namespace motionslam {
 namespace {
 
 // The pose of a round is T(delta) = (so3_exp(phi) R0, so3_exp(phi) t0 + rho) for a 6-vector
-// delta = [rho; phi] around the round's start T0 = (R0, t0): a plain Euclidean parameter block,
-// so Ceres needs no manifold (and no 7 x 6 Jacobian product per evaluation).
+// delta = [rho; phi] around the round's start T0 = (R0, t0): a plain Euclidean parameter vector,
+// so the solver needs no manifold.
 SE3 apply_delta(const SE3& T0, const double* delta) {
   const Eigen::Map<const Vec3> rho(delta), phi(delta + 3);
   const Eigen::Quaterniond dq(so3_exp(phi));
   return SE3((dq * T0.rotation()).normalized(), dq * T0.translation() + rho);
 }
 
-// All observations of a round in one residual block (three rows each; the third is zero without
-// depth), analytic Jacobian with respect to the round's delta. One block instead of hundreds keeps
-// Ceres' per-block overhead out of the tracker's budget. With `robust`, each observation's rows are
-// scaled so that their squared norm is Huber's rho(s) of its whitened squared error s (threshold
-// a^2 = the chi-square value), with the exact Jacobian of that scaling: the same objective as
-// ceres::HuberLoss.
-class PoseBatchResidual : public ceres::CostFunction {
+// The residuals of one round for ceres::TinySolver, Ceres' dense Levenberg-Marquardt for small
+// problems (the general Ceres problem costs more in per-solve setup than this 6-parameter solve
+// does): three rows per observation (the third is zero without depth), analytic Jacobian with
+// respect to the round's delta, column-major as TinySolver wants it. With `robust`, each
+// observation's rows are scaled so that their squared norm is Huber's rho(s) of its whitened
+// squared error s (threshold a^2 = the chi-square value), with the exact Jacobian of that
+// scaling: the same objective as ceres::HuberLoss.
+class PoseRoundResiduals {
  public:
-  PoseBatchResidual(std::vector<Vec3> points, std::vector<optim_detail::RgbdMeasurement> meas,
-                    std::vector<double> huber_a, bool robust)
-      : p_(std::move(points)), m_(std::move(meas)), a_(std::move(huber_a)), robust_(robust) {
-    set_num_residuals(3 * static_cast<int>(p_.size()));
-    mutable_parameter_block_sizes()->push_back(6);
-  }
-  void set_origin(const SE3& T0) { T0_ = T0; }
+  using Scalar = double;
+  enum { NUM_RESIDUALS = Eigen::Dynamic, NUM_PARAMETERS = 6 };
 
-  bool Evaluate(double const* const* params, double* r, double** jac) const override {
-    const SE3 T = apply_delta(T0_, params[0]);
+  PoseRoundResiduals(std::vector<Vec3> points, std::vector<optim_detail::RgbdMeasurement> meas,
+                     std::vector<double> huber_a, bool robust, const SE3& T0)
+      : p_(std::move(points)),
+        m_(std::move(meas)),
+        a_(std::move(huber_a)),
+        robust_(robust),
+        T0_(T0) {}
+  int NumResiduals() const { return 3 * static_cast<int>(p_.size()); }
+
+  bool operator()(const double* params, double* r, double* jac) const {
+    const int n_res = NumResiduals();
+    const SE3 T = apply_delta(T0_, params);
     const Mat3 R = T.rotation_matrix();
     const Vec3& t = T.translation();
     // p_c = exp(phi) q + rho with q = R0 p + t0: d p_c / d rho = I and
     // d p_c / d phi = -[exp(phi) q]x J_l(phi) = -[p_c - rho]x J_l(phi), J_l the left Jacobian
     // of SO(3); exact for every delta, so Levenberg-Marquardt converges as fast as it can.
-    const Eigen::Map<const Vec3> rho(params[0]), phi(params[0] + 3);
+    const Eigen::Map<const Vec3> rho(params), phi(params + 3);
     const double th = phi.norm();
     const Mat3 W = skew(phi);
     const Mat3 Jl = th < 1e-8 ? Mat3(Mat3::Identity() + 0.5 * W)
                               : Mat3(Mat3::Identity() + (1 - std::cos(th)) / (th * th) * W +
                                      (th - std::sin(th)) / (th * th * th) * W * W);
-    const bool want_j = jac && jac[0];
+    const bool want_j = jac != nullptr;
+    // Rows 3i..3i+2 of the column-major n_res x 6 Jacobian.
+    auto store_jacobian = [&](size_t i, const Eigen::Matrix<double, 3, 6>& J) {
+      for (int c = 0; c < 6; ++c)
+        for (int k = 0; k < 3; ++k) jac[c * n_res + 3 * static_cast<int>(i) + k] = J(k, c);
+    };
     for (size_t i = 0; i < p_.size(); ++i) {
       const optim_detail::RgbdMeasurement& m = m_[i];
       double* ri = r + 3 * i;
-      double* ji = want_j ? jac[0] + 18 * i : nullptr;  // 3 rows x 6 columns, row-major
       const Vec3 pc = R * p_[i] + t;
       if (pc.z() <= 1e-6) {  // behind the camera: a large constant residual, no gradient
         ri[0] = ri[1] = 1e3;
         ri[2] = m.stereo() ? 1e3 : 0.0;
-        if (ji) std::fill(ji, ji + 18, 0.0);
+        if (want_j) store_jacobian(i, Eigen::Matrix<double, 3, 6>::Zero());
         continue;
       }
       const double iz = 1.0 / pc.z(), iz2 = iz * iz;
@@ -67,7 +77,7 @@ class PoseBatchResidual : public ceres::CostFunction {
       Eigen::Vector3d e(m.weight * (u - m.u), m.weight * (m.fy * pc.y() * iz + m.cy - m.v),
                         m.stereo() ? m.weight * (u - m.bf * iz - m.u_right) : 0.0);
       Eigen::Matrix<double, 3, 6> J;
-      if (ji) {
+      if (want_j) {
         Eigen::Matrix3d dproj;  // rows u, v, u_r; columns x, y, z of p_c
         dproj << m.fx * iz, 0, -m.fx * pc.x() * iz2, 0, m.fy * iz, -m.fy * pc.y() * iz2, m.fx * iz,
             0, -m.fx * pc.x() * iz2 + m.bf * iz2;
@@ -82,7 +92,7 @@ class PoseBatchResidual : public ceres::CostFunction {
         // rows g(s) e with g = sqrt(rho(s) / s), rho(s) = 2 a sqrt(s) - a^2.
         const double sq = std::sqrt(s);
         const double g = std::sqrt((2 * a * sq - a * a) / s);
-        if (ji) {
+        if (want_j) {
           // d g / d s = (a^2 - a sqrt(s)) / (s^2 g); d(g e) = g J + e (dg/ds) 2 e^T J.
           const double dg = (a * a - a * sq) / (s * s * g);
           J = g * J + (2 * dg) * e * (e.transpose() * J);
@@ -90,10 +100,7 @@ class PoseBatchResidual : public ceres::CostFunction {
         e *= g;
       }
       ri[0] = e[0], ri[1] = e[1], ri[2] = e[2];
-      if (ji) {
-        Eigen::Map<Eigen::Matrix<double, 3, 6, Eigen::RowMajor>> out(ji);
-        out = J;
-      }
+      if (want_j) store_jacobian(i, J);
     }
     return true;
   }
@@ -145,8 +152,6 @@ PoseOptimizationResult optimize_pose(const SE3& T_cw_init, const std::vector<Pos
     int n_in = 0;
     for (uint8_t f : res.inlier) n_in += f;
     if (n_in < opt.min_inliers) break;
-    ceres::Problem problem;
-    double delta[6] = {0, 0, 0, 0, 0, 0};  // update of this round around T_cw
     std::vector<Vec3> pts;
     std::vector<optim_detail::RgbdMeasurement> meas;
     std::vector<double> huber_a;
@@ -157,19 +162,14 @@ PoseOptimizationResult optimize_pose(const SE3& T_cw_init, const std::vector<Pos
       meas.emplace_back(o.uv.x(), o.uv.y(), o.u_right, o.inv_sigma2, cam);
       huber_a.push_back(std::sqrt(threshold(o)));
     }
-    auto* cost = new PoseBatchResidual(std::move(pts), std::move(meas), std::move(huber_a),
-                                       round < opt.robust_rounds);
-    cost->set_origin(T_cw);
-    problem.AddResidualBlock(cost, nullptr, delta);
-    ceres::Solver::Options so;
-    so.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
-    so.max_num_iterations = opt.iterations_per_round;
-    so.num_threads = 1;
-    so.logging_type = ceres::SILENT;
-    ceres::Solver::Summary summary;
-    ceres::Solve(so, &problem, &summary);
+    const PoseRoundResiduals f(std::move(pts), std::move(meas), std::move(huber_a),
+                               round < opt.robust_rounds, T_cw);
+    ceres::TinySolver<PoseRoundResiduals> solver;
+    solver.options.max_num_iterations = opt.iterations_per_round;
+    Eigen::Matrix<double, 6, 1> delta = Eigen::Matrix<double, 6, 1>::Zero();  // around T_cw
+    solver.Solve(f, &delta);
     res.converged = true;
-    T_cw = apply_delta(T_cw, delta);
+    if (delta.allFinite()) T_cw = apply_delta(T_cw, delta.data());
     const SE3& T = T_cw;
     // Re-classify every observation, the current outliers too: they may come back.
     for (size_t i = 0; i < obs.size(); ++i) {
