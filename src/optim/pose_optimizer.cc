@@ -78,14 +78,17 @@ class PoseRoundResiduals {
                         m.stereo() ? m.weight * (u - m.bf * iz - m.u_right) : 0.0);
       Eigen::Matrix<double, 3, 6> J;
       if (want_j) {
-        Eigen::Matrix3d dproj;  // rows u, v, u_r; columns x, y, z of p_c
-        dproj << m.fx * iz, 0, -m.fx * pc.x() * iz2, 0, m.fy * iz, -m.fy * pc.y() * iz2, m.fx * iz,
-            0, -m.fx * pc.x() * iz2 + m.bf * iz2;
-        if (!m.stereo()) dproj.row(2).setZero();
-        Eigen::Matrix<double, 3, 6> dpc;
-        dpc.leftCols<3>().setIdentity();
-        dpc.rightCols<3>() = -skew(pc - rho) * Jl;
-        J = m.weight * dproj * dpc;
+        // Weighted derivative of (u, v, u_r) by p_c; then J = [D | D A] with A = -[p_c - rho]x Jl.
+        const double w = m.weight;
+        Mat3 D;
+        D << w * m.fx * iz, 0, -w * m.fx * pc.x() * iz2, 0, w * m.fy * iz, -w * m.fy * pc.y() * iz2,
+            w * m.fx * iz, 0, w * (-m.fx * pc.x() * iz2 + m.bf * iz2);
+        if (!m.stereo()) D.row(2).setZero();
+        const Vec3 q = pc - rho;
+        Mat3 negskew;
+        negskew << 0, q.z(), -q.y(), -q.z(), 0, q.x(), q.y(), -q.x(), 0;
+        J.leftCols<3>() = D;
+        J.rightCols<3>().noalias() = D * (negskew * Jl);
       }
       const double s = e.squaredNorm(), a = a_[i];
       if (robust_ && s > a * a) {
