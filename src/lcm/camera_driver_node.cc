@@ -131,7 +131,9 @@ class OpenNi2Source : public FrameSource {
     openni::Array<openni::DeviceInfo> devices;
     openni::OpenNI::enumerateDevices(&devices);
     if (devices.getSize() == 0) {
-      close();
+      // OpenNI stays initialised: shutdown() unloads the driver plugins, whose process-lifetime
+      // allocations would then show up as leaks; nothing else is held.
+      initialised_ = false;
       throw Error("no OpenNI2 device attached (OpenNI2 found no RGB-D camera)");
     }
     if (device_.open(openni::ANY_DEVICE) != openni::STATUS_OK) {

@@ -17,6 +17,12 @@
 #include "motionslam/lcm/rgbd_codec.h"
 #include "test_support.h"
 
+// LeakSanitizer: the OpenNI2 driver plugins (PS1080, PSLink) keep small allocations for the life
+// of the process; they are not ours.
+extern "C" const char* __lsan_default_suppressions() {
+  return "leak:libPS1080\nleak:libPSLink\nleak:libOpenNI2\n";
+}
+
 namespace motionslam::lcmio {
 namespace {
 
@@ -109,7 +115,9 @@ TEST(LcmCameraDriver, PublishesFramesAndFlagsRepeatedAndStaleDepth) {
     // PNG-16 is lossless: the depth is exactly the file's.
     EXPECT_EQ(cv::norm(im.depth, depth_image(i == 2 ? 1 : int(i)), cv::NORM_INF), 0);
     EXPECT_LT(cv::norm(im.color, color_image(int(i)), cv::NORM_L1) / (kW * kH * 3), 6.0);
-    if (i > 0) EXPECT_GT(f.utime, rec.got[i - 1].utime);
+    if (i > 0) {
+      EXPECT_GT(f.utime, rec.got[i - 1].utime);
+    }
   }
   EXPECT_FALSE(rec.got[1].depth_repeated);
   EXPECT_TRUE(rec.got[2].depth_repeated);  // same content as frame 1

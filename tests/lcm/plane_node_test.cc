@@ -209,10 +209,16 @@ TEST(LcmPlaneNode, BurstOfAThousandRequests) {
   EXPECT_EQ(answers.got.back().seq, 1001);
   for (size_t i = 1; i < answers.got.size(); ++i)
     EXPECT_GT(answers.got[i].seq, answers.got[i - 1].seq);
-  // Bounded: the burst is 22 MB encoded and memq itself may queue all of it before the node's
-  // thread takes it; a node that kept every request decoded would add another ~100 MB (vectors
-  // of 3 floats). 48 MB allows the transport's queue but not a backlog in the node.
+    // Bounded: the burst is 22 MB encoded and memq itself may queue all of it before the node's
+    // thread takes it; a node that kept every request decoded would add another ~100 MB (vectors
+    // of 3 floats). 48 MB allows the transport's queue but not a backlog in the node.
+#if defined(__SANITIZE_ADDRESS__)
+  // AddressSanitizer keeps freed memory in quarantine (256 MB): resident memory says nothing.
+  (void)before;
+  (void)after;
+#else
   EXPECT_LT(after.second - before.second, 48 * 1024) << "peak resident memory grew too much";
+#endif
 }
 
 }  // namespace
