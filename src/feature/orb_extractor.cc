@@ -197,7 +197,6 @@ void OrbOptions::validate() const {
 
 OrbExtractor::OrbExtractor(const OrbOptions& opt) : opt_(opt) {
   opt_.validate();
-  gauss_ = cv::getGaussianKernel(7, 2.0, CV_32F);
   scales_.resize(opt_.n_levels);
   scales_[0] = 1.0;
   for (int i = 1; i < opt_.n_levels; ++i) scales_[i] = scales_[i - 1] * opt_.scale_factor;
@@ -327,9 +326,10 @@ OrbFeatures OrbExtractor::extract(const cv::Mat& image) const {
     if (kept.empty()) continue;
 
     cv::Mat smooth;
-    // The 7x7 Gaussian (sigma 2) of ORB-SLAM, as a separable float filter: OpenCV's bit-exact
-    // 8-bit GaussianBlur path is about twice as slow and differs by at most one grey level.
-    cv::sepFilter2D(img, smooth, -1, gauss_, gauss_, cv::Point(-1, -1), 0, cv::BORDER_REFLECT_101);
+    // ORB-SLAM's 7x7 Gaussian (sigma 2). A separable float filter would take half the time but
+    // rounds differently by up to one grey level, which was enough to change keyframe choices
+    // and the drift of the long synthetic loop (ATE 0.004 -> 0.011 m): kept bit-exact.
+    cv::GaussianBlur(img, smooth, cv::Size(7, 7), 2.0, 2.0, cv::BORDER_REFLECT_101);
     cv::Mat desc(static_cast<int>(kept.size()), 32, CV_8U);
     const float scale = static_cast<float>(scales_[level]);
     for (size_t i = 0; i < kept.size(); ++i) {

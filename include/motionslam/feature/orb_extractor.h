@@ -62,7 +62,6 @@ class OrbExtractor {
   std::vector<int> per_level_;
   std::vector<int> umax_;           // half-width of the circular patch per row
   std::vector<cv::Point> pattern_;  // 256 test pairs (512 points) in a 31x31 patch
-  cv::Mat gauss_;                   // 7-tap Gaussian, sigma 2 (CV_32F), smoothing for BRIEF
 };
 
 /// Undistorted pixel coordinates of keypoints (identity when the camera has no distortion).
