@@ -75,6 +75,19 @@ void reject_inconsistent_rotations(ProjectionMatchResult& res, QueryAngle query_
     res.rotation_outlier_keypoints.push_back(k);
   }
 }
+// Gives keypoint k to query q at distance d unless another query holds it at a distance <= d
+// (the loser is unmatched). owner[k]: the query holding keypoint k, or -1.
+void claim(ProjectionMatchResult& res, std::vector<int>& owner, int q, int k, int d) {
+  const int holder = owner[k];
+  if (holder >= 0) {
+    if (res.distance[holder] <= d) return;
+    res.keypoint[holder] = -1;
+    res.distance[holder] = -1;
+  }
+  owner[k] = q;
+  res.keypoint[q] = k;
+  res.distance[q] = d;
+}
 }  // namespace
 
 ProjectionMatchResult match_by_projection(const std::vector<ProjectionQuery>& queries,
@@ -119,16 +132,11 @@ ProjectionMatchResult match_by_projection(const std::vector<ProjectionQuery>& qu
     if (best_idx < 0 || best > opt.max_distance) continue;
     if (best_level == best_level2 && best > opt.ratio * best2) continue;
     if (opt.unique_keypoints) {
-      const int holder = owner[best_idx];
-      if (holder >= 0) {
-        if (res.distance[holder] <= best) continue;
-        res.keypoint[holder] = -1;
-        res.distance[holder] = -1;
-      }
-      owner[best_idx] = q;
+      claim(res, owner, q, best_idx, best);
+    } else {
+      res.keypoint[q] = best_idx;
+      res.distance[q] = best;
     }
-    res.keypoint[q] = best_idx;
-    res.distance[q] = best;
   }
 
   if (opt.check_orientation)
@@ -181,15 +189,7 @@ ProjectionMatchResult match_descriptors(const cv::Mat& query,
       }
     }
     if (best_idx < 0 || best > opt.max_distance || best >= opt.ratio * best2) continue;
-    const int holder = owner[best_idx];
-    if (holder >= 0) {
-      if (res.distance[holder] <= best) continue;
-      res.keypoint[holder] = -1;
-      res.distance[holder] = -1;
-    }
-    owner[best_idx] = q;
-    res.keypoint[q] = best_idx;
-    res.distance[q] = best;
+    claim(res, owner, q, best_idx, best);
   }
   if (opt.check_orientation)
     reject_inconsistent_rotations(

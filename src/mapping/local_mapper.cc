@@ -13,6 +13,7 @@
 #include "motionslam/core/settings.h"
 #include "motionslam/feature/matcher.h"
 #include "motionslam/feature/orb_extractor.h"
+#include "motionslam/optim/pose_optimizer.h"
 
 namespace motionslam {
 
@@ -37,19 +38,14 @@ namespace {
 
 constexpr double kChi2Mono = 5.991, kChi2Stereo = 7.815;
 
-// Whitened squared reprojection error of world point p at keypoint i of kf.
+// Whitened squared reprojection error of world point p at keypoint i of kf (optim's measure).
 double reprojection_chi2(const KeyFrame& kf, size_t i, const Vec3& p_w) {
-  const Vec3 pc = kf.T_cw() * p_w;
-  if (pc.z() <= 0) return std::numeric_limits<double>::infinity();
-  const PinholeRgbd& c = kf.camera();
-  const Eigen::Vector2d uv = c.project(pc);
-  const cv::Point2f& k = kf.undistorted()[i];
-  double e2 = (uv.x() - k.x) * (uv.x() - k.x) + (uv.y() - k.y) * (uv.y() - k.y);
-  if (kf.u_right(i) >= 0) {
-    const double ur = uv.x() - c.bf / pc.z();
-    e2 += (ur - kf.u_right(i)) * (ur - kf.u_right(i));
-  }
-  return e2 * kf.inv_sigma2(i);
+  PoseObservation o;
+  o.p_w = p_w;
+  o.uv = Eigen::Vector2d(kf.undistorted()[i].x, kf.undistorted()[i].y);
+  o.u_right = kf.u_right(i);
+  o.inv_sigma2 = kf.inv_sigma2(i);
+  return observation_chi2(kf.T_cw(), o, kf.camera());
 }
 
 double chi2_threshold(const KeyFrame& kf, size_t i) {
