@@ -75,6 +75,13 @@ bool is_real(const MapPointPtr& p) {
   return p && !p->is_bad() && p->n_observations() > 0;
 }
 
+// Keypoints of a keyframe that have a map point to match against.
+std::vector<uint8_t> with_points(const KeyFrame& kf) {
+  std::vector<uint8_t> m(kf.size());
+  for (size_t i = 0; i < kf.size(); ++i) m[i] = is_real(kf.map_point(i));
+  return m;
+}
+
 }  // namespace
 
 struct Tracker::Impl {
@@ -337,8 +344,7 @@ bool Tracker::Impl::track_reference(Frame& f) {
   if (!reference || reference->is_bad()) return false;
   std::fill(f.map_points().begin(), f.map_points().end(), nullptr);
   std::fill(f.outlier().begin(), f.outlier().end(), 0);
-  std::vector<uint8_t> kf_mask(reference->size());
-  for (size_t i = 0; i < reference->size(); ++i) kf_mask[i] = is_real(reference->map_point(i));
+  const std::vector<uint8_t> kf_mask = with_points(*reference);
   const std::vector<uint8_t> usable = usable_mask(f);
   DescriptorMatchOptions mo;
   mo.ratio = 0.7f;
@@ -359,11 +365,6 @@ bool Tracker::Impl::track_reference(Frame& f) {
 // optimisation, and a projection search of the candidate's points when a few inliers are missing.
 
 bool Tracker::Impl::relocalize(Frame& f) {
-  const std::vector<uint8_t> usable0 = [&] {
-    std::vector<uint8_t> m(f.size());
-    for (size_t i = 0; i < f.size(); ++i) m[i] = f.is_static()[i];
-    return m;
-  }();
   struct Candidate {
     int matches;
     KeyFrame* kf;
@@ -374,9 +375,8 @@ bool Tracker::Impl::relocalize(Frame& f) {
   mo.ratio = 0.75f;
   for (const auto& [id, kf] : map.keyframes()) {
     if (kf->is_bad()) continue;
-    std::vector<uint8_t> kf_mask(kf->size());
-    for (size_t i = 0; i < kf->size(); ++i) kf_mask[i] = is_real(kf->map_point(i));
-    ProjectionMatchResult r = match_descriptors(f.descriptors(), f.keypoints(), &usable0,
+    const std::vector<uint8_t> kf_mask = with_points(*kf);
+    ProjectionMatchResult r = match_descriptors(f.descriptors(), f.keypoints(), &f.is_static(),
                                                 kf->descriptors(), kf->keypoints(), &kf_mask, mo);
     if (r.matches >= kRelocMinCandidateMatches)
       cands.push_back({r.matches, kf.get(), std::move(r)});
