@@ -57,6 +57,8 @@ const std::vector<KeySpec>& settings_schema() {
     std::vector<KeySpec> all = base_schema();
     for (const auto& part : {schema_part_tracking(), schema_part_planes(), schema_part_control()})
       all.insert(all.end(), part.begin(), part.end());
+    const auto mobile = schema_part_mobile();
+    all.insert(all.end(), mobile.begin(), mobile.end());
     return all;
   }();
   return schema;
