@@ -111,6 +111,7 @@ struct Tracker::Impl {
   std::vector<KeyFrame*> local_kfs;
   std::vector<MapPointPtr> local_points;
   int inliers = 0;
+  std::function<std::vector<KeyFramePtr>(const Frame&)> reloc_candidates;
 
   // Rejections collected over the stages of one frame (keypoint -> record).
   std::map<int, OutlierMatch> rot_out, pos_out;
@@ -142,6 +143,11 @@ Tracker::Tracker(Map& map, const PinholeRgbd& cam, const std::vector<double>& sc
     : impl_(std::make_shared<Impl>(map, cam, scales, opt)) {
   opt.validate();
   if (scales.empty()) throw Error("tracker: the pyramid has no levels");
+}
+
+void Tracker::set_relocalization_candidates(
+    std::function<std::vector<KeyFramePtr>(const Frame&)> candidates) {
+  impl_->reloc_candidates = std::move(candidates);
 }
 
 void Tracker::reset() {
@@ -373,7 +379,13 @@ bool Tracker::Impl::relocalize(Frame& f) {
   std::vector<Candidate> cands;
   DescriptorMatchOptions mo;
   mo.ratio = 0.75f;
-  for (const auto& [id, kf] : map.keyframes()) {
+  std::vector<KeyFramePtr> pool;
+  if (reloc_candidates) {
+    pool = reloc_candidates(f);
+  } else {
+    for (const auto& [id, kf] : map.keyframes()) pool.push_back(kf);
+  }
+  for (const KeyFramePtr& kf : pool) {
     if (kf->is_bad()) continue;
     const std::vector<uint8_t> kf_mask = with_points(*kf);
     ProjectionMatchResult r = match_descriptors(f.descriptors(), f.keypoints(), &f.is_static(),

@@ -15,6 +15,7 @@
 /// The caller holds the map's mutex during track().
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -86,6 +87,12 @@ class Tracker {
   /// Tracks one frame (its pose and matches are written into it). Never throws for bad
   /// tracking: a failure is state Lost, and later frames try to relocalise.
   TrackOutput track(const std::shared_ptr<Frame>& frame, const MapperStatus& mapper);
+
+  /// Where relocalisation looks: candidate keyframes for a lost frame (e.g. a keyframe
+  /// database's places), called with the map's mutex held. Unset (or empty function): every
+  /// keyframe of the map is tried.
+  void set_relocalization_candidates(
+      std::function<std::vector<KeyFramePtr>(const Frame&)> candidates);
 
   TrackingState state() const { return state_; }
   /// Makes the next frame start a new map (the caller clears the map).
