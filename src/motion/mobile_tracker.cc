@@ -1,0 +1,806 @@
+// Copyright (c) 2026, the motionslam developers. BSD-3-Clause.
+#include "motionslam/motion/mobile_tracker.h"
+
+#include <algorithm>
+#include <array>
+#include <cctype>
+#include <cmath>
+#include <cstring>
+#include <numeric>
+#include <unordered_map>
+
+#include <Eigen/Dense>
+
+#include "motionslam/core/error.h"
+#include "motionslam/core/settings.h"
+#include "motionslam/core/text.h"
+#include "motionslam/feature/matcher.h"
+#include "motionslam/map/frame.h"
+
+namespace motionslam {
+
+using Mat3f = Eigen::Matrix3f;
+
+// ---------------------------------------------------------------------------------------------
+// Options
+
+unsigned parse_candidate_sources(const std::string& text) {
+  std::string t;
+  for (char c : text)
+    if (!std::isspace(static_cast<unsigned char>(c))) t += static_cast<char>(std::tolower(c));
+  if (t == "rot_pos" || t == "rot+pos") return kSourceRotation | kSourcePosition;
+  if (t == "pos" || t == "pos_only") return kSourcePosition;
+  if (t == "all") return kSourceRotation | kSourcePosition | kSourceDynamic | kSourceUnmatched;
+  unsigned s = 0;
+  size_t start = 0;
+  while (start <= t.size()) {
+    size_t end = t.find_first_of(",+", start);
+    if (end == std::string::npos) end = t.size();
+    const std::string w = t.substr(start, end - start);
+    if (w == "rotation")
+      s |= kSourceRotation;
+    else if (w == "position")
+      s |= kSourcePosition;
+    else if (w == "dynamic")
+      s |= kSourceDynamic;
+    else if (w == "unmatched")
+      s |= kSourceUnmatched;
+    else
+      throw Error(cat("MobileObjects.Sources: unknown source '", w, "' in '", text,
+                      "' (allowed: rotation, position, dynamic, unmatched, comma-separated; or "
+                      "rot_pos, pos, all)"));
+    start = end + 1;
+  }
+  if (s == 0) throw Error(cat("MobileObjects.Sources: no source in '", text, "'"));
+  return s;
+}
+
+std::string candidate_sources_name(unsigned s) {
+  std::string out;
+  auto add = [&](unsigned bit, const char* name) {
+    if (!(s & bit)) return;
+    if (!out.empty()) out += ",";
+    out += name;
+  };
+  add(kSourceRotation, "rotation");
+  add(kSourcePosition, "position");
+  add(kSourceDynamic, "dynamic");
+  add(kSourceUnmatched, "unmatched");
+  return out;
+}
+
+MobileObjectOptions MobileObjectOptions::from_settings(const Settings& s) {
+  MobileObjectOptions o;
+  o.enabled = s.get_bool("MobileObjects.Enabled");
+  o.sources = parse_candidate_sources(s.get_string("MobileObjects.Sources"));
+  o.descriptor_threshold = s.get_int("MobileObjects.DescriptorThreshold");
+  o.ratio = static_cast<float>(s.get_real("MobileObjects.Ratio"));
+  o.search_radius_px = static_cast<float>(s.get_real("MobileObjects.SearchRadius"));
+  o.initial_radius_px = static_cast<float>(s.get_real("MobileObjects.InitialRadius"));
+  o.seen_window = s.get_int("MobileObjects.SeenWindow");
+  o.min_seen = s.get_int("MobileObjects.MinSeen");
+  o.max_misses = s.get_int("MobileObjects.MaxMisses");
+  o.velocity_window_s = s.get_real("MobileObjects.VelocityWindow");
+  o.max_history = s.get_int("MobileObjects.MaxHistory");
+  const std::vector<double> ds = s.get_reals("MobileObjects.DepthSigma");
+  if (ds.size() != 3)
+    throw Error("MobileObjects.DepthSigma: needs three values a,b,c of sigma = a + b (z - c)^2");
+  o.depth_sigma_a = ds[0];
+  o.depth_sigma_b = ds[1];
+  o.depth_sigma_c = ds[2];
+  o.pixel_sigma = s.get_real("MobileObjects.PixelSigma");
+  o.position_sigma_floor = s.get_real("MobileObjects.PositionSigmaFloor");
+  o.speed_sigmas = s.get_real("MobileObjects.SpeedSigmas");
+  o.min_speed_mps = s.get_real("MobileObjects.MinSpeed");
+  o.max_speed_mps = s.get_real("MobileObjects.MaxSpeed");
+  o.consistency_sigmas = s.get_real("MobileObjects.ConsistencySigmas");
+  o.max_angle_deg = s.get_real("MobileObjects.MaxAngleDeg");
+  o.max_residual_sigmas = s.get_real("MobileObjects.MaxResidualSigmas");
+  o.group_radius_m = s.get_real("MobileObjects.GroupRadius");
+  o.group_velocity_mps = s.get_real("MobileObjects.GroupVelocity");
+  o.group_velocity_rel = s.get_real("MobileObjects.GroupVelocityRel");
+  o.min_object_points = s.get_int("MobileObjects.MinObjectPoints");
+  o.min_object_frames = s.get_int("MobileObjects.MinObjectFrames");
+  o.association_radius_m = s.get_real("MobileObjects.AssociationRadius");
+  o.drop_after_s = s.get_real("MobileObjects.DropAfter");
+  o.max_candidates = s.get_int("MobileObjects.MaxCandidates");
+  o.max_new_per_frame = s.get_int("MobileObjects.MaxNewPerFrame");
+  o.static_plane_tolerance_m = s.get_real("MobileObjects.StaticPlaneTolerance");
+  o.validate();
+  return o;
+}
+
+void MobileObjectOptions::validate() const {
+  auto need = [](bool ok, const char* key, const std::string& what) {
+    if (!ok) throw Error(cat("MobileObjects.", key, ": ", what));
+  };
+  need(sources != 0 && sources <= 15, "Sources", "at least one known source");
+  need(descriptor_threshold >= 0 && descriptor_threshold <= 256, "DescriptorThreshold",
+       "must be in [0, 256]");
+  need(ratio > 0 && ratio <= 1, "Ratio", "must be in (0, 1]");
+  need(search_radius_px > 0 && initial_radius_px > 0, "SearchRadius",
+       "search radii must be > 0 (SearchRadius, InitialRadius)");
+  need(seen_window >= 2 && seen_window <= 32, "SeenWindow", "must be in [2, 32]");
+  need(min_seen >= 2 && min_seen <= seen_window, "MinSeen", "must be in [2, SeenWindow]");
+  need(max_misses >= 1, "MaxMisses", "must be >= 1");
+  need(velocity_window_s > 0, "VelocityWindow", "must be > 0 s");
+  need(max_history >= min_seen, "MaxHistory", "must be >= MinSeen");
+  need(depth_sigma_a >= 0 && depth_sigma_b >= 0 && depth_sigma_a + depth_sigma_b > 0, "DepthSigma",
+       "a, b must be >= 0 and not both 0");
+  need(pixel_sigma > 0, "PixelSigma", "must be > 0");
+  need(position_sigma_floor >= 0, "PositionSigmaFloor", "must be >= 0");
+  need(speed_sigmas >= 0, "SpeedSigmas", "must be >= 0");
+  need(min_speed_mps >= 0 && max_speed_mps > min_speed_mps, "MaxSpeed",
+       "MinSpeed >= 0 and MaxSpeed > MinSpeed");
+  need(consistency_sigmas > 0, "ConsistencySigmas", "must be > 0");
+  need(max_angle_deg > 0 && max_angle_deg <= 180, "MaxAngleDeg", "must be in (0, 180]");
+  need(max_residual_sigmas > 0, "MaxResidualSigmas", "must be > 0");
+  need(group_radius_m > 0, "GroupRadius", "must be > 0 m");
+  need(group_velocity_mps >= 0 && group_velocity_rel >= 0, "GroupVelocity", "must be >= 0");
+  need(min_object_points >= 1, "MinObjectPoints", "must be >= 1");
+  need(min_object_frames >= 1, "MinObjectFrames", "must be >= 1");
+  need(association_radius_m > 0, "AssociationRadius", "must be > 0 m");
+  need(drop_after_s >= 0, "DropAfter", "must be >= 0 s");
+  need(max_candidates >= 1, "MaxCandidates", "must be >= 1");
+  need(max_new_per_frame >= 0, "MaxNewPerFrame", "must be >= 0");
+  need(static_plane_tolerance_m >= 0, "StaticPlaneTolerance", "must be >= 0 m");
+}
+
+double mobile_depth_sigma(const MobileObjectOptions& o, double z) {
+  const double d = z - o.depth_sigma_c;
+  return o.depth_sigma_a + o.depth_sigma_b * d * d;
+}
+
+MobileFrameInput mobile_input_from_frame(const Frame& f, const std::vector<OutlierMatch>& rot,
+                                         const std::vector<OutlierMatch>& pos,
+                                         std::vector<float>& depth,
+                                         std::vector<uint8_t>& has_map_point) {
+  depth.resize(f.size());
+  has_map_point.assign(f.size(), 0);
+  for (size_t i = 0; i < f.size(); ++i) {
+    depth[i] = f.depth(i);
+    has_map_point[i] = f.map_points()[i] && !f.outlier()[i] ? 1 : 0;
+  }
+  MobileFrameInput in;
+  in.timestamp = f.timestamp();
+  in.T_wc = f.T_cw().inverse();
+  in.camera = &f.camera();
+  in.keypoints = &f.keypoints();
+  in.undistorted = &f.undistorted();
+  in.descriptors = &f.descriptors();
+  in.depth_m = &depth;
+  in.grid = &f.grid();
+  in.scales = &f.scales();
+  in.rotation_outliers = &rot;
+  in.position_outliers = &pos;
+  in.is_static = &f.is_static();
+  in.has_map_point = &has_map_point;
+  return in;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Tracker
+
+namespace {
+
+int hamming32(const uint8_t* a, const uint8_t* b) {
+  int d = 0;
+  for (int k = 0; k < 32; k += 8) {
+    uint64_t x, y;
+    std::memcpy(&x, a + k, 8);
+    std::memcpy(&y, b + k, 8);
+    d += __builtin_popcountll(x ^ y);
+  }
+  return d;
+}
+
+struct Obs {
+  double t;
+  Vec3 p;          // world (m)
+  Mat3f cov;       // world covariance (m^2)
+  cv::Point2f px;  // as detected (image px)
+};
+
+struct Fit {
+  bool ok = false;
+  int n = 0;
+  double t_mean = 0;
+  Vec3 p_mean = Vec3::Zero();
+  Vec3 v = Vec3::Zero();
+  Mat3 cov_v = Mat3::Zero();
+  double chi2_mean = 0;  // mean normalised squared residual per axis (n >= 3)
+  Vec3 at(double t) const { return p_mean + v * (t - t_mean); }
+};
+
+// Least-squares line p(t) = p_mean + v (t - t_mean) over obs[b, e); slope covariance from the
+// mean observation covariance.
+Fit fit_line(const std::vector<Obs>& obs, size_t b, size_t e) {
+  Fit f;
+  f.n = static_cast<int>(e - b);
+  if (f.n < 2) return f;
+  for (size_t i = b; i < e; ++i) {
+    f.t_mean += obs[i].t;
+    f.p_mean += obs[i].p;
+  }
+  f.t_mean /= f.n;
+  f.p_mean /= f.n;
+  double stt = 0;
+  Vec3 stp = Vec3::Zero();
+  Mat3 cov = Mat3::Zero();
+  for (size_t i = b; i < e; ++i) {
+    const double dt = obs[i].t - f.t_mean;
+    stt += dt * dt;
+    stp += dt * (obs[i].p - f.p_mean);
+    cov += obs[i].cov.cast<double>();
+  }
+  if (stt <= 1e-12) return f;
+  cov /= f.n;
+  f.v = stp / stt;
+  f.cov_v = cov / stt;
+  f.ok = true;
+  if (f.n >= 3) {
+    double chi2 = 0;
+    for (size_t i = b; i < e; ++i) {
+      const Vec3 r = obs[i].p - f.at(obs[i].t);
+      chi2 += r.dot(obs[i].cov.cast<double>().ldlt().solve(r));
+    }
+    f.chi2_mean = chi2 / (3.0 * f.n - 6.0);
+  }
+  return f;
+}
+
+double mahalanobis2(const Vec3& x, const Mat3& cov) {
+  return x.dot(cov.ldlt().solve(x));
+}
+
+struct Candidate {
+  uint64_t id = 0;
+  std::array<uint8_t, 32> desc{};
+  int level = 0;
+  std::vector<Obs> hist;
+  uint32_t seen_bits = 1;  // bit 0: latest frame
+  int misses = 0;          // in a row
+  bool valid = false;
+  bool seen_now = true;
+  Fit fit;
+  int64_t object = -1;
+  Vec3 position_now = Vec3::Zero();
+  cv::Point2f px_now;
+};
+
+struct Track {
+  uint64_t id = 0;
+  Vec3 position = Vec3::Zero(), velocity = Vec3::Zero();
+  double last_seen = 0, first_seen = 0;
+  int frames_seen = 0;
+};
+
+struct CellKey {
+  int64_t operator()(int x, int y, int z) const {
+    return (static_cast<int64_t>(x) * 73856093) ^ (static_cast<int64_t>(y) * 19349663) ^
+           (static_cast<int64_t>(z) * 83492791);
+  }
+};
+
+}  // namespace
+
+struct MobileObjectTracker::Impl {
+  MobileObjectOptions opt;
+  StaticStructure static_structure;
+  std::vector<Candidate> cands;
+  std::vector<Track> tracks;
+  std::vector<MobileObject> objects;
+  MobileTrackerStats stats;
+  uint64_t next_cand_id = 1, next_track_id = 1;
+  double last_t = -std::numeric_limits<double>::infinity();
+  // scratch
+  std::vector<int> area;
+  std::vector<int> claim_cand;
+  std::vector<int> claim_dist;
+
+  Mat3f obs_cov(const PinholeRgbd& cam, const Mat3& R_wc, const Vec3& p_c, int level,
+                const std::vector<double>& scales) const {
+    const double z = p_c.z();
+    const double sz = mobile_depth_sigma(opt, z);
+    const double scale = level >= 0 && level < static_cast<int>(scales.size()) ? scales[level] : 1;
+    const double sl = opt.pixel_sigma * scale * z / cam.fx;
+    const Vec3 d(p_c.x() / z, p_c.y() / z, 1.0);
+    Mat3 c = sz * sz * d * d.transpose();
+    c(0, 0) += sl * sl;
+    c(1, 1) += sl * sl;
+    const double f2 = opt.position_sigma_floor * opt.position_sigma_floor;
+    c += f2 * Mat3::Identity();
+    return (R_wc * c * R_wc.transpose()).cast<float>();
+  }
+
+  // Observations inside the velocity window, [b, hist.size()).
+  size_t window_begin(const Candidate& c, double t) const {
+    size_t b = 0;
+    while (b < c.hist.size() && c.hist[b].t < t - opt.velocity_window_s - 1e-9) ++b;
+    return b;
+  }
+
+  void refit(Candidate& c, double t) const {
+    c.fit = fit_line(c.hist, window_begin(c, t), c.hist.size());
+  }
+
+  Vec3 predict(const Candidate& c, double t) const {
+    if (c.fit.ok) return c.fit.at(t);
+    return c.hist.back().p;
+  }
+
+  bool interview(const Candidate& c, double t) const {
+    if (__builtin_popcount(c.seen_bits & ((1u << opt.seen_window) - 1)) < opt.min_seen)
+      return false;
+    const Fit& f = c.fit;
+    if (!f.ok || f.n < opt.min_seen) return false;
+    const double speed = f.v.norm();
+    if (speed < opt.min_speed_mps || speed > opt.max_speed_mps) return false;
+    if (mahalanobis2(f.v, f.cov_v) < opt.speed_sigmas * opt.speed_sigmas) return false;
+    if (f.chi2_mean > opt.max_residual_sigmas * opt.max_residual_sigmas) return false;
+    // The two halves of the history move alike.
+    const size_t b = window_begin(c, t), e = c.hist.size(), m = b + (e - b) / 2;
+    const Fit a = fit_line(c.hist, b, m), z = fit_line(c.hist, m, e);
+    if (!a.ok || !z.ok || a.n < 3 || z.n < 3) return false;
+    const Vec3 dv = a.v - z.v;
+    if (mahalanobis2(dv, a.cov_v + z.cov_v) > opt.consistency_sigmas * opt.consistency_sigmas)
+      return false;
+    if (mahalanobis2(a.v, a.cov_v) > 9 && mahalanobis2(z.v, z.cov_v) > 9) {
+      const double cosang = a.v.dot(z.v) / (a.v.norm() * z.v.norm());
+      if (cosang < std::cos(opt.max_angle_deg * M_PI / 180.0)) return false;
+    }
+    return true;
+  }
+
+  bool on_static_structure(const Vec3& p_w, uint64_t point_id) const {
+    if (point_id != 0 && static_structure.point_ids.count(point_id)) return true;
+    for (const auto& pl : static_structure.planes)
+      if (std::abs(pl.head<3>().dot(p_w) + pl[3]) <= opt.static_plane_tolerance_m) return true;
+    return false;
+  }
+
+  void check(const MobileFrameInput& in) const {
+    if (!in.camera || !in.keypoints || !in.undistorted || !in.descriptors || !in.depth_m ||
+        !in.grid || !in.scales)
+      throw Error(
+          "mobile objects: incomplete frame input (camera, keypoints, descriptors, depth, "
+          "grid and scales are needed)");
+    const size_t n = in.keypoints->size();
+    if (in.undistorted->size() != n || in.depth_m->size() != n ||
+        static_cast<size_t>(in.descriptors->rows) != n ||
+        (in.is_static && in.is_static->size() != n) ||
+        (in.has_map_point && in.has_map_point->size() != n))
+      throw Error(cat("mobile objects: frame input sizes disagree (", n, " keypoints)"));
+    if (n > 0 && (in.descriptors->type() != CV_8U || in.descriptors->cols != 32))
+      throw Error("mobile objects: descriptors must be CV_8U with 32 columns");
+    if (!std::isfinite(in.timestamp) || in.timestamp <= last_t)
+      throw Error(cat("mobile objects: timestamp ", format_number(in.timestamp),
+                      " does not follow ", format_number(last_t)));
+    for (const auto* v : {in.rotation_outliers, in.position_outliers})
+      if (v)
+        for (const auto& o : *v)
+          if (o.keypoint < 0 || static_cast<size_t>(o.keypoint) >= n)
+            throw Error(
+                cat("mobile objects: outlier keypoint ", o.keypoint, " not in [0, ", n, ")"));
+  }
+
+  void follow(const MobileFrameInput& in) {
+    const PinholeRgbd& cam = *in.camera;
+    const SE3 T_cw = in.T_wc.inverse();
+    const size_t n = in.keypoints->size();
+    const double t = in.timestamp;
+    const double dt = std::isfinite(last_t) ? t - last_t : 1.0 / cam.fps;
+    claim_cand.assign(n, -1);
+    claim_dist.assign(n, 257);
+    const int levels = static_cast<int>(in.scales->size());
+    std::vector<int> match(cands.size(), -1);
+    for (size_t ci = 0; ci < cands.size(); ++ci) {
+      Candidate& c = cands[ci];
+      c.seen_bits <<= 1;
+      c.seen_now = false;
+      const Vec3 p_c = T_cw * predict(c, t);
+      if (p_c.z() < 0.05) continue;
+      const Eigen::Vector2d uv = cam.project(p_c);
+      const float scale = static_cast<float>((*in.scales)[std::min(c.level, levels - 1)]);
+      const float r = (c.fit.ok ? opt.search_radius_px : opt.initial_radius_px) *
+                      (1.0f + 0.5f * c.misses) * scale;
+      in.grid->in_area(static_cast<float>(uv.x()), static_cast<float>(uv.y()), r,
+                       std::max(0, c.level - 1), c.level + 1, area);
+      int best = 257, second = 257, best_k = -1;
+      for (int k : area) {
+        const int d = hamming32(c.desc.data(), in.descriptors->ptr<uint8_t>(k));
+        if (d < best) {
+          second = best;
+          best = d;
+          best_k = k;
+        } else if (d < second) {
+          second = d;
+        }
+      }
+      if (best_k < 0 || best > opt.descriptor_threshold) continue;
+      if (second <= 256 && static_cast<float>(best) >= opt.ratio * static_cast<float>(second))
+        continue;
+      if (claim_dist[best_k] <= best) continue;
+      if (claim_cand[best_k] >= 0) match[claim_cand[best_k]] = -1;
+      claim_cand[best_k] = static_cast<int>(ci);
+      claim_dist[best_k] = best;
+      match[ci] = best_k;
+    }
+    const Mat3 R_wc = in.T_wc.rotation_matrix();
+    for (size_t ci = 0; ci < cands.size(); ++ci) {
+      Candidate& c = cands[ci];
+      const int k = match[ci];
+      bool ok = false;
+      if (k >= 0 && (*in.depth_m)[k] > 0) {
+        const cv::Point2f& u = (*in.undistorted)[k];
+        const Vec3 p_c = cam.unproject(u.x, u.y, (*in.depth_m)[k]);
+        const Vec3 p_w = in.T_wc * p_c;
+        // Gate: a depth jump (e.g. to the background at an edge) is not this point.
+        const double sz = mobile_depth_sigma(opt, p_c.z());
+        const double gate = c.fit.ok ? 0.05 + 6 * sz : opt.max_speed_mps * dt + 6 * sz;
+        if ((p_w - predict(c, t)).norm() <= gate) {
+          const int level = (*in.keypoints)[k].octave;
+          c.hist.push_back(
+              {t, p_w, obs_cov(cam, R_wc, p_c, level, *in.scales), (*in.keypoints)[k].pt});
+          if (static_cast<int>(c.hist.size()) > opt.max_history) c.hist.erase(c.hist.begin());
+          std::memcpy(c.desc.data(), in.descriptors->ptr<uint8_t>(k), 32);
+          c.level = level;
+          ok = true;
+        } else {
+          claim_cand[k] = -1;
+        }
+      } else if (k >= 0) {
+        claim_cand[k] = -1;
+      }
+      if (ok) {
+        c.seen_bits |= 1u;
+        c.seen_now = true;
+        c.misses = 0;
+        ++stats.matched;
+      } else {
+        ++c.misses;
+      }
+      refit(c, t);
+    }
+  }
+
+  void interview_all(double t) {
+    std::vector<Candidate> kept;
+    kept.reserve(cands.size());
+    for (Candidate& c : cands) {
+      if (c.misses >= opt.max_misses) continue;
+      c.valid = interview(c, t);
+      // Proven static: a full velocity window without significant motion.
+      if (!c.valid && c.fit.ok &&
+          (c.hist.front().t <= t - opt.velocity_window_s + 0.5 / 30.0 ||
+           static_cast<int>(c.hist.size()) >= opt.max_history) &&
+          mahalanobis2(c.fit.v, c.fit.cov_v) < opt.speed_sigmas * opt.speed_sigmas)
+        continue;
+      c.position_now = c.seen_now ? c.hist.back().p : predict(c, t);
+      if (c.seen_now) c.px_now = c.hist.back().px;
+      kept.push_back(std::move(c));
+    }
+    cands.swap(kept);
+  }
+
+  void start_candidates(const MobileFrameInput& in) {
+    const size_t n = in.keypoints->size();
+    const PinholeRgbd& cam = *in.camera;
+    const Mat3 R_wc = in.T_wc.rotation_matrix();
+    std::vector<uint8_t> seeded(n, 0);
+    int budget =
+        std::min<int>(opt.max_new_per_frame, opt.max_candidates - static_cast<int>(cands.size()));
+    auto seed = [&](int k, uint64_t point_id) {
+      if (budget <= 0 || seeded[k] || claim_cand[k] >= 0) return;
+      seeded[k] = 1;
+      const float z = (*in.depth_m)[k];
+      if (!(z > 0)) return;
+      const cv::Point2f& u = (*in.undistorted)[k];
+      const Vec3 p_c = cam.unproject(u.x, u.y, z);
+      const Vec3 p_w = in.T_wc * p_c;
+      if (on_static_structure(p_w, point_id)) {
+        ++stats.skipped_static;
+        return;
+      }
+      Candidate c;
+      c.id = next_cand_id++;
+      std::memcpy(c.desc.data(), in.descriptors->ptr<uint8_t>(k), 32);
+      c.level = (*in.keypoints)[k].octave;
+      c.hist.push_back(
+          {in.timestamp, p_w, obs_cov(cam, R_wc, p_c, c.level, *in.scales), (*in.keypoints)[k].pt});
+      c.position_now = p_w;
+      c.px_now = (*in.keypoints)[k].pt;
+      cands.push_back(std::move(c));
+      --budget;
+      ++stats.started;
+    };
+    if ((opt.sources & kSourceRotation) && in.rotation_outliers)
+      for (const auto& o : *in.rotation_outliers) seed(o.keypoint, o.point_id);
+    if ((opt.sources & kSourcePosition) && in.position_outliers)
+      for (const auto& o : *in.position_outliers) seed(o.keypoint, o.point_id);
+    if ((opt.sources & kSourceDynamic) && in.is_static)
+      for (size_t k = 0; k < n; ++k)
+        if (!(*in.is_static)[k]) seed(static_cast<int>(k), 0);
+    if ((opt.sources & kSourceUnmatched) && in.has_map_point)
+      for (size_t k = 0; k < n; ++k)
+        if (!(*in.has_map_point)[k] && (!in.is_static || (*in.is_static)[k]))
+          seed(static_cast<int>(k), 0);
+  }
+
+  bool velocity_close(const Candidate& a, const Candidate& b) const {
+    const double tol =
+        opt.group_velocity_mps + opt.group_velocity_rel * std::max(a.fit.v.norm(), b.fit.v.norm());
+    return (a.fit.v - b.fit.v).norm() <= tol;
+  }
+
+  void group(const MobileFrameInput& in) {
+    const double t = in.timestamp;
+    std::vector<int> valid;
+    for (size_t i = 0; i < cands.size(); ++i)
+      if (cands[i].valid) valid.push_back(static_cast<int>(i));
+    stats.valid = valid.size();
+    // Union-find over valid points, neighbours from a spatial hash of cell = GroupRadius.
+    std::vector<int> parent(valid.size());
+    std::iota(parent.begin(), parent.end(), 0);
+    auto find = [&](int x) {
+      while (parent[x] != x) x = parent[x] = parent[parent[x]];
+      return x;
+    };
+    const double cell = opt.group_radius_m;
+    auto cell_of = [&](const Vec3& p) {
+      return std::array<int, 3>{static_cast<int>(std::floor(p.x() / cell)),
+                                static_cast<int>(std::floor(p.y() / cell)),
+                                static_cast<int>(std::floor(p.z() / cell))};
+    };
+    std::unordered_map<int64_t, std::vector<int>> hash;
+    hash.reserve(valid.size() * 2);
+    CellKey key;
+    for (size_t j = 0; j < valid.size(); ++j) {
+      const auto c = cell_of(cands[valid[j]].position_now);
+      hash[key(c[0], c[1], c[2])].push_back(static_cast<int>(j));
+    }
+    const double r2 = opt.group_radius_m * opt.group_radius_m;
+    for (size_t j = 0; j < valid.size(); ++j) {
+      const Candidate& a = cands[valid[j]];
+      const auto c = cell_of(a.position_now);
+      for (int dx = -1; dx <= 1; ++dx)
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dz = -1; dz <= 1; ++dz) {
+            auto it = hash.find(key(c[0] + dx, c[1] + dy, c[2] + dz));
+            if (it == hash.end()) continue;
+            for (int jj : it->second) {
+              if (jj <= static_cast<int>(j)) continue;
+              const Candidate& b = cands[valid[jj]];
+              if ((a.position_now - b.position_now).squaredNorm() > r2) continue;
+              if (!velocity_close(a, b)) continue;
+              parent[find(jj)] = find(static_cast<int>(j));
+            }
+          }
+    }
+    std::vector<std::vector<int>> clusters;
+    {
+      std::vector<int> root_index(valid.size(), -1);
+      for (size_t j = 0; j < valid.size(); ++j) {
+        const int r = find(static_cast<int>(j));
+        if (root_index[r] < 0) {
+          root_index[r] = static_cast<int>(clusters.size());
+          clusters.emplace_back();
+        }
+        clusters[root_index[r]].push_back(valid[j]);
+      }
+    }
+    clusters.erase(std::remove_if(clusters.begin(), clusters.end(),
+                                  [&](const std::vector<int>& c) {
+                                    return static_cast<int>(c.size()) < opt.min_object_points;
+                                  }),
+                   clusters.end());
+
+    // Association with the tracks: shared members first, then predicted position.
+    std::vector<int> cluster_track(clusters.size(), -1);
+    std::vector<uint8_t> track_taken(tracks.size(), 0);
+    struct Vote {
+      int count, cluster, track;
+    };
+    std::vector<Vote> votes;
+    for (size_t ci = 0; ci < clusters.size(); ++ci) {
+      std::vector<int> counts(tracks.size(), 0);
+      for (int k : clusters[ci])
+        for (size_t ti = 0; ti < tracks.size(); ++ti)
+          if (cands[k].object == static_cast<int64_t>(tracks[ti].id)) ++counts[ti];
+      for (size_t ti = 0; ti < tracks.size(); ++ti)
+        if (counts[ti] > 0)
+          votes.push_back({counts[ti], static_cast<int>(ci), static_cast<int>(ti)});
+    }
+    std::stable_sort(votes.begin(), votes.end(),
+                     [](const Vote& a, const Vote& b) { return a.count > b.count; });
+    for (const Vote& v : votes)
+      if (cluster_track[v.cluster] < 0 && !track_taken[v.track]) {
+        cluster_track[v.cluster] = v.track;
+        track_taken[v.track] = 1;
+      }
+    std::vector<Vec3> pos(clusters.size()), vel(clusters.size());
+    auto median = [](std::vector<double>& x) {
+      const size_t m = x.size() / 2;
+      std::nth_element(x.begin(), x.begin() + m, x.end());
+      double v = x[m];
+      if (x.size() % 2 == 0) v = 0.5 * (v + *std::max_element(x.begin(), x.begin() + m));
+      return v;
+    };
+    for (size_t ci = 0; ci < clusters.size(); ++ci) {
+      for (int axis = 0; axis < 3; ++axis) {
+        std::vector<double> p, v;
+        for (int k : clusters[ci]) {
+          p.push_back(cands[k].position_now[axis]);
+          v.push_back(cands[k].fit.v[axis]);
+        }
+        pos[ci][axis] = median(p);
+        vel[ci][axis] = median(v);
+      }
+    }
+    for (size_t ci = 0; ci < clusters.size(); ++ci) {
+      if (cluster_track[ci] >= 0) continue;
+      int best = -1;
+      double best_d = opt.association_radius_m;
+      for (size_t ti = 0; ti < tracks.size(); ++ti) {
+        if (track_taken[ti]) continue;
+        const Vec3 pred = tracks[ti].position + tracks[ti].velocity * (t - tracks[ti].last_seen);
+        const double d = (pred - pos[ci]).norm();
+        if (d < best_d) {
+          best_d = d;
+          best = static_cast<int>(ti);
+        }
+      }
+      if (best >= 0) {
+        cluster_track[ci] = best;
+        track_taken[best] = 1;
+      }
+    }
+    for (size_t ci = 0; ci < clusters.size(); ++ci) {
+      if (cluster_track[ci] < 0) {
+        Track tr;
+        tr.id = next_track_id++;
+        tr.first_seen = tr.last_seen = t;
+        cluster_track[ci] = static_cast<int>(tracks.size());
+        tracks.push_back(tr);
+      }
+    }
+    for (Candidate& c : cands) c.object = -1;
+    objects.clear();
+    for (size_t ci = 0; ci < clusters.size(); ++ci) {
+      Track& tr = tracks[cluster_track[ci]];
+      // Observed in this frame only when enough of its points were matched now; otherwise its
+      // points keep the id (for the next frames) and the track coasts.
+      int seen = 0;
+      for (int k : clusters[ci]) seen += cands[k].seen_now;
+      if (seen < opt.min_object_points) {
+        for (int k : clusters[ci]) cands[k].object = static_cast<int64_t>(tr.id);
+        continue;
+      }
+      tr.position = pos[ci];
+      tr.velocity = vel[ci];
+      tr.last_seen = t;
+      ++tr.frames_seen;
+      float u0 = 1e9f, v0 = 1e9f, u1 = -1e9f, v1 = -1e9f;
+      for (int k : clusters[ci]) {
+        cands[k].object = static_cast<int64_t>(tr.id);
+        cv::Point2f px = cands[k].px_now;
+        if (!cands[k].seen_now) {
+          const Vec3 p_c = in.T_wc.inverse() * cands[k].position_now;
+          if (p_c.z() <= 0.05) continue;
+          const Eigen::Vector2d uv = in.camera->project(p_c);
+          px = cv::Point2f(static_cast<float>(uv.x()), static_cast<float>(uv.y()));
+        }
+        u0 = std::min(u0, px.x);
+        v0 = std::min(v0, px.y);
+        u1 = std::max(u1, px.x);
+        v1 = std::max(v1, px.y);
+      }
+      if (tr.frames_seen < opt.min_object_frames) continue;
+      MobileObject o;
+      o.id = tr.id;
+      o.position_w = tr.position;
+      o.velocity_w = tr.velocity;
+      o.n_points = static_cast<int>(clusters[ci].size());
+      if (u1 >= u0) o.box = cv::Rect2f(u0, v0, u1 - u0, v1 - v0);
+      o.first_seen = tr.first_seen;
+      o.frames_seen = tr.frames_seen;
+      objects.push_back(o);
+    }
+    std::sort(objects.begin(), objects.end(),
+              [](const MobileObject& a, const MobileObject& b) { return a.id < b.id; });
+    tracks.erase(
+        std::remove_if(tracks.begin(), tracks.end(),
+                       [&](const Track& tr) { return t - tr.last_seen > opt.drop_after_s; }),
+        tracks.end());
+    stats.objects = objects.size();
+  }
+};
+
+MobileObjectTracker::MobileObjectTracker(const MobileObjectOptions& opt)
+    : impl_(std::make_unique<Impl>()) {
+  opt.validate();
+  impl_->opt = opt;
+}
+MobileObjectTracker::~MobileObjectTracker() = default;
+MobileObjectTracker::MobileObjectTracker(MobileObjectTracker&&) noexcept = default;
+MobileObjectTracker& MobileObjectTracker::operator=(MobileObjectTracker&&) noexcept = default;
+
+const std::vector<MobileObject>& MobileObjectTracker::update(const MobileFrameInput& in) {
+  Impl& d = *impl_;
+  d.check(in);
+  d.stats = MobileTrackerStats{};
+  d.follow(in);
+  d.interview_all(in.timestamp);
+  d.start_candidates(in);
+  d.group(in);
+  d.stats.candidates = d.cands.size();
+  d.last_t = in.timestamp;
+  return d.objects;
+}
+
+void MobileObjectTracker::skip_frame(double timestamp) {
+  Impl& d = *impl_;
+  if (!std::isfinite(timestamp) || timestamp <= d.last_t)
+    throw Error(cat("mobile objects: timestamp ", format_number(timestamp), " does not follow ",
+                    format_number(d.last_t)));
+  d.stats = MobileTrackerStats{};
+  for (Candidate& c : d.cands) {
+    c.seen_bits <<= 1;
+    c.seen_now = false;
+    ++c.misses;
+  }
+  d.cands.erase(std::remove_if(d.cands.begin(), d.cands.end(),
+                               [&](const Candidate& c) { return c.misses >= d.opt.max_misses; }),
+                d.cands.end());
+  d.objects.clear();
+  d.stats.candidates = d.cands.size();
+  d.last_t = timestamp;
+}
+
+void MobileObjectTracker::set_static_structure(StaticStructure s) {
+  for (const auto& p : s.planes) {
+    const double n = p.head<3>().norm();
+    if (!(std::abs(n - 1.0) < 1e-3) || !std::isfinite(p[3]))
+      throw Error("mobile objects: a static plane needs a unit normal and a finite offset");
+  }
+  impl_->static_structure = std::move(s);
+}
+
+const std::vector<MobileObject>& MobileObjectTracker::objects() const {
+  return impl_->objects;
+}
+
+std::vector<MobilePointInfo> MobileObjectTracker::points() const {
+  std::vector<MobilePointInfo> out;
+  out.reserve(impl_->cands.size());
+  for (const Candidate& c : impl_->cands) {
+    MobilePointInfo p;
+    p.id = c.id;
+    p.valid = c.valid;
+    p.seen_now = c.seen_now;
+    p.object = c.object;
+    p.position_w = c.position_now;
+    p.velocity_w = c.fit.v;
+    const size_t first = c.hist.size() > 8 ? c.hist.size() - 8 : 0;
+    for (size_t i = first; i < c.hist.size(); ++i) p.trail.push_back(c.hist[i].px);
+    out.push_back(std::move(p));
+  }
+  return out;
+}
+
+const MobileTrackerStats& MobileObjectTracker::stats() const {
+  return impl_->stats;
+}
+const MobileObjectOptions& MobileObjectTracker::options() const {
+  return impl_->opt;
+}
+
+void MobileObjectTracker::reset() {
+  const MobileObjectOptions o = impl_->opt;
+  StaticStructure s = impl_->static_structure;
+  impl_ = std::make_unique<Impl>();
+  impl_->opt = o;
+  impl_->static_structure = std::move(s);
+}
+
+}  // namespace motionslam

@@ -1,0 +1,1 @@
+motionslam_add_test(motion mobile_tracker LABEL unit LIBS motionslam::motion)
