@@ -43,6 +43,7 @@ struct System::Impl {
   Map map;
   Tracker tracker;
   LocalMapper mapper;
+  MobileObjectTracker mobile{MobileObjectOptions::from_settings(settings)};
   uint64_t next_frame_id = 0;
   double last_stamp = -std::numeric_limits<double>::infinity();
   std::vector<Record> records;
@@ -172,6 +173,18 @@ TrackResult System::track(const RgbdImage& image) {
     res.verdicts[o.keypoint] = KeypointVerdict::PositionOutlier;
   res.rotation_outliers = std::move(out.rotation_outliers);
   res.position_outliers = std::move(out.position_outliers);
+  if (d.mobile.options().enabled) {
+    Stopwatch mw;
+    if (out.has_pose) {
+      std::vector<float> depth;
+      std::vector<uint8_t> has_map_point;
+      res.mobile_objects = d.mobile.update(mobile_input_from_frame(
+          *frame, res.rotation_outliers, res.position_outliers, depth, has_map_point));
+    } else {
+      d.mobile.skip_frame(image.timestamp);
+    }
+    res.timings.mobile_ms = mw.elapsed_ms();
+  }
   return res;
 }
 
@@ -238,6 +251,14 @@ MapSummary System::map_summary() const {
   s.keyframes_culled = st.keyframes_culled;
   s.points_fused = st.points_fused;
   return s;
+}
+
+std::vector<MobilePointInfo> System::mobile_points() const {
+  return impl_->mobile.points();
+}
+
+void System::set_static_structure(StaticStructure s) {
+  impl_->mobile.set_static_structure(std::move(s));
 }
 
 TimingStats System::mapping_timings() const {

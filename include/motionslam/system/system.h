@@ -25,6 +25,7 @@
 #include "motionslam/core/settings.h"
 #include "motionslam/core/timing.h"
 #include "motionslam/io/trajectory.h"
+#include "motionslam/motion/mobile_tracker.h"
 #include "motionslam/tracking/tracker.h"
 
 namespace motionslam {
@@ -45,6 +46,7 @@ struct TrackTimings {
   double local_map_ms = 0;       ///< local-map tracking (part of tracking_ms)
   double keyframe_ms = 0;        ///< keyframe decision and creation (part of tracking_ms)
   double mapping_ms = 0;         ///< local mapping done on the calling thread (deterministic mode)
+  double mobile_ms = 0;          ///< mobile-object tracker (MobileObjects.*), after tracking_ms
 };
 
 struct TrackResult {
@@ -59,6 +61,8 @@ struct TrackResult {
   std::vector<KeypointVerdict> verdicts;  ///< one per keypoint
   std::vector<OutlierMatch> rotation_outliers;
   std::vector<OutlierMatch> position_outliers;
+  /// Mobile objects observed in this frame (world frame; empty when MobileObjects.Enabled is 0).
+  std::vector<MobileObject> mobile_objects;
   TrackTimings timings;
 };
 
@@ -96,6 +100,10 @@ class System {
   /// World points of the map (m).
   std::vector<Vec3> map_points() const;
   MapSummary map_summary() const;
+  /// The mobile-object tracker's live candidates and valid mobile points after the last frame.
+  std::vector<MobilePointInfo> mobile_points() const;
+  /// Static structure (planes, map point ids) whose points never become mobile candidates.
+  void set_static_structure(StaticStructure s);
   /// Local-mapping time per keyframe (ms).
   TimingStats mapping_timings() const;
 
