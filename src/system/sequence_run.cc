@@ -50,6 +50,7 @@ SequenceRunReport run_sequence(System& slam, const TumSequence& seq,
     if (r.timings.local_map_ms > 0) rep.local_map_tracking.add(r.timings.local_map_ms);
     if (r.timings.keyframe_ms > 0) rep.keyframe.add(r.timings.keyframe_ms);
     if (r.timings.mapping_ms > 0) rep.mapping.add(r.timings.mapping_ms);
+    if (r.timings.mobile_ms > 0) rep.mobile.add(r.timings.mobile_ms);
     if (r.has_pose) {
       ++rep.tracked;
       started = true;
@@ -103,6 +104,9 @@ std::string timings_json(const SequenceRunReport& r) {
       << format_number(r.tracking.median() / r.reference_orb.median()) << ",\n"
       << "  \"orb_extraction_over_reference_orb\": "
       << format_number(r.orb_extraction.median() / r.reference_orb.median()) << ",\n";
+  if (r.mobile.count() > 0 && r.orb_extraction.median() > 0)
+    o << "  \"mobile_over_orb_extraction\": "
+      << format_number(r.mobile.median() / r.orb_extraction.median()) << ",\n";
   o << "  \"stages\": {\n";
   stage(o, "orb_extraction", r.orb_extraction, true);
   stage(o, "tracking", r.tracking, true);
@@ -111,6 +115,7 @@ std::string timings_json(const SequenceRunReport& r) {
   stage(o, "keyframe", r.keyframe, true);
   stage(o, "mapping", r.mapping, true);
   if (r.reference_orb.count() > 0) stage(o, "reference_orb", r.reference_orb, true);
+  if (r.mobile.count() > 0) stage(o, "mobile", r.mobile, true);
   stage(o, "image_io", r.image_io, false);
   o << "  }\n}\n";
   return o.str();

@@ -28,6 +28,7 @@ struct SequenceRunReport {
   size_t first_lost = SIZE_MAX;  ///< index of the first frame without a pose after the start
   TimingStats orb_extraction, tracking, initial_pose, local_map_tracking, keyframe, mapping,
       reference_orb, image_io;
+  TimingStats mobile;  ///< mobile-object tracker (frames it ran on)
   double wall_s = 0;       ///< whole run
   double peak_rss_mb = 0;  ///< of the process, at the end of the run
   std::string error;       ///< non-empty when the run stopped at a bad frame
