@@ -33,3 +33,33 @@ ORBextractor.iniThFAST: 20
 ORBextractor.minThFAST: 7
 
 System.Deterministic: 0
+
+# ---- Keypoint filters and perception (docs/filters/README.md) ----
+# none | semantic | bbox | bbox_reduction | flow_median | flow_rigid | epipolar | combined |
+# oracle (synthetic ground truth); several, comma-separated, form a chain.
+Filters.Type: "none"
+Filters.BboxReduction.ThresholdPx: 2   # L1 distance to the object's segmented pixels (px)
+Filters.FlowMedian.DeltaPx: 2.0        # allowed deviation from the median flow (px)
+Filters.FlowRigid.ThresholdPx: 1.5     # |measured - rigid flow| above this + 3 sigma(depth) (px)
+Filters.Epipolar.ThresholdPx: 1.0      # distance to the epipolar line (px)
+# Models: relative paths resolve against Perception.ModelDir; the environment variable
+# MOTIONSLAM_MODELS overrides it (e.g. MOTIONSLAM_MODELS=../shared/models).
+Perception.ModelDir: "models"
+# none | darknet | onnx | file | sim
+Perception.Detector.Type: "darknet"
+Perception.Detector.Model: "yolo-fastest/yolo-fastest-1.1-xl.weights"
+Perception.Detector.Config: "yolo-fastest/yolo-fastest-1.1-xl.cfg"
+Perception.Detector.Classes: "yolo-fastest/coco.names"
+Perception.Detector.InputSize: 320
+Perception.Detector.Confidence: 0.3
+Perception.Detector.DynamicClasses: ["person"]
+# none | onnx | file | sim
+Perception.Segmenter.Type: "onnx"
+Perception.Segmenter.Model: "deeplabv3_mobilenetv2_voc/deeplabv3_mnv2_voc_257.onnx"
+Perception.Segmenter.Classes: "deeplabv3_mobilenetv2_voc/labels.txt"
+Perception.Segmenter.InputSize: 257
+Perception.Segmenter.Mean: [127.5, 127.5, 127.5]   # x / 127.5 - 1
+Perception.Segmenter.Scale: [0.00784313725490196]
+Perception.Segmenter.DynamicClassIds: [15]         # VOC person
+# none | dis_ultrafast | dis_fast | dis_medium | farneback | file
+Perception.Flow.Type: "dis_ultrafast"

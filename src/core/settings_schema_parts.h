@@ -27,5 +27,6 @@ inline KeySpec required_real(const std::string& key, double lo, double hi, const
 std::vector<KeySpec> schema_part_tracking();  ///< Tracking.*, Mapping.* (tracker, local mapper)
 std::vector<KeySpec> schema_part_planes();    ///< Planes.*
 std::vector<KeySpec> schema_part_control();   ///< Control.*, MBot.*, Lcm.*
+std::vector<KeySpec> schema_part_filters();   ///< Filters.*, Perception.*
 std::vector<KeySpec> schema_part_mobile();    ///< MobileObjects.*
 }  // namespace motionslam

@@ -1,0 +1,131 @@
+// Copyright (c) 2026, the motionslam developers. BSD-3-Clause.
+#pragma once
+/// \file
+/// Keypoint filters: each decides, per keypoint of a frame, whether it lies on something that
+/// moves. Filters mark, they never erase or reorder: the tracker leaves keypoints marked dynamic
+/// out of pose estimation and mapping, and the mobile-object tracker reads them. Each verdict
+/// records which filter made it. Made by make_keypoint_filter() from Filters.Type (settings keys
+/// in src/core/settings_schema_filters.cc, meaning in docs/filters/README.md):
+///   semantic        keypoints on pixels segmented as a potentially dynamic class
+///   bbox            keypoints inside a potentially dynamic detection box
+///   bbox_reduction  inside such a box and within L1 distance ThresholdPx of a pixel segmented as
+///                   the box's class (the box "reduced" to the object's contour)
+///   flow_median     inside a dynamic box, and the keypoint's flow differs from the image's
+///                   median flow by more than DeltaPx in u or v
+///   flow_rigid      |measured flow - flow of a static point at the keypoint's depth under the
+///                   predicted (and flow-refined) camera motion| above ThresholdPx + k sigma(z)
+///   epipolar        LK-tracked to the previous frame, F by RANSAC, farther than ThresholdPx
+///                   from the epipolar line; object vote over boxes and segments
+///   combined        bbox_reduction, plus flow_rigid or epipolar evidence by object vote or by
+///                   spatial support (see docs/filters/README.md)
+///   oracle          the synthetic ground truth (pixels of objects that move)
+/// Pixels: the keypoints as detected (distorted image), u right, v down.
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "motionslam/core/camera.h"
+#include "motionslam/core/se3.h"
+#include "motionslam/core/settings.h"
+#include "motionslam/perception/perception.h"
+
+namespace motionslam {
+
+/// Which filter marked a keypoint dynamic.
+enum class FilterId : uint8_t {
+  None = 0,  ///< not marked
+  Semantic = 1,
+  Bbox = 2,
+  BboxReduction = 3,
+  FlowMedian = 4,
+  FlowRigid = 5,
+  Epipolar = 6,
+  ObjectVote = 7,  ///< epipolar / flow_rigid evidence spread over a whole object or segment
+  Oracle = 8,
+};
+const char* to_string(FilterId id);
+
+/// Everything a filter may look at for one frame.
+struct FilterInput {
+  const std::vector<cv::KeyPoint>* keypoints = nullptr;   ///< as detected (px)
+  const std::vector<cv::Point2f>* undistorted = nullptr;  ///< px
+  const std::vector<float>* depth = nullptr;              ///< m per keypoint, 0 = none
+  const PinholeRgbd* camera = nullptr;
+  cv::Mat gray, prev_gray;                 ///< this frame, previous frame (empty: first)
+  const PerceptionResult* seen = nullptr;  ///< detections, segmentation, flow, truth
+  bool has_motion = false;                 ///< T_cur_prev holds the motion model's prediction
+  SE3 T_cur_prev;  ///< previous camera frame to this one (X_cur = T * X_prev)
+};
+
+/// Per keypoint: 1 static, 0 dynamic, and who said dynamic.
+struct FilterVerdicts {
+  std::vector<uint8_t> is_static;
+  std::vector<FilterId> source;
+  void reset(size_t n) {
+    is_static.assign(n, 1);
+    source.assign(n, FilterId::None);
+  }
+  /// Marks keypoint i dynamic; the first filter to do so is recorded.
+  void mark(size_t i, FilterId by) {
+    is_static[i] = 0;
+    if (source[i] == FilterId::None) source[i] = by;
+  }
+};
+
+struct FilterOptions {
+  std::vector<std::string> types{"none"};
+  int bbox_threshold_px = 2;
+  double flow_median_delta_px = 2;
+  double rigid_threshold_px = 1.5, rigid_depth_sigmas = 3, rigid_depth_noise = 1;
+  bool rigid_refine = true;
+  double epi_threshold_px = 1, epi_ransac_px = 0.7;
+  int lk_window = 15, lk_levels = 2;
+  double vote_fraction = 0.3;
+  int vote_min_points = 3;
+  std::string combined_geometric = "flow_rigid";
+  double cluster_radius_px = 30;
+  int cluster_min_points = 3;
+  uint64_t seed = 0;  ///< System.Seed (RANSAC)
+
+  static FilterOptions from_settings(const Settings& s);
+  void validate() const;
+};
+
+class KeypointFilter {
+ public:
+  virtual ~KeypointFilter() = default;
+  virtual std::string name() const = 0;
+  /// What the filter needs from perception.
+  virtual PerceptionNeeds needs() const = 0;
+  /// Marks the dynamic keypoints of one frame in `out` (sized to the keypoints; verdicts of
+  /// earlier filters in a chain are kept). Frames arrive in order (filters may keep the
+  /// previous frame's data).
+  virtual void apply(const FilterInput& in, FilterVerdicts& out) = 0;
+};
+
+/// The filter (or chain) of Filters.Type; nullptr for none. Throws Error for bad options.
+std::unique_ptr<KeypointFilter> make_keypoint_filter(const FilterOptions& o);
+std::unique_ptr<KeypointFilter> make_keypoint_filter(const Settings& s);
+
+/// The bbox_reduction dynamic-pixel mask of a whole frame (CV_8UC1, 255 dynamic): pixels of
+/// dynamic detection boxes within L1 distance `threshold_px` of a pixel segmented as the box's
+/// class (any dynamic segment class when the names differ).
+cv::Mat bbox_reduction_mask(const PerceptionResult& seen, const cv::Size& size, int threshold_px);
+
+/// Keypoint classification against ground truth: a keypoint on a moving object's pixel is truly
+/// dynamic; one off the objects but within `band_px` (L1) of one is ambiguous and not counted
+/// (its patch straddles the silhouette); the rest are truly static.
+struct KeypointScore {
+  size_t tp = 0, fp = 0, fn = 0, tn = 0, ambiguous = 0;
+  double precision() const { return tp + fp ? static_cast<double>(tp) / (tp + fp) : 1.0; }
+  double recall() const { return tp + fn ? static_cast<double>(tp) / (tp + fn) : 1.0; }
+  /// Adds one frame: is_static per keypoint (1 static), gt_moving CV_8UC1 (non-zero moving).
+  void add(const std::vector<cv::KeyPoint>& keypoints, const std::vector<uint8_t>& is_static,
+           const cv::Mat& gt_moving, int band_px = 2);
+};
+
+}  // namespace motionslam

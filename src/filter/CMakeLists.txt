@@ -1,0 +1,4 @@
+motionslam_add_module(filter
+  SOURCES keypoint_filter.cc geometric.cc filter_stage.cc
+  PUBLIC motionslam::core motionslam::perception opencv_core
+  PRIVATE opencv_imgproc opencv_calib3d opencv_video)

@@ -1,0 +1,212 @@
+// Copyright (c) 2026, the motionslam developers. BSD-3-Clause.
+// The geometric tests (rigid flow, epipolar) and the object vote.
+#include <algorithm>
+#include <cmath>
+
+#include <Eigen/Dense>
+#include <opencv2/calib3d.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/video/tracking.hpp>
+
+#include "filter_detail.h"
+
+namespace motionslam::filter_detail {
+namespace {
+
+// Undistorted pixel of a distorted one (identity without distortion).
+std::vector<cv::Point2f> undistort(const std::vector<cv::Point2f>& p, const PinholeRgbd& cam) {
+  if (!cam.has_distortion() || p.empty()) return p;
+  std::vector<cv::Point2f> out;
+  cv::undistortPoints(p, out, cam.K(), cam.dist_coeffs(), cv::noArray(), cam.K());
+  return out;
+}
+
+double depth_sigma(double z, double scale) {
+  return scale * (0.0012 + 0.0019 * (z - 0.4) * (z - 0.4));
+}
+
+}  // namespace
+
+GeometricResult RigidFlowTest::run(const FilterInput& in) const {
+  const size_t n = in.keypoints->size();
+  GeometricResult g;
+  g.moves.assign(n, -1);
+  const cv::Mat& flow = in.seen->flow;
+  if (flow.empty()) return g;
+  const PinholeRgbd& cam = *in.camera;
+  // Correspondences: X in this camera (from depth), m = where the flow puts it in the previous
+  // image (undistorted).
+  std::vector<int> idx;
+  std::vector<cv::Point2f> prev_px;
+  for (size_t i = 0; i < n; ++i) {
+    const float z = (*in.depth)[i];
+    if (!(z > 0)) continue;
+    const cv::Point p = pixel_of((*in.keypoints)[i], flow.size());
+    const cv::Vec2f f = flow.at<cv::Vec2f>(p);
+    if (!std::isfinite(f[0]) || !std::isfinite(f[1])) continue;
+    idx.push_back(static_cast<int>(i));
+    prev_px.emplace_back((*in.keypoints)[i].pt.x + f[0], (*in.keypoints)[i].pt.y + f[1]);
+  }
+  if (idx.size() < 6) return g;
+  prev_px = undistort(prev_px, cam);
+  std::vector<Vec3> X(idx.size());
+  for (size_t k = 0; k < idx.size(); ++k) {
+    const cv::Point2f& u = (*in.undistorted)[idx[k]];
+    X[k] = cam.unproject(u.x, u.y, (*in.depth)[idx[k]]);
+  }
+  // T maps this camera to the previous one.
+  SE3 T = in.has_motion ? in.T_cur_prev.inverse() : SE3();
+  if (o_.rigid_refine) {
+    // Keypoints in dynamic boxes do not vote for the camera motion.
+    std::vector<uint8_t> use(idx.size(), 1);
+    for (const auto& d : in.seen->detections) {
+      if (!d.dynamic) continue;
+      for (size_t k = 0; k < idx.size(); ++k)
+        if (d.box.contains((*in.keypoints)[idx[k]].pt)) use[k] = 0;
+    }
+    // Robust Gauss-Newton on the reprojection into the previous image (Huber, then a cut).
+    double huber = 2.0;
+    for (int it = 0; it < 8; ++it) {
+      Eigen::Matrix<double, 6, 6> H = Eigen::Matrix<double, 6, 6>::Zero();
+      Eigen::Matrix<double, 6, 1> b = Eigen::Matrix<double, 6, 1>::Zero();
+      int used = 0;
+      for (size_t k = 0; k < idx.size(); ++k) {
+        if (!use[k]) continue;
+        const Vec3 P = T * X[k];
+        if (P.z() <= 1e-3) continue;
+        const double iz = 1.0 / P.z();
+        const Eigen::Vector2d e(cam.fx * P.x() * iz + cam.cx - prev_px[k].x,
+                                cam.fy * P.y() * iz + cam.cy - prev_px[k].y);
+        const double r = e.norm();
+        if (it >= 4 && r > 4 * huber) continue;
+        const double w = r <= huber ? 1.0 : huber / r;
+        Eigen::Matrix<double, 2, 3> Jp;
+        Jp << cam.fx * iz, 0, -cam.fx * P.x() * iz * iz, 0, cam.fy * iz, -cam.fy * P.y() * iz * iz;
+        Eigen::Matrix<double, 3, 6> Jx;  // d(exp(xi) P)/d xi, xi = (rho, phi)
+        Jx.leftCols<3>().setIdentity();
+        Jx.rightCols<3>() << 0, P.z(), -P.y(), -P.z(), 0, P.x(), P.y(), -P.x(), 0;
+        const Eigen::Matrix<double, 2, 6> J = Jp * Jx;
+        H += w * J.transpose() * J;
+        b += w * J.transpose() * e;
+        ++used;
+      }
+      if (used < 6) break;
+      const Eigen::Matrix<double, 6, 1> dx = H.ldlt().solve(-b);
+      if (!dx.allFinite()) break;
+      T = SE3::exp(dx) * T;
+      if (dx.norm() < 1e-8) break;
+      if (it == 3) huber = 1.0;
+    }
+  }
+  for (size_t k = 0; k < idx.size(); ++k) {
+    const Vec3 P = T * X[k];
+    if (P.z() <= 1e-3) continue;
+    const Eigen::Vector2d q = cam.project(P);
+    const double r = std::hypot(q.x() - prev_px[k].x, q.y() - prev_px[k].y);
+    // The flow error a depth error of one sigma makes, along the keypoint's ray.
+    const double z = (*in.depth)[idx[k]];
+    const Vec3 X2 = X[k] * ((z + depth_sigma(z, o_.rigid_depth_noise)) / z);
+    const Eigen::Vector2d q2 = cam.project(T * X2);
+    const double sigma_px = (q2 - q).norm();
+    g.moves[idx[k]] = r > o_.rigid_threshold_px + o_.rigid_depth_sigmas * sigma_px ? 1 : 0;
+  }
+  return g;
+}
+
+GeometricResult EpipolarTest::run(const FilterInput& in) {
+  const size_t n = in.keypoints->size();
+  GeometricResult g;
+  g.moves.assign(n, -1);
+  std::vector<cv::Mat> pyr;
+  const cv::Size win(o_.lk_window, o_.lk_window);
+  cv::buildOpticalFlowPyramid(in.gray, pyr, win, o_.lk_levels, false);
+  // The previous frame's pyramid, built last time (rebuilt if the caller skipped a frame).
+  if (!in.prev_gray.empty() && (prev_pyramid_.empty() || prev_gray_ref_.data != in.prev_gray.data))
+    cv::buildOpticalFlowPyramid(in.prev_gray, prev_pyramid_, win, o_.lk_levels, false);
+  const bool have_prev = !in.prev_gray.empty();
+  std::vector<cv::Mat> prev = std::move(prev_pyramid_);
+  prev_pyramid_ = std::move(pyr);
+  prev_gray_ref_ = in.gray;
+  if (!have_prev || n < 8) return g;
+
+  std::vector<cv::Point2f> cur(n), back;
+  for (size_t i = 0; i < n; ++i) cur[i] = (*in.keypoints)[i].pt;
+  std::vector<uint8_t> status;
+  std::vector<float> err;
+  cv::calcOpticalFlowPyrLK(
+      prev_pyramid_, prev, cur, back, status, err, win, o_.lk_levels,
+      cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 20, 0.03));
+  std::vector<int> idx;
+  std::vector<cv::Point2f> a, b;  // previous, current (undistorted)
+  for (size_t i = 0; i < n; ++i) {
+    if (!status[i]) continue;
+    if (back[i].x < 0 || back[i].y < 0 || back[i].x > in.gray.cols - 1 ||
+        back[i].y > in.gray.rows - 1)
+      continue;
+    idx.push_back(static_cast<int>(i));
+    a.push_back(back[i]);
+    b.push_back((*in.undistorted)[i]);
+  }
+  if (idx.size() < 8) return g;
+  a = undistort(a, *in.camera);
+  cv::Mat inl;
+  cv::Mat F = cv::findFundamentalMat(a, b, cv::FM_RANSAC, o_.epi_ransac_px, 0.99, inl);
+  if (F.rows != 3 || F.cols != 3) return g;
+  for (size_t k = 0; k < idx.size(); ++k) {
+    const cv::Vec3d l = cv::Matx33d(F) * cv::Vec3d(a[k].x, a[k].y, 1.0);
+    const double norm = std::hypot(l[0], l[1]);
+    if (norm < 1e-12) continue;
+    // Distance of the current point to the epipolar line of its previous position:
+    // |m'^T F m| / |(F m)_{1,2}|.
+    const double d = std::abs(l[0] * b[k].x + l[1] * b[k].y + l[2]) / norm;
+    g.moves[idx[k]] = d > o_.epi_threshold_px ? 1 : 0;
+  }
+  return g;
+}
+
+void object_vote(const FilterInput& in, const GeometricResult& g, const FilterOptions& o,
+                 FilterVerdicts& out) {
+  if (o.vote_fraction >= 1.0) return;
+  const size_t n = in.keypoints->size();
+  const PerceptionResult& seen = *in.seen;
+  // Regions: each dynamic box (its reduced part when segmented), then each segment.
+  std::vector<std::vector<int>> regions;
+  std::vector<int> box_of;
+  if (!seen.detections.empty()) {
+    const std::vector<uint8_t> hits = seen.segmentation.empty()
+                                          ? std::vector<uint8_t>(n, 1)
+                                          : reduced_box_hits(in, o.bbox_threshold_px, &box_of);
+    for (size_t d = 0; d < seen.detections.size(); ++d) {
+      if (!seen.detections[d].dynamic) continue;
+      std::vector<int> r;
+      for (size_t i = 0; i < n; ++i) {
+        const bool in_box = seen.detections[d].box.contains((*in.keypoints)[i].pt);
+        if (in_box && hits[i] && (box_of.empty() || box_of[i] == static_cast<int>(d)))
+          r.push_back(static_cast<int>(i));
+      }
+      regions.push_back(std::move(r));
+    }
+  }
+  if (!seen.segmentation.empty()) {
+    cv::Mat fg = seen.segmentation != 0, labels;
+    const int count = cv::connectedComponents(fg, labels, 8, CV_32S);
+    std::vector<std::vector<int>> seg(static_cast<size_t>(count));
+    for (size_t i = 0; i < n; ++i) {
+      const int l = labels.at<int>(pixel_of((*in.keypoints)[i], labels.size()));
+      if (l > 0) seg[l].push_back(static_cast<int>(i));
+    }
+    for (int l = 1; l < count; ++l) regions.push_back(std::move(seg[l]));
+  }
+  for (const auto& r : regions) {
+    int moving = 0, known = 0;
+    for (int i : r) {
+      if (g.moves[i] < 0) continue;
+      ++known;
+      moving += g.moves[i];
+    }
+    if (moving >= o.vote_min_points && moving >= o.vote_fraction * known)
+      for (int i : r) out.mark(i, FilterId::ObjectVote);
+  }
+}
+
+}  // namespace motionslam::filter_detail

@@ -1,0 +1,390 @@
+// Copyright (c) 2026, the motionslam developers. BSD-3-Clause.
+// The filters by Filters.Type, the chain, and the options.
+#include "motionslam/filter/keypoint_filter.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <opencv2/imgproc.hpp>
+
+#include "filter_detail.h"
+#include "motionslam/core/error.h"
+#include "motionslam/core/text.h"
+
+namespace motionslam {
+using filter_detail::pixel_of;
+
+const char* to_string(FilterId id) {
+  switch (id) {
+    case FilterId::None:
+      return "none";
+    case FilterId::Semantic:
+      return "semantic";
+    case FilterId::Bbox:
+      return "bbox";
+    case FilterId::BboxReduction:
+      return "bbox_reduction";
+    case FilterId::FlowMedian:
+      return "flow_median";
+    case FilterId::FlowRigid:
+      return "flow_rigid";
+    case FilterId::Epipolar:
+      return "epipolar";
+    case FilterId::ObjectVote:
+      return "object_vote";
+    case FilterId::Oracle:
+      return "oracle";
+  }
+  return "?";
+}
+
+FilterOptions FilterOptions::from_settings(const Settings& s) {
+  FilterOptions o;
+  o.types = s.get_strings("Filters.Type");
+  o.bbox_threshold_px = s.get_int("Filters.BboxReduction.ThresholdPx");
+  o.flow_median_delta_px = s.get_real("Filters.FlowMedian.DeltaPx");
+  o.rigid_threshold_px = s.get_real("Filters.FlowRigid.ThresholdPx");
+  o.rigid_depth_sigmas = s.get_real("Filters.FlowRigid.DepthSigmas");
+  o.rigid_depth_noise = s.get_real("Filters.FlowRigid.DepthNoise");
+  o.rigid_refine = s.get_bool("Filters.FlowRigid.Refine");
+  o.epi_threshold_px = s.get_real("Filters.Epipolar.ThresholdPx");
+  o.epi_ransac_px = s.get_real("Filters.Epipolar.RansacPx");
+  o.lk_window = s.get_int("Filters.Epipolar.LkWindow");
+  o.lk_levels = s.get_int("Filters.Epipolar.LkLevels");
+  o.vote_fraction = s.get_real("Filters.Epipolar.VoteFraction");
+  o.vote_min_points = s.get_int("Filters.Epipolar.VoteMinPoints");
+  o.combined_geometric = s.get_string("Filters.Combined.Geometric");
+  o.cluster_radius_px = s.get_real("Filters.Combined.ClusterRadiusPx");
+  o.cluster_min_points = s.get_int("Filters.Combined.ClusterMinPoints");
+  o.seed = static_cast<uint64_t>(s.get_real("System.Seed"));
+  o.validate();
+  return o;
+}
+
+void FilterOptions::validate() const {
+  if (types.empty()) throw Error("Filters.Type is empty (none, or one or more filter names)");
+  static const std::vector<std::string> known = {"none",           "semantic",    "bbox",
+                                                 "bbox_reduction", "flow_median", "flow_rigid",
+                                                 "epipolar",       "combined",    "oracle"};
+  for (const auto& t : types)
+    if (std::find(known.begin(), known.end(), t) == known.end())
+      throw Error(cat("Filters.Type: unknown filter '", t, "'", did_you_mean(t, known)));
+  if (types.size() > 1 && std::find(types.begin(), types.end(), "none") != types.end())
+    throw Error("Filters.Type: 'none' cannot be part of a chain");
+  if (lk_window % 2 == 0) throw Error("Filters.Epipolar.LkWindow must be odd");
+  if (combined_geometric != "flow_rigid" && combined_geometric != "epipolar")
+    throw Error("Filters.Combined.Geometric must be flow_rigid or epipolar");
+}
+
+namespace filter_detail {
+
+std::vector<uint8_t> reduced_box_hits(const FilterInput& in, int thr, std::vector<int>* box_of) {
+  const auto& kps = *in.keypoints;
+  const PerceptionResult& seen = *in.seen;
+  std::vector<uint8_t> hit(kps.size(), 0);
+  if (box_of) box_of->assign(kps.size(), -1);
+  const cv::Mat& seg = seen.segmentation;
+  if (seg.empty()) return hit;
+  const cv::Rect image(0, 0, seg.cols, seg.rows);
+  for (size_t d = 0; d < seen.detections.size(); ++d) {
+    const Detection2D& det = seen.detections[d];
+    if (!det.dynamic) continue;
+    std::vector<size_t> inside;
+    for (size_t i = 0; i < kps.size(); ++i)
+      if (det.box.contains(kps[i].pt)) inside.push_back(i);
+    if (inside.empty()) continue;
+    // Segment classes that count as this box's class: the same name, else every dynamic class.
+    uint8_t lut[256] = {};
+    bool named = false;
+    for (size_t c = 0; c < seen.segment_classes.size() && c < 256; ++c)
+      if (seen.segment_classes[c] == det.class_name) lut[c] = 1, named = true;
+    if (!named)
+      for (size_t c = 0; c < seen.segment_dynamic.size() && c < 256; ++c)
+        lut[c] = seen.segment_dynamic[c];
+    // L1 distance transform over the box grown by thr (class pixels just outside count too).
+    const cv::Rect roi = (det.box + cv::Size(2 * thr, 2 * thr) - cv::Point(thr, thr)) & image;
+    cv::Mat not_class(roi.size(), CV_8UC1);
+    for (int y = 0; y < roi.height; ++y) {
+      const uint8_t* s = seg.ptr<uint8_t>(roi.y + y) + roi.x;
+      uint8_t* m = not_class.ptr<uint8_t>(y);
+      for (int x = 0; x < roi.width; ++x) m[x] = lut[s[x]] ? 0 : 255;
+    }
+    cv::Mat dist;
+    cv::distanceTransform(not_class, dist, cv::DIST_L1, 3, CV_32F);
+    for (size_t i : inside) {
+      const cv::Point p = pixel_of(kps[i], seg.size()) - roi.tl();
+      if (p.x < 0 || p.y < 0 || p.x >= roi.width || p.y >= roi.height) continue;
+      if (dist.at<float>(p) <= static_cast<float>(thr) + 1e-3f) {
+        hit[i] = 1;
+        if (box_of && (*box_of)[i] < 0) (*box_of)[i] = static_cast<int>(d);
+      }
+    }
+  }
+  return hit;
+}
+
+}  // namespace filter_detail
+
+cv::Mat bbox_reduction_mask(const PerceptionResult& seen, const cv::Size& size, int thr) {
+  // Every pixel as a keypoint: the same code path as the filter.
+  std::vector<cv::KeyPoint> px;
+  px.reserve(static_cast<size_t>(size.area()));
+  for (int y = 0; y < size.height; ++y)
+    for (int x = 0; x < size.width; ++x)
+      px.emplace_back(static_cast<float>(x), static_cast<float>(y), 1.f);
+  FilterInput in;
+  in.keypoints = &px;
+  in.seen = &seen;
+  const std::vector<uint8_t> hit = filter_detail::reduced_box_hits(in, thr);
+  cv::Mat m(size, CV_8UC1);
+  for (size_t i = 0; i < hit.size(); ++i) m.data[i] = hit[i] ? 255 : 0;
+  return m;
+}
+
+namespace {
+
+class SemanticFilter : public KeypointFilter {
+ public:
+  std::string name() const override { return "semantic"; }
+  PerceptionNeeds needs() const override { return {false, true, false, false}; }
+  void apply(const FilterInput& in, FilterVerdicts& out) override {
+    const cv::Mat& seg = in.seen->segmentation;
+    if (seg.empty()) return;
+    for (size_t i = 0; i < in.keypoints->size(); ++i) {
+      const uint8_t c = seg.at<uint8_t>(pixel_of((*in.keypoints)[i], seg.size()));
+      if (c < in.seen->segment_dynamic.size() && in.seen->segment_dynamic[c])
+        out.mark(i, FilterId::Semantic);
+    }
+  }
+};
+
+class BboxFilter : public KeypointFilter {
+ public:
+  std::string name() const override { return "bbox"; }
+  PerceptionNeeds needs() const override { return {true, false, false, false}; }
+  void apply(const FilterInput& in, FilterVerdicts& out) override {
+    for (const auto& d : in.seen->detections) {
+      if (!d.dynamic) continue;
+      for (size_t i = 0; i < in.keypoints->size(); ++i)
+        if (d.box.contains((*in.keypoints)[i].pt)) out.mark(i, FilterId::Bbox);
+    }
+  }
+};
+
+class BboxReductionFilter : public KeypointFilter {
+ public:
+  explicit BboxReductionFilter(int thr) : thr_(thr) {}
+  std::string name() const override { return "bbox_reduction"; }
+  PerceptionNeeds needs() const override { return {true, true, false, false}; }
+  void apply(const FilterInput& in, FilterVerdicts& out) override {
+    const std::vector<uint8_t> hit = filter_detail::reduced_box_hits(in, thr_);
+    for (size_t i = 0; i < hit.size(); ++i)
+      if (hit[i]) out.mark(i, FilterId::BboxReduction);
+  }
+
+ private:
+  int thr_;
+};
+
+class FlowMedianFilter : public KeypointFilter {
+ public:
+  explicit FlowMedianFilter(double delta) : delta_(delta) {}
+  std::string name() const override { return "flow_median"; }
+  PerceptionNeeds needs() const override { return {true, false, true, false}; }
+  void apply(const FilterInput& in, FilterVerdicts& out) override {
+    const cv::Mat& flow = in.seen->flow;
+    if (flow.empty()) return;
+    // Median of u and of v over the pixels (every second row and column).
+    std::vector<float> u, v;
+    u.reserve(static_cast<size_t>(flow.total() / 4));
+    v.reserve(u.capacity());
+    for (int y = 0; y < flow.rows; y += 2) {
+      const cv::Vec2f* f = flow.ptr<cv::Vec2f>(y);
+      for (int x = 0; x < flow.cols; x += 2)
+        if (std::isfinite(f[x][0]) && std::isfinite(f[x][1]))
+          u.push_back(f[x][0]), v.push_back(f[x][1]);
+    }
+    if (u.empty()) return;
+    auto median = [](std::vector<float>& a) {
+      std::nth_element(a.begin(), a.begin() + a.size() / 2, a.end());
+      return a[a.size() / 2];
+    };
+    const float mu = median(u), mv = median(v);
+    for (const auto& d : in.seen->detections) {
+      if (!d.dynamic) continue;
+      for (size_t i = 0; i < in.keypoints->size(); ++i) {
+        if (!d.box.contains((*in.keypoints)[i].pt)) continue;
+        const cv::Vec2f f = flow.at<cv::Vec2f>(pixel_of((*in.keypoints)[i], flow.size()));
+        if (std::abs(f[0] - mu) > delta_ || std::abs(f[1] - mv) > delta_)
+          out.mark(i, FilterId::FlowMedian);
+      }
+    }
+  }
+
+ private:
+  double delta_;
+};
+
+class FlowRigidFilter : public KeypointFilter {
+ public:
+  explicit FlowRigidFilter(const FilterOptions& o) : test_(o), o_(o) {}
+  std::string name() const override { return "flow_rigid"; }
+  PerceptionNeeds needs() const override { return {false, false, true, false}; }
+  void apply(const FilterInput& in, FilterVerdicts& out) override {
+    const auto g = test_.run(in);
+    for (size_t i = 0; i < g.moves.size(); ++i)
+      if (g.moves[i] == 1) out.mark(i, FilterId::FlowRigid);
+  }
+
+ private:
+  filter_detail::RigidFlowTest test_;
+  FilterOptions o_;
+};
+
+class EpipolarFilter : public KeypointFilter {
+ public:
+  explicit EpipolarFilter(const FilterOptions& o) : test_(o), o_(o) {}
+  std::string name() const override { return "epipolar"; }
+  // Boxes and segments are used for the object vote when configured; not required.
+  PerceptionNeeds needs() const override { return {false, false, false, false}; }
+  void apply(const FilterInput& in, FilterVerdicts& out) override {
+    const auto g = test_.run(in);
+    for (size_t i = 0; i < g.moves.size(); ++i)
+      if (g.moves[i] == 1) out.mark(i, FilterId::Epipolar);
+    filter_detail::object_vote(in, g, o_, out);
+  }
+
+ private:
+  filter_detail::EpipolarTest test_;
+  FilterOptions o_;
+};
+
+// combined: (1) bbox_reduction marks the segmented people (the report's method); (2) the
+// geometric test (flow_rigid or epipolar) runs on every keypoint; its evidence counts (a) through
+// the object vote: a dynamic box or a segment of any class (e.g. a chair) whose keypoints move
+// becomes dynamic as a whole, which also catches what the segmentation's contour misses inside a
+// moving person's box; (b) alone, where at least ClusterMinPoints moving keypoints lie within
+// ClusterRadiusPx (coherent motion of something neither detected nor segmented). Isolated
+// geometric outliers stay static.
+class CombinedFilter : public KeypointFilter {
+ public:
+  explicit CombinedFilter(const FilterOptions& o) : o_(o), rigid_(o), epi_(o) {}
+  std::string name() const override { return "combined"; }
+  PerceptionNeeds needs() const override {
+    return {true, true, o_.combined_geometric == "flow_rigid", false};
+  }
+  void apply(const FilterInput& in, FilterVerdicts& out) override {
+    const std::vector<uint8_t> hit = filter_detail::reduced_box_hits(in, o_.bbox_threshold_px);
+    for (size_t i = 0; i < hit.size(); ++i)
+      if (hit[i]) out.mark(i, FilterId::BboxReduction);
+    const bool rigid = o_.combined_geometric == "flow_rigid";
+    const auto g = rigid ? rigid_.run(in) : epi_.run(in);
+    const FilterId by = rigid ? FilterId::FlowRigid : FilterId::Epipolar;
+    filter_detail::object_vote(in, g, o_, out);
+    const auto& kps = *in.keypoints;
+    const double r2 = o_.cluster_radius_px * o_.cluster_radius_px;
+    std::vector<size_t> moving;
+    for (size_t i = 0; i < g.moves.size(); ++i)
+      if (g.moves[i] == 1) moving.push_back(i);
+    for (size_t i : moving) {
+      if (!out.is_static[i]) continue;
+      int support = 0;
+      for (size_t j : moving) {
+        const double dx = kps[i].pt.x - kps[j].pt.x, dy = kps[i].pt.y - kps[j].pt.y;
+        support += dx * dx + dy * dy <= r2;
+      }
+      if (support >= o_.cluster_min_points) out.mark(i, by);
+    }
+  }
+
+ private:
+  FilterOptions o_;
+  filter_detail::RigidFlowTest rigid_;
+  filter_detail::EpipolarTest epi_;
+};
+
+class OracleFilter : public KeypointFilter {
+ public:
+  std::string name() const override { return "oracle"; }
+  PerceptionNeeds needs() const override { return {false, false, false, true}; }
+  void apply(const FilterInput& in, FilterVerdicts& out) override {
+    const cv::Mat& m = in.seen->gt_moving;
+    if (m.empty()) return;
+    for (size_t i = 0; i < in.keypoints->size(); ++i)
+      if (m.at<uint8_t>(pixel_of((*in.keypoints)[i], m.size()))) out.mark(i, FilterId::Oracle);
+  }
+};
+
+class ChainFilter : public KeypointFilter {
+ public:
+  explicit ChainFilter(std::vector<std::unique_ptr<KeypointFilter>> f) : f_(std::move(f)) {}
+  std::string name() const override {
+    std::string n;
+    for (const auto& f : f_) n += (n.empty() ? "" : ",") + f->name();
+    return n;
+  }
+  PerceptionNeeds needs() const override {
+    PerceptionNeeds n;
+    for (const auto& f : f_) {
+      const PerceptionNeeds m = f->needs();
+      n.detector |= m.detector, n.segmenter |= m.segmenter, n.flow |= m.flow;
+      n.ground_truth |= m.ground_truth;
+    }
+    return n;
+  }
+  void apply(const FilterInput& in, FilterVerdicts& out) override {
+    for (const auto& f : f_) f->apply(in, out);
+  }
+
+ private:
+  std::vector<std::unique_ptr<KeypointFilter>> f_;
+};
+
+std::unique_ptr<KeypointFilter> make_one(const std::string& t, const FilterOptions& o) {
+  if (t == "semantic") return std::make_unique<SemanticFilter>();
+  if (t == "bbox") return std::make_unique<BboxFilter>();
+  if (t == "bbox_reduction") return std::make_unique<BboxReductionFilter>(o.bbox_threshold_px);
+  if (t == "flow_median") return std::make_unique<FlowMedianFilter>(o.flow_median_delta_px);
+  if (t == "flow_rigid") return std::make_unique<FlowRigidFilter>(o);
+  if (t == "epipolar") return std::make_unique<EpipolarFilter>(o);
+  if (t == "combined") return std::make_unique<CombinedFilter>(o);
+  if (t == "oracle") return std::make_unique<OracleFilter>();
+  throw Error(cat("Filters.Type: unknown filter '", t, "'"));
+}
+
+}  // namespace
+
+std::unique_ptr<KeypointFilter> make_keypoint_filter(const FilterOptions& o) {
+  o.validate();
+  if (o.types.size() == 1 && o.types[0] == "none") return nullptr;
+  if (o.types.size() == 1) return make_one(o.types[0], o);
+  std::vector<std::unique_ptr<KeypointFilter>> f;
+  for (const auto& t : o.types) f.push_back(make_one(t, o));
+  return std::make_unique<ChainFilter>(std::move(f));
+}
+
+std::unique_ptr<KeypointFilter> make_keypoint_filter(const Settings& s) {
+  return make_keypoint_filter(FilterOptions::from_settings(s));
+}
+
+void KeypointScore::add(const std::vector<cv::KeyPoint>& kps, const std::vector<uint8_t>& is_static,
+                        const cv::Mat& gt, int band_px) {
+  if (kps.size() != is_static.size()) throw Error("KeypointScore: one verdict per keypoint needed");
+  if (gt.empty() || gt.type() != CV_8UC1)
+    throw Error("KeypointScore: ground truth must be CV_8UC1");
+  cv::Mat not_moving = gt == 0, dist;
+  cv::distanceTransform(not_moving, dist, cv::DIST_L1, 3, CV_32F);
+  for (size_t i = 0; i < kps.size(); ++i) {
+    const cv::Point p = pixel_of(kps[i], gt.size());
+    const bool dyn = !is_static[i];
+    if (gt.at<uint8_t>(p)) {
+      dyn ? ++tp : ++fn;
+    } else if (dist.at<float>(p) <= static_cast<float>(band_px) + 1e-3f) {
+      ++ambiguous;
+    } else {
+      dyn ? ++fp : ++tn;
+    }
+  }
+}
+
+}  // namespace motionslam

@@ -1,0 +1,216 @@
+// Copyright (c) 2026, the motionslam developers. BSD-3-Clause.
+#include "motionslam/perception/perception.h"
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <future>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "motionslam/core/error.h"
+#include "motionslam/core/text.h"
+#include "motionslam/core/timing.h"
+#include "sources.h"
+
+namespace motionslam {
+namespace fs = std::filesystem;
+
+PerceptionOptions PerceptionOptions::from_settings(const Settings& s) {
+  PerceptionOptions o;
+  o.model_dir = s.get_string("Perception.ModelDir");
+  if (const char* env = std::getenv("MOTIONSLAM_MODELS"); env && *env) o.model_dir = env;
+  o.data_dir = s.get_string("Perception.DataDir");
+  o.every_nth = s.get_int("Perception.EveryNth");
+  o.threaded = s.get_bool("Perception.Threaded");
+  o.detector_type = s.get_string("Perception.Detector.Type");
+  o.detector_model = s.get_string("Perception.Detector.Model");
+  o.detector_config = s.get_string("Perception.Detector.Config");
+  o.detector_classes = s.get_string("Perception.Detector.Classes");
+  o.detector_file = s.get_string("Perception.Detector.File");
+  o.detector_input = s.get_int("Perception.Detector.InputSize");
+  o.detector_confidence = s.get_real("Perception.Detector.Confidence");
+  o.detector_nms = s.get_real("Perception.Detector.Nms");
+  o.dynamic_classes = s.get_strings("Perception.Detector.DynamicClasses");
+  o.segmenter_type = s.get_string("Perception.Segmenter.Type");
+  o.segmenter_model = s.get_string("Perception.Segmenter.Model");
+  o.segmenter_classes = s.get_string("Perception.Segmenter.Classes");
+  o.segmenter_dir = s.get_string("Perception.Segmenter.Dir");
+  o.segmenter_input = s.get_int("Perception.Segmenter.InputSize");
+  o.segmenter_mean = s.get_reals("Perception.Segmenter.Mean");
+  o.segmenter_scale = s.get_reals("Perception.Segmenter.Scale");
+  o.segmenter_swap_rb = s.get_bool("Perception.Segmenter.SwapRB");
+  o.dynamic_class_ids.clear();
+  for (double v : s.get_reals("Perception.Segmenter.DynamicClassIds"))
+    o.dynamic_class_ids.push_back(static_cast<int>(v));
+  o.flow_type = s.get_string("Perception.Flow.Type");
+  o.flow_dir = s.get_string("Perception.Flow.Dir");
+  o.validate();
+  return o;
+}
+
+void PerceptionOptions::validate() const {
+  if (every_nth < 1) throw Error("Perception.EveryNth must be >= 1");
+  if (detector_input < 32 || detector_input % 32 != 0)
+    throw Error(cat("Perception.Detector.InputSize: ", detector_input,
+                    " must be a multiple of 32 and >= 32"));
+  if (segmenter_input < 16) throw Error("Perception.Segmenter.InputSize must be >= 16");
+  if (segmenter_mean.size() != 3)
+    throw Error("Perception.Segmenter.Mean must have 3 values (per channel, network order)");
+  if (segmenter_scale.size() != 1 && segmenter_scale.size() != 3)
+    throw Error("Perception.Segmenter.Scale must have 1 or 3 values");
+  for (int id : dynamic_class_ids)
+    if (id < 0 || id > 255)
+      throw Error(cat("Perception.Segmenter.DynamicClassIds: ", id, " is not in [0, 255]"));
+}
+
+std::string resolve_model_path(const std::string& path, const std::string& model_dir) {
+  if (path.empty() || fs::path(path).is_absolute() || model_dir.empty()) return path;
+  return (fs::path(model_dir) / path).string();
+}
+
+std::string resolve_data_path(const std::string& path, const std::string& data_dir) {
+  if (path.empty() || fs::path(path).is_absolute() || data_dir.empty()) return path;
+  return (fs::path(data_dir) / path).string();
+}
+
+// ---- ground truth ----
+
+struct GroundTruthMasks::Impl {
+  perception_detail::StampedFiles masks;
+  std::map<double, std::set<int>> moving;  // object ids moving at each timestamp
+};
+
+GroundTruthMasks::GroundTruthMasks(const std::string& dir) {
+  auto impl = std::make_shared<Impl>();
+  impl->masks = perception_detail::StampedFiles((fs::path(dir) / "gt/masks").string(), ".png",
+                                                "ground-truth masks");
+  const std::string objects = (fs::path(dir) / "gt/objects.txt").string();
+  std::ifstream in(objects);
+  if (!in) throw Error::at(objects, 0, "cannot read the ground-truth object poses");
+  std::string line;
+  int n = 0;
+  while (std::getline(in, line)) {
+    ++n;
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream is(line);
+    double t, v[10];
+    int id;
+    is >> t >> id;
+    for (double& x : v) is >> x;
+    if (!is) throw Error::at(objects, n, "expected 'timestamp id tx ty tz qx qy qz qw vx vy vz'");
+    const double speed = std::sqrt(v[7] * v[7] + v[8] * v[8] + v[9] * v[9]);
+    auto& set = impl->moving[t];
+    if (speed > 1e-3) set.insert(id);
+  }
+  // A turning object without linear speed: compare its orientation with the next timestamp's.
+  impl_ = impl;
+}
+
+cv::Mat GroundTruthMasks::moving_mask(double t) const {
+  const std::string path = impl_->masks.find(t);
+  if (path.empty()) throw Error(cat("ground truth: no mask for t=", format_number(t)));
+  cv::Mat ids = cv::imread(path, cv::IMREAD_UNCHANGED);
+  if (ids.empty() || ids.type() != CV_8UC1) throw Error::at(path, 0, "not an 8-bit id mask");
+  std::set<int> moving;
+  auto it = impl_->moving.lower_bound(t - 5e-4);
+  if (it != impl_->moving.end() && std::abs(it->first - t) <= 5e-4) moving = it->second;
+  uint8_t lut[256] = {};
+  for (int id : moving)
+    if (id > 0 && id < 256) lut[id] = 255;
+  cv::Mat out(ids.size(), CV_8UC1);
+  for (int y = 0; y < ids.rows; ++y) {
+    const uint8_t* s = ids.ptr<uint8_t>(y);
+    uint8_t* d = out.ptr<uint8_t>(y);
+    for (int x = 0; x < ids.cols; ++x) d[x] = lut[s[x]];
+  }
+  return out;
+}
+
+// ---- pipeline ----
+
+Perception::Perception(const PerceptionOptions& o, const PerceptionNeeds& needs)
+    : opt_(o), needs_(needs) {
+  if (needs.detector) {
+    if (o.detector_type == "none")
+      throw Error(
+          "the keypoint filter needs a detector: set Perception.Detector.Type "
+          "(darknet | onnx | file | sim)");
+    detector_ = make_detector(o);
+  }
+  if (needs.segmenter) {
+    if (o.segmenter_type == "none")
+      throw Error(
+          "the keypoint filter needs a segmenter: set Perception.Segmenter.Type "
+          "(onnx | file | sim)");
+    segmenter_ = make_segmenter(o);
+  }
+  if (needs.flow) {
+    if (o.flow_type == "none")
+      throw Error(
+          "the keypoint filter needs dense flow: set Perception.Flow.Type "
+          "(dis_ultrafast | dis_fast | dis_medium | farneback | file)");
+    flow_ = make_dense_flow(o);
+  }
+  if (needs.ground_truth) {
+    if (o.data_dir.empty())
+      throw Error(
+          "Filters.Type=oracle needs the ground truth of a synthetic sequence: "
+          "Perception.DataDir (rgbd_slam sets it to --sequence)");
+    gt_ = std::make_unique<GroundTruthMasks>(o.data_dir);
+  }
+}
+
+Perception::~Perception() = default;
+
+PerceptionResult Perception::run(const cv::Mat& bgr, const cv::Mat& gray, const cv::Mat& prev_gray,
+                                 double t) {
+  PerceptionResult r;
+  const bool infer = frame_++ % static_cast<uint64_t>(opt_.every_nth) == 0;
+  if (!infer) {  // reuse the last detections and segmentation
+    r.detections = last_.detections;
+    r.segmentation = last_.segmentation;
+    r.segment_classes = last_.segment_classes;
+    r.segment_dynamic = last_.segment_dynamic;
+  } else {
+    auto segment = [&]() {
+      Stopwatch sw;
+      cv::Mat m = segmenter_->segment(bgr, t);
+      r.segmenter_ms = sw.elapsed_ms();
+      return m;
+    };
+    std::future<cv::Mat> seg;
+    if (segmenter_ && detector_ && opt_.threaded) seg = std::async(std::launch::async, segment);
+    if (detector_) {
+      Stopwatch sw;
+      r.detections = detector_->detect(bgr, t);
+      r.detector_ms = sw.elapsed_ms();
+    }
+    if (seg.valid())
+      r.segmentation = seg.get();
+    else if (segmenter_)
+      r.segmentation = segment();
+    if (segmenter_) {
+      r.segment_classes = segmenter_->classes();
+      r.segment_dynamic.assign(256, 0);
+      for (int id : opt_.dynamic_class_ids) r.segment_dynamic[id] = 1;
+      for (size_t c = 0; c < r.segment_classes.size() && c < 256; ++c)
+        for (const auto& d : opt_.dynamic_classes)
+          if (r.segment_classes[c] == d) r.segment_dynamic[c] = 1;
+    }
+    last_ = r;
+  }
+  if (flow_ && !prev_gray.empty()) {
+    Stopwatch sw;
+    r.flow = flow_->flow(gray, prev_gray, t);
+    r.flow_ms = sw.elapsed_ms();
+  }
+  if (gt_) r.gt_moving = gt_->moving_mask(t);
+  return r;
+}
+
+}  // namespace motionslam

@@ -1,0 +1,2 @@
+motionslam_add_test(perception perception LABEL unit
+  LIBS motionslam::perception motionslam::filter motionslam::io opencv_imgproc opencv_imgcodecs)
