@@ -7,6 +7,8 @@
 #include <filesystem>
 #include <iostream>
 
+#include <opencv2/imgcodecs.hpp>
+
 #include "motionslam/core/atomic_file.h"
 #include "motionslam/core/cli.h"
 #include "motionslam/core/error.h"
@@ -14,6 +16,7 @@
 #include "motionslam/core/text.h"
 #include "motionslam/eval/trajectory_eval.h"
 #include "motionslam/eval/trajectory_plot.h"
+#include "motionslam/motion/mobile_output.h"
 #include "motionslam/system/sequence_run.h"
 #include "motionslam/system/system.h"
 
@@ -54,7 +57,8 @@ int main(int argc, char** argv) {
     ArgParser args("rgbd_slam", "--settings FILE --sequence DIR [options]",
                    "RGB-D SLAM over a TUM-layout sequence (rgb.txt, depth.txt, optional\n"
                    "associations and groundtruth.txt). Writes CameraTrajectory.txt,\n"
-                   "KeyFrameTrajectory.txt (TUM format), map.ply and timings.json; with ground\n"
+                   "KeyFrameTrajectory.txt (TUM format), map.ply, timings.json and\n"
+                   "mobile_objects.csv; with ground\n"
                    "truth also ate.json and trajectory.png.");
     args.option("settings", "FILE", "settings YAML (ORB-SLAM2 form, e.g. config/TUM3.yaml)");
     args.option("sequence", "DIR", "sequence folder");
@@ -67,6 +71,10 @@ int main(int argc, char** argv) {
     args.flag("bench", "also time OpenCV's ORB on every frame (reference_orb in timings.json)");
     args.repeated("set", "KEY=VALUE", "override a setting (repeatable)");
     args.flag("quiet", "no progress output");
+    args.option("viz", "DIR",
+                "write mobile-object overlays (map points green, mobile-point trails, objects "
+                "with velocity arrows) as DIR/NNNNNN.png and DIR/contact_sheet.png");
+    args.option("viz-every", "N", "with --viz: an overlay every N frames", "1");
     if (!args.parse(argc, argv)) return 0;
 
     Settings settings = Settings::load(args.require("settings"));
@@ -93,7 +101,37 @@ int main(int argc, char** argv) {
     SequenceRunOptions ro;
     ro.max_frames = max_frames;
     ro.bench = args.has("bench");
-    ro.on_frame = [&](size_t i, size_t n, const TrackResult& r) { progress.update(i, n, r); };
+    std::string mobile_csv = mobile_objects_csv_header();
+    const std::string viz_dir = args.has("viz") ? args.get("viz") : "";
+    const size_t viz_every = static_cast<size_t>(args.get_int("viz-every", 1, 1LL << 40));
+    if (!viz_dir.empty()) {
+      fs::create_directories(viz_dir, ec);
+      if (ec) throw Error(cat(viz_dir, ": cannot create the --viz folder: ", ec.message()));
+    }
+    std::vector<cv::Mat> sheet;
+    ro.on_frame = [&](size_t i, size_t n, const TrackResult& r) {
+      progress.update(i, n, r);
+      append_mobile_objects_csv(mobile_csv, r.timestamp, r.mobile_objects);
+      if (viz_dir.empty() || i % viz_every != 0) return;
+      const RgbdImage img = seq.load(i);
+      MobileOverlayInput ov;
+      ov.bgr = &img.color;
+      for (size_t k = 0; k < r.keypoints.size(); ++k)
+        if (r.verdicts[k] == KeypointVerdict::Matched) ov.map_points.push_back(r.keypoints[k].pt);
+      ov.mobile_points = slam.mobile_points();
+      ov.objects = r.mobile_objects;
+      ov.camera = &slam.camera();
+      ov.T_wc = r.T_wc;
+      ov.caption = cat("frame ", i, "  t=", format_number(r.timestamp), "  objects ",
+                       r.mobile_objects.size());
+      const cv::Mat out_img = draw_mobile_overlay(ov);
+      char name[32];
+      std::snprintf(name, sizeof name, "%06zu.png", i);
+      if (!cv::imwrite((fs::path(viz_dir) / name).string(), out_img))
+        throw Error(cat(viz_dir, ": cannot write ", name));
+      const size_t step = std::max<size_t>(viz_every, (n / 12 / viz_every) * viz_every);
+      if (i % step == 0 && sheet.size() < 12) sheet.push_back(out_img);
+    };
     const SequenceRunReport rep = run_sequence(slam, seq, ro);
 
     // Everything tracked so far is written, even when a bad frame stopped the run.
@@ -101,6 +139,10 @@ int main(int argc, char** argv) {
     slam.save_keyframe_trajectory((out / "KeyFrameTrajectory.txt").string());
     slam.save_map_ply((out / "map.ply").string());
     write_text_atomically((out / "timings.json").string(), timings_json(rep));
+    write_text_atomically((out / "mobile_objects.csv").string(), mobile_csv);
+    if (!sheet.empty() &&
+        !cv::imwrite((fs::path(viz_dir) / "contact_sheet.png").string(), contact_sheet(sheet, 4, 0.5)))
+      throw Error(cat(viz_dir, ": cannot write contact_sheet.png"));
 
     const MapSummary ms = slam.map_summary();
     std::printf(

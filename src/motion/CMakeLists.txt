@@ -1,3 +1,4 @@
 motionslam_add_module(motion
-  SOURCES mobile_tracker.cc
-  PUBLIC motionslam::tracking motionslam::feature)
+  SOURCES mobile_tracker.cc mobile_output.cc
+  PUBLIC motionslam::tracking motionslam::feature
+  PRIVATE opencv_imgproc)
