@@ -1,0 +1,248 @@
+#!/usr/bin/env python3
+# Copyright (c) 2026, the motionslam developers. BSD-3-Clause.
+"""Scores rgbd_slam's mobile_objects.csv against a synthetic sequence's ground truth.
+
+  mobile_eval.py trial SEQ_DIR OUT_DIR            -> prints one JSON line (metrics of one trial)
+  mobile_eval.py tables RESULTS.jsonl OUT_DIR      -> table1.md, table2.md, PNG plots, summary.json
+
+Frames: rgbd_slam's world frame is the first camera frame; ground truth (gt/objects.txt, world of
+the simulator) is mapped into it with the first ground-truth camera pose. An object report
+matches the true object when its position is within MATCH_RADIUS of the true box centre (its
+points lie on the visible faces, up to half the box depth from the centre); any other report is
+a false positive.
+"""
+import json
+import math
+import os
+import sys
+
+import numpy as np
+
+MATCH_RADIUS = 0.35  # m
+
+
+def quat_to_R(qx, qy, qz, qw):
+    x, y, z, w = qx, qy, qz, qw
+    return np.array([
+        [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+        [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+        [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
+    ])
+
+
+def read_rows(path):
+    rows = []
+    with open(path) as f:
+        for line in f:
+            line = line.strip()
+            if line and not line.startswith("#"):
+                rows.append(line.split())
+    return rows
+
+
+def box_size(seq):
+    import re
+    txt = open(os.path.join(seq, "scenario.yaml")).read()
+    m = re.search(r"size:\s*\[\s*([-\d.eE+]+)\s*,\s*([-\d.eE+]+)\s*,\s*([-\d.eE+]+)\s*\]",
+                  txt[txt.find("objects"):])
+    return [float(m.group(i)) for i in (1, 2, 3)] if m else [0.3, 0.2, 0.35]
+
+
+def trial(seq, out):
+    gt = read_rows(os.path.join(seq, "groundtruth.txt"))
+    t0, *p = [float(v) for v in gt[0]]
+    R_w_c0 = quat_to_R(*p[3:7])
+    c0 = np.array(p[0:3])
+    R_c0_w = R_w_c0.T
+    size = box_size(seq)
+    objs = {}
+    for r in read_rows(os.path.join(seq, "gt", "objects.txt")):
+        t = round(float(r[0]), 6)
+        pos = np.array([float(v) for v in r[2:5]])
+        R = quat_to_R(*[float(v) for v in r[5:9]])
+        centre = pos + R @ np.array([0, 0, size[2] / 2])  # pose at the bottom face's centre
+        vel = np.array([float(v) for v in r[9:12]])
+        objs[t] = (R_c0_w @ (centre - c0), R_c0_w @ vel)
+    visible = {}
+    for r in read_rows(os.path.join(seq, "gt", "boxes.txt")):
+        if int(r[6]) >= 500:
+            visible[round(float(r[0]), 6)] = True
+    first_visible = min(visible) if visible else None
+    reports = []
+    with open(os.path.join(out, "mobile_objects.csv")) as f:
+        header = f.readline().strip()
+        assert header == "timestamp,id,x,y,z,vx,vy,vz,n_points,u0,v0,u1,v1", header
+        for line in f:
+            v = line.strip().split(",")
+            if len(v) == 13:
+                reports.append((round(float(v[0]), 6), int(v[1]), np.array([float(x) for x in v[2:5]]),
+                                np.array([float(x) for x in v[5:8]]), int(v[8])))
+    true_ids, fp_ids = {}, {}
+    vel_err, pos_err, first_det = [], [], None
+    for t, oid, pos, vel, n in reports:
+        g = objs.get(t)
+        if g is not None and np.linalg.norm(pos - g[0]) <= MATCH_RADIUS:
+            true_ids[oid] = max(true_ids.get(oid, 0), n)
+            sp = np.linalg.norm(g[1])
+            if sp > 0:
+                vel_err.append(float(np.linalg.norm(vel - g[1]) / sp))
+            pos_err.append(float(np.linalg.norm(pos - g[0])))
+            if first_det is None:
+                first_det = t
+        else:
+            fp_ids[oid] = max(fp_ids.get(oid, 0), n)
+    # An id that matched the true object at some time is the true object's track.
+    for oid in list(fp_ids):
+        if oid in true_ids:
+            fp_ids.pop(oid)
+    detected = bool(true_ids)
+    top = detected and max(true_ids.values()) >= max(fp_ids.values(), default=0)
+    ate = None
+    ate_path = os.path.join(out, "ate.json")
+    if os.path.exists(ate_path):
+        try:
+            ate = json.load(open(ate_path))["ate"]["rmse"]
+        except (KeyError, ValueError):
+            ate = None
+    timings = json.load(open(os.path.join(out, "timings.json")))
+    return {
+        "detected": detected,
+        "no_false_positive": detected and not fp_ids,
+        "top": bool(top),
+        "false_positive_ids": len(fp_ids),
+        "median_velocity_error": float(np.median(vel_err)) if vel_err else None,
+        "median_position_error_m": float(np.median(pos_err)) if pos_err else None,
+        "time_to_detection_s": (first_det - first_visible) if (first_det is not None and
+                                                               first_visible is not None) else None,
+        "ate_m": ate,
+        "mobile_over_orb_extraction": timings.get("mobile_over_orb_extraction"),
+    }
+
+
+def fmt(v, pct=False, digits=2):
+    if v is None or (isinstance(v, float) and math.isnan(v)):
+        return "–"
+    return f"{100 * v:.0f} %" if pct else f"{v:.{digits}f}"
+
+
+def tables(results_path, out):
+    rows = [json.loads(l) for l in open(results_path) if l.strip()]
+    summary = {}
+    md = []
+    # Table I
+    t1 = [r for r in rows if r["protocol"] == "table1"]
+    if t1:
+        md1 = ["| Outliers, threshold | trials | Recall | Precision (any) | Precision (top) | report (R / any / top) |",
+               "|---|---|---|---|---|---|"]
+        report = {("rot_pos", 100): "1.00 / 0.50 / 0.80", ("rot_pos", 50): "0.90 / 0.90 / 0.90",
+                  ("pos", 100): "0.60 / 0.50 / 0.60", ("pos", 50): "0.30 / 0.30 / 0.30"}
+        for src in ("rot_pos", "pos"):
+            for th in (100, 50):
+                c = [r for r in t1 if r["sources"] == src and r["threshold"] == th]
+                if not c:
+                    continue
+                n = len(c)
+                rec = sum(r["detected"] for r in c) / n
+                pa = sum(r["no_false_positive"] for r in c) / n
+                pt = sum(r["top"] for r in c) / n
+                name = ("Rot. + Pos." if src == "rot_pos" else "Pos.") + (", High" if th == 100 else ", Low")
+                md1.append(f"| {name} ({th}) | {n} | {rec:.2f} | {pa:.2f} | {pt:.2f} | {report[(src, th)]} |")
+                summary[f"table1/{src}/{th}"] = {"trials": n, "recall": rec, "precision_any": pa,
+                                                 "precision_top": pt}
+        open(os.path.join(out, "table1.md"), "w").write("\n".join(md1) + "\n")
+        md += ["Table I (camera 2 cm/s, object 1 cm/s perpendicular):", ""] + md1 + [""]
+    # Table II
+    t2 = [r for r in rows if r["protocol"] == "table2"]
+    if t2:
+        speeds = sorted({r["speed_cms"] for r in t2})
+        dists = sorted({r["distance_m"] for r in t2})
+        report = {(1, 1.0): "100 %", (2, 1.0): "90 %", (5, 1.0): "10 %", (10, 1.0): "0 %",
+                  (1, 3.0): "90 %", (2, 3.0): "90 %", (5, 3.0): "50 %", (10, 3.0): "20 %"}
+        hdr = "| speed |" + "".join(f" {d:g} m: detected | vel. err. | pos. err. (m) | to detection (s) | report |" for d in dists)
+        md2 = [hdr, "|---|" + "---|---|---|---|---|" * len(dists)]
+        all_vel = []
+        plot = {d: [] for d in dists}
+        for s in speeds:
+            line = f"| {s:g} cm/s |"
+            for d in dists:
+                c = [r for r in t2 if r["speed_cms"] == s and r["distance_m"] == d]
+                if not c:
+                    line += " – | – | – | – | – |"
+                    continue
+                det = sum(r["detected"] for r in c) / len(c)
+                ve = [r["median_velocity_error"] for r in c if r["median_velocity_error"] is not None]
+                pe = [r["median_position_error_m"] for r in c if r["median_position_error_m"] is not None]
+                td = [r["time_to_detection_s"] for r in c if r["time_to_detection_s"] is not None]
+                all_vel += ve
+                mv = float(np.median(ve)) if ve else None
+                mp = float(np.median(pe)) if pe else None
+                mt = float(np.median(td)) if td else None
+                line += (f" {det * 100:.0f} % ({len(c)}) | {fmt(mv, pct=True)} | {fmt(mp)} | {fmt(mt)} |"
+                         f" {report.get((int(s), d), '–')} |")
+                plot[d].append((s, det, mv, mt))
+                summary[f"table2/{s:g}cms/{d:g}m"] = {"trials": len(c), "detection": det,
+                                                      "median_velocity_error": mv,
+                                                      "median_position_error_m": mp,
+                                                      "median_time_to_detection_s": mt}
+            md2.append(line)
+        overall = float(np.median(all_vel)) if all_vel else None
+        summary["table2/median_velocity_error_all"] = overall
+        md2.append("")
+        md2.append(f"Median relative velocity error over all detected trials: {fmt(overall, pct=True)}")
+        open(os.path.join(out, "table2.md"), "w").write("\n".join(md2) + "\n")
+        md += ["Table II (static camera, object crossing at 1 m and 3 m):", ""] + md2 + [""]
+        try:
+            import matplotlib
+            matplotlib.use("Agg")
+            import matplotlib.pyplot as plt
+            fig, ax = plt.subplots(1, 3, figsize=(14, 4))
+            for d in dists:
+                pts = sorted(plot[d])
+                xs = [p[0] for p in pts]
+                ax[0].plot(xs, [100 * p[1] for p in pts], "o-", label=f"{d:g} m")
+                ax[1].plot(xs, [100 * p[2] if p[2] is not None else np.nan for p in pts], "o-", label=f"{d:g} m")
+                ax[2].plot(xs, [p[3] if p[3] is not None else np.nan for p in pts], "o-", label=f"{d:g} m")
+            rep_x = [1, 2, 5, 10]
+            ax[0].plot(rep_x, [100, 90, 10, 0], "k--", alpha=0.5, label="report, 1 m")
+            ax[0].plot(rep_x, [90, 90, 50, 20], "k:", alpha=0.5, label="report, 3 m")
+            for a, t in zip(ax, ["detection (%)", "median velocity error (%)", "time to detection (s)"]):
+                a.set_xscale("log")
+                a.set_xlabel("object speed (cm/s)")
+                a.set_title(t)
+                a.grid(True, alpha=0.3)
+                a.legend()
+            fig.tight_layout()
+            fig.savefig(os.path.join(out, "table2.png"), dpi=100)
+        except ImportError:
+            print("matplotlib missing: no plots (scripts/setup_deps.sh installs it)", file=sys.stderr)
+    # Fig. 3 case and cost
+    f3 = [r for r in rows if r["protocol"] == "fig3"]
+    if f3:
+        md3 = ["| box speed | camera drift from start (max, m) | ATE (m) | box detected |", "|---|---|---|---|"]
+        for r in sorted(f3, key=lambda r: r["speed_cms"]):
+            md3.append(f"| {r['speed_cms']:g} cm/s | {r['max_drift_m']:.4f} | {fmt(r['ate_m'], digits=4)} | {'yes' if r['detected'] else 'no'} |")
+            summary[f"fig3/{r['speed_cms']:g}cms"] = {"max_drift_m": r["max_drift_m"], "detected": r["detected"]}
+        open(os.path.join(out, "fig3.md"), "w").write("\n".join(md3) + "\n")
+        md += ["Fig. 3 case (box ~30 % of a still camera's view):", ""] + md3 + [""]
+    json.dump(summary, open(os.path.join(out, "summary.json"), "w"), indent=1)
+    open(os.path.join(out, "tables.md"), "w").write("\n".join(md) + "\n")
+    print("\n".join(md))
+
+
+def drift(out):
+    """Largest distance of the estimated camera centre from its first position (m)."""
+    rows = read_rows(os.path.join(out, "CameraTrajectory.txt"))
+    p = np.array([[float(v) for v in r[1:4]] for r in rows])
+    return float(np.max(np.linalg.norm(p - p[0], axis=1))) if len(p) else float("nan")
+
+
+if __name__ == "__main__":
+    if len(sys.argv) == 4 and sys.argv[1] == "trial":
+        r = trial(sys.argv[2], sys.argv[3])
+        r["max_drift_m"] = drift(sys.argv[3])
+        print(json.dumps(r))
+    elif len(sys.argv) == 4 and sys.argv[1] == "tables":
+        tables(sys.argv[2], sys.argv[3])
+    else:
+        print(__doc__, file=sys.stderr)
+        sys.exit(2)
