@@ -5,6 +5,10 @@
 #include <cmath>
 #include <cstring>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include <opencv2/calib3d.hpp>
 #include <opencv2/features2d.hpp>
 #include <opencv2/imgproc.hpp>
@@ -24,28 +28,52 @@ constexpr int kHalfPatch = 15;
 constexpr int kEdge = 19;
 constexpr int kFastMargin = 3;
 
-// A quadtree node: a rectangle of the level image and the keypoints inside it.
+// A quadtree node: a rectangle of the level image and its keypoints, a range [begin, end) of
+// one shared index buffer (no allocation per node).
 struct Node {
   float x0, y0, x1, y1;
-  std::vector<int> kps;
+  int begin, end;
+  int size() const { return end - begin; }
 };
 
-void split(const Node& n, const std::vector<cv::KeyPoint>& kps, std::vector<Node>& out) {
+// Appends the non-empty quadrants of `n` (top-left, top-right, bottom-left, bottom-right) to
+// `out` and their keypoint indices, in their order in `src`, to `dst`.
+void split(const Node& n, const std::vector<cv::KeyPoint>& kps, const std::vector<int>& src,
+           std::vector<Node>& out, std::vector<int>& dst) {
   const float xm = 0.5f * (n.x0 + n.x1), ym = 0.5f * (n.y0 + n.y1);
-  Node c[4] = {{n.x0, n.y0, xm, ym, {}},
-               {xm, n.y0, n.x1, ym, {}},
-               {n.x0, ym, xm, n.y1, {}},
-               {xm, ym, n.x1, n.y1, {}}};
-  for (int i : n.kps) {
-    const cv::Point2f& p = kps[i].pt;
-    c[(p.x >= xm ? 1 : 0) + (p.y >= ym ? 2 : 0)].kps.push_back(i);
+  int count[4] = {0, 0, 0, 0};
+  for (int k = n.begin; k < n.end; ++k) {
+    const cv::Point2f& p = kps[src[k]].pt;
+    ++count[(p.x >= xm ? 1 : 0) + (p.y >= ym ? 2 : 0)];
   }
-  for (auto& child : c)
-    if (!child.kps.empty()) out.push_back(std::move(child));
+  const Node c[4] = {{n.x0, n.y0, xm, ym, 0, 0},
+                     {xm, n.y0, n.x1, ym, 0, 0},
+                     {n.x0, ym, xm, n.y1, 0, 0},
+                     {xm, ym, n.x1, n.y1, 0, 0}};
+  int fill[4];
+  int pos = static_cast<int>(dst.size());
+  dst.resize(dst.size() + static_cast<size_t>(n.size()));
+  for (int q = 0; q < 4; ++q) {
+    fill[q] = pos;
+    if (count[q] > 0) out.push_back({c[q].x0, c[q].y0, c[q].x1, c[q].y1, pos, pos + count[q]});
+    pos += count[q];
+  }
+  for (int k = n.begin; k < n.end; ++k) {
+    const cv::Point2f& p = kps[src[k]].pt;
+    dst[static_cast<size_t>(fill[(p.x >= xm ? 1 : 0) + (p.y >= ym ? 2 : 0)]++)] = src[k];
+  }
+}
+
+// Appends `n` unchanged, its indices copied from `src` to `dst`.
+void keep(const Node& n, const std::vector<int>& src, std::vector<Node>& out,
+          std::vector<int>& dst) {
+  const int b = static_cast<int>(dst.size());
+  dst.insert(dst.end(), src.begin() + n.begin, src.begin() + n.end);
+  out.push_back({n.x0, n.y0, n.x1, n.y1, b, b + n.size()});
 }
 
 bool splittable(const Node& n) {
-  return n.kps.size() > 1 && (n.x1 - n.x0) > 1.0f && (n.y1 - n.y0) > 1.0f;
+  return n.size() > 1 && (n.x1 - n.x0) > 1.0f && (n.y1 - n.y0) > 1.0f;
 }
 
 // Spreads `target` keypoints over the rectangle: split nodes until there are enough, then keep
@@ -55,60 +83,83 @@ std::vector<cv::KeyPoint> distribute(const std::vector<cv::KeyPoint>& kps, float
   if (kps.empty() || target <= 0) return {};
   const int n_roots = std::max(1, static_cast<int>(std::lround((x1 - x0) / (y1 - y0))));
   const float w = (x1 - x0) / n_roots;
-  std::vector<Node> nodes;
-  for (int r = 0; r < n_roots; ++r) nodes.push_back({x0 + r * w, y0, x0 + (r + 1) * w, y1, {}});
-  for (int i = 0; i < static_cast<int>(kps.size()); ++i) {
-    const int r = std::clamp(static_cast<int>((kps[i].pt.x - x0) / w), 0, n_roots - 1);
-    nodes[r].kps.push_back(i);
+  std::vector<int> root_of(kps.size()), per_root(static_cast<size_t>(n_roots), 0);
+  for (size_t i = 0; i < kps.size(); ++i) {
+    root_of[i] = std::clamp(static_cast<int>((kps[i].pt.x - x0) / w), 0, n_roots - 1);
+    ++per_root[static_cast<size_t>(root_of[i])];
   }
-  nodes.erase(
-      std::remove_if(nodes.begin(), nodes.end(), [](const Node& n) { return n.kps.empty(); }),
-      nodes.end());
+  std::vector<Node> nodes, next;
+  std::vector<int> ids(kps.size()), next_ids;
+  {
+    std::vector<int> fill(static_cast<size_t>(n_roots));
+    int pos = 0;
+    for (int r = 0; r < n_roots; ++r) {
+      fill[static_cast<size_t>(r)] = pos;
+      if (per_root[static_cast<size_t>(r)] > 0)
+        nodes.push_back(
+            {x0 + r * w, y0, x0 + (r + 1) * w, y1, pos, pos + per_root[static_cast<size_t>(r)]});
+      pos += per_root[static_cast<size_t>(r)];
+    }
+    for (size_t i = 0; i < kps.size(); ++i)
+      ids[static_cast<size_t>(fill[static_cast<size_t>(root_of[i])]++)] = static_cast<int>(i);
+  }
 
+  std::vector<size_t> expandable;
   while (static_cast<int>(nodes.size()) < target) {
-    std::vector<size_t> expandable;
+    expandable.clear();
     for (size_t i = 0; i < nodes.size(); ++i)
       if (splittable(nodes[i])) expandable.push_back(i);
     if (expandable.empty()) break;
+    next.clear();
+    next_ids.clear();
     if (static_cast<int>(nodes.size() + 3 * expandable.size()) > target) {
-      // Near the target: split the most populated nodes first, one at a time.
-      std::stable_sort(expandable.begin(), expandable.end(), [&](size_t a, size_t b) {
-        return nodes[a].kps.size() > nodes[b].kps.size();
-      });
+      // Near the target: split the most populated nodes first, one at a time; the unsplit
+      // nodes keep their order and the new ones follow.
+      std::stable_sort(expandable.begin(), expandable.end(),
+                       [&](size_t a, size_t b) { return nodes[a].size() > nodes[b].size(); });
       std::vector<char> gone(nodes.size(), 0);
       std::vector<Node> added;
+      std::vector<int> added_ids;
       size_t count = nodes.size();
       for (size_t idx : expandable) {
         if (static_cast<int>(count) >= target) break;
         const size_t before = added.size();
-        split(nodes[idx], kps, added);
+        split(nodes[idx], kps, ids, added, added_ids);
         gone[idx] = 1;
         count += (added.size() - before) - 1;
       }
-      std::vector<Node> next;
       for (size_t i = 0; i < nodes.size(); ++i)
-        if (!gone[i]) next.push_back(std::move(nodes[i]));
-      for (auto& a : added) next.push_back(std::move(a));
-      nodes = std::move(next);
+        if (!gone[i]) keep(nodes[i], ids, next, next_ids);
+      const int shift = static_cast<int>(next_ids.size());
+      next_ids.insert(next_ids.end(), added_ids.begin(), added_ids.end());
+      for (Node a : added) {
+        a.begin += shift;
+        a.end += shift;
+        next.push_back(a);
+      }
+      nodes.swap(next);
+      ids.swap(next_ids);
       break;
     }
-    std::vector<Node> next;
-    for (auto& n : nodes) {
+    for (const Node& n : nodes) {
       if (splittable(n)) {
-        split(n, kps, next);
+        split(n, kps, ids, next, next_ids);
       } else {
-        next.push_back(std::move(n));
+        keep(n, ids, next, next_ids);
       }
     }
-    nodes = std::move(next);
+    nodes.swap(next);
+    ids.swap(next_ids);
   }
 
   std::vector<cv::KeyPoint> out;
   out.reserve(nodes.size());
-  for (const auto& n : nodes) {
-    int best = n.kps.front();
-    for (int i : n.kps)
+  for (const Node& n : nodes) {
+    int best = ids[static_cast<size_t>(n.begin)];
+    for (int k = n.begin; k < n.end; ++k) {
+      const int i = ids[static_cast<size_t>(k)];
       if (kps[i].response > kps[best].response) best = i;
+    }
     out.push_back(kps[best]);
   }
   // Strongest first, position as the tie-break: the order is deterministic.
@@ -121,39 +172,63 @@ std::vector<cv::KeyPoint> distribute(const std::vector<cv::KeyPoint>& kps, float
   return out;
 }
 
-float intensity_centroid_angle(const cv::Mat& img, cv::Point2f pt, const std::vector<int>& umax) {
+constexpr int kPatchRows = 2 * kHalfPatch + 1;  // v = -15..15
+constexpr int kPatchCols = 32;                  // u = -15..16 (one spare column, weight 0)
+constexpr int kPatchCells = kPatchRows * kPatchCols;
+
+// Orientation by intensity centroid: m10 = sum u I, m01 = sum v I over the radius-15 circle.
+// A dot product of the 31 x 32 patch with two fixed weight tables: integer sums, the same at
+// any summation order, in a loop the compiler vectorises.
+float intensity_centroid_angle(const cv::Mat& img, cv::Point2f pt, const int16_t* weights) {
   const int cx = cvRound(pt.x), cy = cvRound(pt.y);
-  const int step = static_cast<int>(img.step1());
-  const uint8_t* center = img.ptr<uint8_t>(cy) + cx;
+  const size_t step = img.step1();
+  const uint8_t* top_left = img.ptr<uint8_t>(cy - kHalfPatch) + (cx - kHalfPatch);
+  const int16_t* wu = weights;
+  const int16_t* wv = weights + kPatchCells;
   int m10 = 0, m01 = 0;
-  for (int u = -kHalfPatch; u <= kHalfPatch; ++u) m10 += u * center[u];
-  for (int v = 1; v <= kHalfPatch; ++v) {
-    int v_sum = 0;
-    const int d = umax[v];
-    for (int u = -d; u <= d; ++u) {
-      const int below = center[u + v * step], above = center[u - v * step];
-      v_sum += below - above;
-      m10 += u * (below + above);
+  for (int r = 0; r < kPatchRows; ++r) {
+    const uint8_t* row = top_left + static_cast<size_t>(r) * step;
+    const int16_t* ru = wu + r * kPatchCols;
+    const int16_t* rv = wv + r * kPatchCols;
+    int su = 0, sv = 0;
+    for (int c = 0; c < kPatchCols; ++c) {
+      su += ru[c] * row[c];
+      sv += rv[c] * row[c];
     }
-    m01 += v * v_sum;
+    m10 += su;
+    m01 += sv;
   }
   float a = cv::fastAtan2(static_cast<float>(m01), static_cast<float>(m10));
   return a >= 360.f ? 0.f : a;
 }
 
-void describe(const cv::Mat& smooth, const cv::KeyPoint& kp_level,
-              const std::vector<cv::Point>& pattern, uint8_t* desc) {
+// rBRIEF: the pattern rotated by the keypoint angle, each test comparing two pixels of the
+// smoothed level. Positions round to nearest (even on ties), as cvRound does; the SSE2 path
+// does the same arithmetic four points at a time (float products and sums are exact for these
+// small integers, and _mm_cvtps_epi32 rounds like cvRound).
+void describe(const cv::Mat& smooth, const cv::KeyPoint& kp_level, const float* px, const float* py,
+              uint8_t* desc) {
   const float a = kp_level.angle * static_cast<float>(CV_PI / 180.0);
   const float c = std::cos(a), s = std::sin(a);
   const int cx = cvRound(kp_level.pt.x), cy = cvRound(kp_level.pt.y);
   const uint8_t* center = smooth.ptr<uint8_t>(cy) + cx;
   const int step = static_cast<int>(smooth.step1());
-  // Rotated test positions first (a tight loop the compiler can pipeline), then the tests.
-  int offset[512];
-  for (int k = 0; k < 512; ++k) {
-    const float x = static_cast<float>(pattern[k].x), y = static_cast<float>(pattern[k].y);
-    offset[k] = cvRound(x * s + y * c) * step + cvRound(x * c - y * s);
+  alignas(16) int offset[512];
+#if defined(__SSE2__)
+  const __m128 vs = _mm_set1_ps(s), vc = _mm_set1_ps(c);
+  const __m128 vstep = _mm_set1_ps(static_cast<float>(step));
+  for (int k = 0; k < 512; k += 4) {
+    const __m128 x = _mm_loadu_ps(px + k), y = _mm_loadu_ps(py + k);
+    const __m128i ry = _mm_cvtps_epi32(_mm_add_ps(_mm_mul_ps(x, vs), _mm_mul_ps(y, vc)));
+    const __m128i rx = _mm_cvtps_epi32(_mm_sub_ps(_mm_mul_ps(x, vc), _mm_mul_ps(y, vs)));
+    // |ry| <= 15 and step < 2^19: ry * step + rx is exact in float.
+    const __m128 o = _mm_add_ps(_mm_mul_ps(_mm_cvtepi32_ps(ry), vstep), _mm_cvtepi32_ps(rx));
+    _mm_store_si128(reinterpret_cast<__m128i*>(offset + k), _mm_cvttps_epi32(o));
   }
+#else
+  for (int k = 0; k < 512; ++k)
+    offset[k] = cvRound(px[k] * s + py[k] * c) * step + cvRound(px[k] * c - py[k] * s);
+#endif
   for (int byte = 0; byte < 32; ++byte) {
     const int* o = offset + 16 * byte;
     uint8_t v = 0;
@@ -212,9 +287,16 @@ OrbExtractor::OrbExtractor(const OrbOptions& opt) : opt_(opt) {
   }
   per_level_.back() = std::max(0, opt_.n_features - assigned);
 
-  umax_.resize(kHalfPatch + 1);
-  for (int v = 0; v <= kHalfPatch; ++v)
-    umax_[v] = static_cast<int>(std::floor(std::sqrt(kHalfPatch * kHalfPatch - v * v) + 0.5));
+  // The circle: row v spans |u| <= round(sqrt(15^2 - v^2)).
+  centroid_weights_.assign(2 * kPatchCells, 0);
+  for (int v = -kHalfPatch; v <= kHalfPatch; ++v) {
+    const int half = static_cast<int>(std::floor(std::sqrt(kHalfPatch * kHalfPatch - v * v) + 0.5));
+    for (int u = -half; u <= half; ++u) {
+      const int cell = (v + kHalfPatch) * kPatchCols + (u + kHalfPatch);
+      centroid_weights_[cell] = static_cast<int16_t>(u);
+      centroid_weights_[kPatchCells + cell] = static_cast<int16_t>(v);
+    }
+  }
 
   // BRIEF test pairs: isotropic Gaussian around the centre (sigma = patch / 5, as in the BRIEF
   // paper's best layout), kept inside the radius-15 circle so that any rotation stays in the patch.
@@ -227,11 +309,13 @@ OrbExtractor::OrbExtractor(const OrbOptions& opt) : opt_(opt) {
       if (p.x * p.x + p.y * p.y <= kHalfPatch * kHalfPatch) return p;
     }
   };
-  while (pattern_.size() < 512) {
+  while (pattern_x_.size() < 512) {
     const cv::Point a = sample(), b = sample();
     if (a == b) continue;
-    pattern_.push_back(a);
-    pattern_.push_back(b);
+    for (const cv::Point& p : {a, b}) {
+      pattern_x_.push_back(static_cast<float>(p.x));
+      pattern_y_.push_back(static_cast<float>(p.y));
+    }
   }
 }
 
@@ -272,10 +356,11 @@ OrbFeatures OrbExtractor::extract(const cv::Mat& image) const {
     const int cw = static_cast<int>(std::ceil(double(w) / n_cols)),
               ch = static_cast<int>(std::ceil(double(h) / n_rows));
 
+    std::vector<cv::KeyPoint> found;  // one buffer for every FAST call of the level
     // FAST over the level at iniThFAST; cells where it finds nothing are searched again, alone
     // (with the FAST circle's margin), at minThFAST: ORB-SLAM's per-cell fallback.
     auto detect = [&](const cv::Rect& r, int threshold, std::vector<cv::KeyPoint>& into) {
-      std::vector<cv::KeyPoint> found;
+      found.clear();
       cv::FAST(img(r), found, threshold, true);
       for (cv::KeyPoint& k : found) {
         k.pt.x += static_cast<float>(r.x);
@@ -334,9 +419,10 @@ OrbFeatures OrbExtractor::extract(const cv::Mat& image) const {
     const float scale = static_cast<float>(scales_[level]);
     for (size_t i = 0; i < kept.size(); ++i) {
       cv::KeyPoint& k = kept[i];
-      k.angle = intensity_centroid_angle(img, k.pt, umax_);
+      k.angle = intensity_centroid_angle(img, k.pt, centroid_weights_.data());
       k.octave = static_cast<int>(level);
-      describe(smooth, k, pattern_, desc.ptr<uint8_t>(static_cast<int>(i)));
+      describe(smooth, k, pattern_x_.data(), pattern_y_.data(),
+               desc.ptr<uint8_t>(static_cast<int>(i)));
       k.pt *= scale;
       k.size = kPatchSize * scale;
     }

@@ -60,8 +60,11 @@ class OrbExtractor {
   OrbOptions opt_;
   std::vector<double> scales_;
   std::vector<int> per_level_;
-  std::vector<int> umax_;           // half-width of the circular patch per row
-  std::vector<cv::Point> pattern_;  // 256 test pairs (512 points) in a 31x31 patch
+  // Intensity-centroid weights over the 31 x 32 patch around a keypoint (u = -15..16, v =
+  // -15..15; zero outside the radius-15 circle): u at [0, 992), v at [992, 1984).
+  std::vector<int16_t> centroid_weights_;
+  // 256 BRIEF test pairs (512 points, x and y apart) inside the radius-15 circle.
+  std::vector<float> pattern_x_, pattern_y_;
 };
 
 /// Undistorted pixel coordinates of keypoints (identity when the camera has no distortion).
