@@ -63,3 +63,14 @@ Perception.Segmenter.Scale: [0.00784313725490196]
 Perception.Segmenter.DynamicClassIds: [15]         # VOC person
 # none | dis_ultrafast | dis_fast | dis_medium | farneback | file
 Perception.Flow.Type: "dis_ultrafast"
+
+# ---- Mobile objects (docs/motion/README.md; every key: src/core/settings_schema_mobile.cc) ----
+MobileObjects.Enabled: 1
+# Candidate sources: rotation, position (tracking outliers), dynamic (filters), unmatched.
+MobileObjects.Sources: "rotation,position"
+MobileObjects.DescriptorThreshold: 50    # Hamming distance: 50 low (strict), 100 high (lax)
+MobileObjects.SeenWindow: 8              # interview: seen in MinSeen of the last SeenWindow frames
+MobileObjects.MinSeen: 6
+MobileObjects.SpeedSigmas: 5             # velocity significant against depth + pixel noise
+MobileObjects.DepthSigma: [0.0012, 0.0019, 0.4]   # sigma(z) = a + b (z - c)^2 (m)
+MobileObjects.DropAfter: 1.0             # an object unseen this long is dropped (s)
