@@ -29,4 +29,5 @@ std::vector<KeySpec> schema_part_planes();    ///< Planes.*
 std::vector<KeySpec> schema_part_control();   ///< Control.*, MBot.*, Lcm.*
 std::vector<KeySpec> schema_part_filters();   ///< Filters.*, Perception.*
 std::vector<KeySpec> schema_part_mobile();    ///< MobileObjects.*
+std::vector<KeySpec> schema_part_loop();      ///< System.LoopClosing, Loop.*
 }  // namespace motionslam

@@ -178,9 +178,12 @@ void LocalMapper::process(const KeyFramePtr& kf) {
     std::lock_guard<std::mutex> lk(map_.mutex());
     map_.purge_bad_points();
   }
-  std::lock_guard<std::mutex> lk(stats_mutex_);
-  ++stats_.keyframes;
-  timings_.add(sw.elapsed_ms());
+  {
+    std::lock_guard<std::mutex> lk(stats_mutex_);
+    ++stats_.keyframes;
+    timings_.add(sw.elapsed_ms());
+  }
+  if (on_processed_) on_processed_(kf);
 }
 
 // The tracker handed over the keyframe with its matches: they become observations (points it

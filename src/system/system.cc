@@ -2,6 +2,7 @@
 #include "motionslam/system/system.h"
 
 #include <cmath>
+#include <filesystem>
 #include <mutex>
 
 #include <opencv2/imgproc.hpp>
@@ -11,11 +12,45 @@
 #include "motionslam/core/timing.h"
 #include "motionslam/feature/orb_extractor.h"
 #include "motionslam/io/ply.h"
+#include "motionslam/loop/loop_closer.h"
+#include "motionslam/loop/vocabulary.h"
 #include "motionslam/map/frame.h"
 #include "motionslam/map/map.h"
 #include "motionslam/mapping/local_mapper.h"
 
 namespace motionslam {
+namespace {
+
+// Loop.Vocabulary: relative paths from the settings file's folder; empty: orb_vocabulary.msv next
+// to the settings file, else the one in the source tree's or the installed config/.
+std::string vocabulary_path(const Settings& s) {
+  namespace fs = std::filesystem;
+  const std::string given = s.get_string("Loop.Vocabulary");
+  const fs::path dir = s.source() == "<defaults>" ? fs::path() : fs::path(s.source()).parent_path();
+  if (!given.empty()) {
+    const fs::path p(given);
+    return (p.is_absolute() || dir.empty() ? p : dir / p).string();
+  }
+  std::vector<fs::path> tries;
+  if (!dir.empty()) tries.push_back(dir / "orb_vocabulary.msv");
+  tries.push_back(fs::path(MOTIONSLAM_SOURCE_CONFIG_DIR) / "orb_vocabulary.msv");
+  tries.push_back(fs::path(MOTIONSLAM_INSTALL_CONFIG_DIR) / "orb_vocabulary.msv");
+  std::error_code ec;
+  for (const auto& t : tries)
+    if (fs::is_regular_file(t, ec)) return t.string();
+  throw Error(cat("no ORB vocabulary found (looked for ", tries.front().string(),
+                  " and the shipped config/orb_vocabulary.msv); set Loop.Vocabulary"));
+}
+
+Vocabulary load_vocabulary(const Settings& s) {
+  try {
+    return Vocabulary::load(vocabulary_path(s));
+  } catch (const Error& e) {
+    throw Error(cat(e.what(), " (Loop.Vocabulary)"));
+  }
+}
+
+}  // namespace
 
 struct System::Impl {
   explicit Impl(const Settings& s)
@@ -24,8 +59,17 @@ struct System::Impl {
         orb(OrbOptions::from_settings(s)),
         deterministic(s.get_bool("System.Deterministic")),
         tracker(map, cam, orb.scales(), TrackerOptions::from_settings(s)),
-        mapper(map, LocalMapperOptions::from_settings(s)) {
-    if (!deterministic) mapper.start();
+        mapper(map, LocalMapperOptions::from_settings(s)),
+        voc(load_vocabulary(s)),
+        loop(map, voc, LoopOptions::from_settings(s)) {
+    mapper.set_on_processed([this](const KeyFramePtr& kf) { loop.insert(kf); });
+    loop.set_mapper_idle([this] { return mapper.idle() && mapper.queued() == 0; });
+    tracker.set_relocalization_candidates(
+        [this](const Frame& f) { return loop.relocalization_candidates(f); });
+    if (!deterministic) {
+      mapper.start();
+      loop.start();
+    }
   }
 
   // One record per tracked frame: its pose relative to its reference keyframe, so that the
@@ -44,6 +88,8 @@ struct System::Impl {
   Tracker tracker;
   LocalMapper mapper;
   MobileObjectTracker mobile{MobileObjectOptions::from_settings(settings)};
+  Vocabulary voc;
+  LoopCloser loop;
   uint64_t next_frame_id = 0;
   double last_stamp = -std::numeric_limits<double>::infinity();
   std::vector<Record> records;
@@ -69,10 +115,13 @@ System::~System() {
 void System::shutdown() {
   if (impl_->shut_down) return;
   impl_->shut_down = true;
-  if (impl_->deterministic)
+  if (impl_->deterministic) {
     impl_->mapper.process_all();
-  else
+    impl_->loop.process_all();
+  } else {
     impl_->mapper.stop();
+    impl_->loop.stop();
+  }
 }
 
 const PinholeRgbd& System::camera() const {
@@ -139,11 +188,13 @@ TrackResult System::track(const RgbdImage& image) {
     MapperStatus ms;
     ms.idle = d.mapper.idle();
     ms.queued = d.mapper.queued();
+    ms.accepting = !d.loop.correcting();  // set under this lock by the loop closer
     out = d.tracker.track(frame, ms);
     if (out.has_pose)
       d.records.push_back({image.timestamp, out.reference, out.T_cw * out.reference->T_wc()});
+    // Queued under the lock, so that a loop correction that starts later sees it.
+    if (out.new_keyframe) d.mapper.insert(out.new_keyframe);
   }
-  if (out.new_keyframe) d.mapper.insert(out.new_keyframe);
   res.timings.tracking_ms = total.elapsed_ms();
   res.timings.local_map_ms = out.local_map_ms;
   res.timings.initial_pose_ms = out.initial_pose_ms;
@@ -151,6 +202,7 @@ TrackResult System::track(const RgbdImage& image) {
   if (d.deterministic && out.new_keyframe) {
     Stopwatch ms;
     d.mapper.process_all();
+    d.loop.process_all();
     res.timings.mapping_ms = ms.elapsed_ms();
   }
 
@@ -251,6 +303,10 @@ MapSummary System::map_summary() const {
   s.keyframes_culled = st.keyframes_culled;
   s.points_fused = st.points_fused;
   return s;
+}
+
+LoopStats System::loop_stats() const {
+  return impl_->loop.stats();
 }
 
 std::vector<MobilePointInfo> System::mobile_points() const {

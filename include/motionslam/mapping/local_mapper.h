@@ -14,6 +14,7 @@
 #include <atomic>
 #include <condition_variable>
 #include <deque>
+#include <functional>
 #include <mutex>
 #include <thread>
 
@@ -62,6 +63,10 @@ class LocalMapper {
   void start();
   void stop();
 
+  /// Called (on the mapping thread, no lock held) after each keyframe is processed, e.g. to
+  /// hand it to loop closing. Set before start().
+  void set_on_processed(std::function<void(const KeyFramePtr&)> f) { on_processed_ = std::move(f); }
+
   bool idle() const { return idle_.load(); }
   size_t queued() const;
   LocalMapperStats stats() const;
@@ -88,6 +93,7 @@ class LocalMapper {
   std::atomic<bool> abort_ba_{false};
   bool stop_ = false;
   std::thread worker_;
+  std::function<void(const KeyFramePtr&)> on_processed_;
   std::vector<MapPointPtr> recent_;
   mutable std::mutex stats_mutex_;
   LocalMapperStats stats_;

@@ -25,6 +25,7 @@
 #include "motionslam/core/settings.h"
 #include "motionslam/core/timing.h"
 #include "motionslam/io/trajectory.h"
+#include "motionslam/loop/loop_closer.h"
 #include "motionslam/motion/mobile_tracker.h"
 #include "motionslam/tracking/tracker.h"
 
@@ -104,6 +105,8 @@ class System {
   std::vector<MobilePointInfo> mobile_points() const;
   /// Static structure (planes, map point ids) whose points never become mobile candidates.
   void set_static_structure(StaticStructure s);
+  /// What loop closing did (loops closed, with the keyframes and corrections).
+  LoopStats loop_stats() const;
   /// Local-mapping time per keyframe (ms).
   TimingStats mapping_timings() const;
 

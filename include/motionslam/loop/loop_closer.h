@@ -1,0 +1,150 @@
+// Copyright (c) 2026, the motionslam developers. BSD-3-Clause.
+#pragma once
+/// \file
+/// Loop closing for RGB-D (ORB-SLAM's scheme, rigid instead of Sim(3)):
+///  1. **Detection**: every keyframe that local mapping finished goes into the keyframe database;
+///     loop candidates are the database's best places that are not covisible with it and score
+///     at least as well as its weakest covisible neighbour. A candidate is kept only when its
+///     covisibility group is consistent with candidates of `consistency` consecutive keyframes.
+///  2. **Verification**: descriptor matches between the keyframe's and the candidate's map
+///     points, 3D-3D RANSAC for the rigid transform (Horn's method on 3 points; inliers by
+///     reprojection in both images), pose optimisation against the candidate's points, then a
+///     projection search of the candidate's covisible points; enough matches accept the loop.
+///  3. **Correction**: keyframe insertion stops and local mapping is left idle; the keyframe and
+///     its neighbours move to the corrected poses (their points with them), the loop's points
+///     are fused with theirs, and a pose graph over the essential graph (spanning tree,
+///     covisibility edges of weight >= covisibility_edges, loop edges) spreads the correction
+///     over the map; every other point follows its reference keyframe. The graph is solved
+///     without the map's lock, so tracking keeps running meanwhile.
+///
+/// Runs on its own thread ("ms-loop", start()) or in order on the caller's thread
+/// (process_all()) in deterministic runs. The database also serves relocalisation.
+
+#include <atomic>
+#include <condition_variable>
+#include <deque>
+#include <functional>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+#include "motionslam/loop/keyframe_database.h"
+#include "motionslam/map/map.h"
+
+namespace motionslam {
+
+class Settings;
+
+struct LoopOptions {
+  bool enabled = true;          ///< System.LoopClosing (the database is kept either way)
+  int consistency = 3;          ///< Loop.Consistency: consecutive keyframes agreeing on a place
+  int min_keyframes = 10;       ///< Loop.MinKeyFrames: map size, and keyframes since the last loop
+  int ransac_iterations = 300;  ///< Loop.RansacIterations
+  int min_inliers = 20;         ///< Loop.MinInliers: 3D-3D RANSAC inliers
+  int min_matches = 40;         ///< Loop.MinMatches: inliers after the projection search
+  int covisibility_edges = 100;  ///< Loop.CovisibilityEdges: essential-graph weight threshold
+  int pose_graph_iterations = 20;
+  uint64_t seed = 0;  ///< System.Seed
+  static LoopOptions from_settings(const Settings& s);
+  void validate() const;
+};
+
+/// One closed loop.
+struct LoopEvent {
+  uint64_t kf_id = 0, kf_frame_id = 0;      ///< the keyframe that closed it
+  uint64_t loop_kf_id = 0, loop_frame_id = 0;  ///< the earlier keyframe it matched
+  double timestamp = 0;                      ///< of the closing keyframe (s)
+  int ransac_inliers = 0, matches = 0;
+  double correction_m = 0;    ///< how far the closing keyframe moved (m)
+  double correction_deg = 0;  ///< and turned (deg)
+  double pose_graph_initial_cost = 0, pose_graph_final_cost = 0;
+};
+
+struct LoopStats {
+  size_t keyframes = 0;       ///< processed
+  size_t candidates = 0;      ///< consistent candidates verified
+  size_t rejected = 0;        ///< of those, rejected by geometry
+  std::vector<LoopEvent> loops;
+};
+
+class LoopCloser {
+ public:
+  /// `voc` must outlive the closer.
+  LoopCloser(Map& map, const Vocabulary& voc, const LoopOptions& opt);
+  ~LoopCloser();
+  LoopCloser(const LoopCloser&) = delete;
+  LoopCloser& operator=(const LoopCloser&) = delete;
+
+  /// Whether local mapping is idle with nothing queued (correction waits for it). Set before
+  /// start(); without it the closer assumes mapping is idle.
+  void set_mapper_idle(std::function<bool()> idle) { mapper_idle_ = std::move(idle); }
+
+  /// Queues a keyframe that local mapping has finished.
+  void insert(const KeyFramePtr& kf);
+  /// Processes the queue on the calling thread (deterministic mode).
+  void process_all();
+  /// Worker thread; stop() finishes the queue and joins it.
+  void start();
+  void stop();
+
+  /// True while a correction is under way: the tracker must not create keyframes. Read it with
+  /// the map's mutex held.
+  bool correcting() const { return correcting_.load(); }
+  bool idle() const;
+
+  /// Relocalisation candidates for a frame (its static keypoints' vector); the caller holds the
+  /// map's mutex.
+  std::vector<KeyFramePtr> relocalization_candidates(const Frame& f, size_t max = 20) const;
+
+  KeyFrameDatabase& database() { return db_; }
+  const KeyFrameDatabase& database() const { return db_; }
+  LoopStats stats() const;
+  /// Loop edges (keyframe id pairs) kept for later pose graphs.
+  std::vector<std::pair<uint64_t, uint64_t>> loop_edges() const;
+  /// Restores loop edges (a loaded map).
+  void set_loop_edges(const std::vector<std::pair<uint64_t, uint64_t>>& e);
+
+  /// What geometric verification found (exposed for tests).
+  struct Match {
+    KeyFramePtr loop_kf;
+    SE3 T_cw;                        ///< corrected world-to-camera pose of the keyframe
+    std::vector<MapPointPtr> points;  ///< per keypoint of the keyframe: loop point or null
+    std::vector<MapPointPtr> loop_points;  ///< the candidate's and its neighbours' points
+    int ransac_inliers = 0, matches = 0;
+  };
+  /// Verifies `cand` as a loop for `kf`; the caller holds the map's mutex.
+  bool verify(const KeyFramePtr& kf, const KeyFramePtr& cand, Match& m) const;
+
+ private:
+  void process(const KeyFramePtr& kf);
+  std::vector<KeyFramePtr> detect(const KeyFramePtr& kf, const BowVector& bow);
+  void correct(const KeyFramePtr& kf, Match& m);
+  void run();
+
+  struct Group {
+    std::vector<uint64_t> ids;  // sorted
+    int count = 0;
+  };
+
+  Map& map_;
+  const Vocabulary& voc_;
+  LoopOptions opt_;
+  KeyFrameDatabase db_;
+  std::function<bool()> mapper_idle_;
+  std::atomic<bool> correcting_{false};
+  std::vector<Group> groups_;
+  uint64_t last_loop_kf_id_ = 0;
+  bool any_loop_ = false;
+  std::vector<std::pair<uint64_t, uint64_t>> loop_edges_;
+
+  mutable std::mutex queue_mutex_;
+  std::condition_variable queue_cv_;
+  std::deque<KeyFramePtr> queue_;
+  bool busy_ = false;
+  bool stop_ = false;
+  std::thread worker_;
+  mutable std::mutex stats_mutex_;
+  LoopStats stats_;
+};
+
+}  // namespace motionslam

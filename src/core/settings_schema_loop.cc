@@ -1,0 +1,32 @@
+// Copyright (c) 2026, the motionslam developers. BSD-3-Clause.
+// Settings keys of System.LoopClosing and Loop.*: place recognition and loop closing.
+#include "settings_schema_parts.h"
+
+namespace motionslam {
+
+std::vector<KeySpec> schema_part_loop() {
+  using K = ValueKind;
+  using schema_detail::number;
+  return {
+      number("System.LoopClosing", K::Bool, "1", 0, 1,
+             "1: detect and close loops (the keyframe database serves relocalisation either way)"),
+      KeySpec{"Loop.Vocabulary", K::String, "", false, 0, 0, {},
+              "ORB vocabulary file (apps/train_vocabulary); relative paths from the settings "
+              "file's folder; empty: orb_vocabulary.msv next to the settings file, else the "
+              "one shipped in config/"},
+      number("Loop.Consistency", K::Int, "3", 1, 100,
+             "consecutive keyframes whose loop candidates must agree on a place"),
+      number("Loop.MinKeyFrames", K::Int, "10", 1, 100000,
+             "keyframes in the map, and since the last loop, before a loop is searched"),
+      number("Loop.RansacIterations", K::Int, "300", 1, 100000,
+             "3D-3D RANSAC iterations of the loop verification"),
+      number("Loop.MinInliers", K::Int, "20", 3, 100000,
+             "RANSAC inliers a loop candidate needs"),
+      number("Loop.MinMatches", K::Int, "40", 3, 100000,
+             "pose inliers after the projection search that accept a loop"),
+      number("Loop.CovisibilityEdges", K::Int, "100", 1, 100000,
+             "covisibility weight (shared points) of the essential graph's edges"),
+  };
+}
+
+}  // namespace motionslam

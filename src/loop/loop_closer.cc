@@ -1,0 +1,617 @@
+// Copyright (c) 2026, the motionslam developers. BSD-3-Clause.
+#include "motionslam/loop/loop_closer.h"
+
+#include <pthread.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <set>
+
+#include <Eigen/Geometry>
+
+#include "motionslam/core/error.h"
+#include "motionslam/core/random.h"
+#include "motionslam/core/settings.h"
+#include "motionslam/feature/matcher.h"
+#include "motionslam/optim/pose_graph.h"
+#include "motionslam/optim/pose_optimizer.h"
+
+namespace motionslam {
+
+LoopOptions LoopOptions::from_settings(const Settings& s) {
+  LoopOptions o;
+  o.enabled = s.get_bool("System.LoopClosing");
+  o.consistency = s.get_int("Loop.Consistency");
+  o.min_keyframes = s.get_int("Loop.MinKeyFrames");
+  o.ransac_iterations = s.get_int("Loop.RansacIterations");
+  o.min_inliers = s.get_int("Loop.MinInliers");
+  o.min_matches = s.get_int("Loop.MinMatches");
+  o.covisibility_edges = s.get_int("Loop.CovisibilityEdges");
+  o.seed = static_cast<uint64_t>(s.get_int("System.Seed"));
+  o.validate();
+  return o;
+}
+
+void LoopOptions::validate() const {
+  if (consistency < 1) throw Error("Loop.Consistency must be >= 1");
+  if (min_keyframes < 1) throw Error("Loop.MinKeyFrames must be >= 1");
+  if (ransac_iterations < 1) throw Error("Loop.RansacIterations must be >= 1");
+  if (min_inliers < 3) throw Error("Loop.MinInliers must be >= 3");
+  if (min_matches < min_inliers) throw Error("Loop.MinMatches must be >= Loop.MinInliers");
+  if (covisibility_edges < 1) throw Error("Loop.CovisibilityEdges must be >= 1");
+  if (pose_graph_iterations < 1) throw Error("loop: pose_graph_iterations must be >= 1");
+}
+
+namespace {
+
+constexpr double kChi2Reproj = 9.21;  // 2 dof, 99 %
+
+bool good_point(const MapPointPtr& p) {
+  return p && !p->is_bad() && p->n_observations() > 0;
+}
+
+// Squared pixel error of camera point pc at keypoint i of kf, whitened by its level.
+double reproj_chi2(const KeyFrame& kf, int i, const Vec3& pc) {
+  if (pc.z() <= 0) return std::numeric_limits<double>::infinity();
+  const Eigen::Vector2d uv = kf.camera().project(pc);
+  const double du = uv.x() - kf.undistorted()[i].x, dv = uv.y() - kf.undistorted()[i].y;
+  return (du * du + dv * dv) * kf.inv_sigma2(i);
+}
+
+// Rigid transform (no scale) mapping b onto a, least squares (Horn / Umeyama).
+bool fit_rigid(const std::vector<Vec3>& a, const std::vector<Vec3>& b, const std::vector<int>& idx,
+               SE3& T) {
+  if (idx.size() < 3) return false;
+  Eigen::Matrix3Xd A(3, idx.size()), B(3, idx.size());
+  for (size_t k = 0; k < idx.size(); ++k) A.col(k) = a[idx[k]], B.col(k) = b[idx[k]];
+  const Eigen::Matrix4d M = Eigen::umeyama(B, A, false);
+  if (!M.allFinite()) return false;
+  T = SE3::from_matrix(M);
+  return T.is_finite();
+}
+
+// Angle of a rotation (deg).
+double angle_deg(const SE3& T) {
+  return T.angle() * 180.0 / M_PI;
+}
+
+}  // namespace
+
+LoopCloser::LoopCloser(Map& map, const Vocabulary& voc, const LoopOptions& opt)
+    : map_(map), voc_(voc), opt_(opt), db_(voc) {
+  opt_.validate();
+  if (voc_.empty()) throw Error("loop closing: the vocabulary is empty");
+}
+
+LoopCloser::~LoopCloser() {
+  stop();
+}
+
+void LoopCloser::insert(const KeyFramePtr& kf) {
+  {
+    std::lock_guard<std::mutex> lk(queue_mutex_);
+    queue_.push_back(kf);
+  }
+  queue_cv_.notify_one();
+}
+
+bool LoopCloser::idle() const {
+  std::lock_guard<std::mutex> lk(queue_mutex_);
+  return queue_.empty() && !busy_;
+}
+
+void LoopCloser::process_all() {
+  for (;;) {
+    KeyFramePtr kf;
+    {
+      std::lock_guard<std::mutex> lk(queue_mutex_);
+      if (queue_.empty()) break;
+      kf = queue_.front();
+      queue_.pop_front();
+    }
+    process(kf);
+  }
+}
+
+void LoopCloser::start() {
+  if (worker_.joinable()) return;
+  stop_ = false;
+  worker_ = std::thread([this] {
+    pthread_setname_np(pthread_self(), "ms-loop");
+    run();
+  });
+}
+
+void LoopCloser::stop() {
+  {
+    std::lock_guard<std::mutex> lk(queue_mutex_);
+    stop_ = true;
+  }
+  queue_cv_.notify_all();
+  if (worker_.joinable()) worker_.join();
+}
+
+void LoopCloser::run() {
+  for (;;) {
+    KeyFramePtr kf;
+    {
+      std::unique_lock<std::mutex> lk(queue_mutex_);
+      queue_cv_.wait(lk, [&] { return stop_ || !queue_.empty(); });
+      if (queue_.empty()) {
+        if (stop_) return;
+        continue;
+      }
+      kf = queue_.front();
+      queue_.pop_front();
+      busy_ = true;
+    }
+    process(kf);
+    std::lock_guard<std::mutex> lk(queue_mutex_);
+    busy_ = false;
+  }
+}
+
+LoopStats LoopCloser::stats() const {
+  std::lock_guard<std::mutex> lk(stats_mutex_);
+  return stats_;
+}
+
+std::vector<std::pair<uint64_t, uint64_t>> LoopCloser::loop_edges() const {
+  std::lock_guard<std::mutex> lk(stats_mutex_);
+  return loop_edges_;
+}
+
+void LoopCloser::set_loop_edges(const std::vector<std::pair<uint64_t, uint64_t>>& e) {
+  std::lock_guard<std::mutex> lk(stats_mutex_);
+  loop_edges_ = e;
+}
+
+std::vector<KeyFramePtr> LoopCloser::relocalization_candidates(const Frame& f, size_t max) const {
+  const BowVector bow = voc_.transform(f.descriptors(), &f.is_static());
+  return db_.relocalization_candidates(bow, max);
+}
+
+// ---------------------------------------------------------------------------------------------
+
+void LoopCloser::process(const KeyFramePtr& kf) {
+  // The keyframe's descriptors and static flags never change: its vector needs no lock.
+  const BowVector bow = keyframe_bow(voc_, *kf);
+  std::vector<KeyFramePtr> cands;
+  {
+    std::lock_guard<std::mutex> lk(map_.mutex());
+    {
+      std::lock_guard<std::mutex> slk(stats_mutex_);
+      ++stats_.keyframes;
+    }
+    if (kf->is_bad()) return;
+    if (opt_.enabled) cands = detect(kf, bow);
+    db_.add(kf, bow);
+  }
+  db_.purge_bad();
+  for (const KeyFramePtr& cand : cands) {
+    Match m;
+    bool ok;
+    {
+      std::lock_guard<std::mutex> lk(map_.mutex());
+      ok = !kf->is_bad() && !cand->is_bad() && verify(kf, cand, m);
+    }
+    {
+      std::lock_guard<std::mutex> slk(stats_mutex_);
+      ++stats_.candidates;
+      if (!ok) ++stats_.rejected;
+    }
+    if (!ok) continue;
+    correct(kf, m);
+    groups_.clear();
+    break;
+  }
+}
+
+// Candidates whose covisibility group agrees with those of the previous keyframes.
+std::vector<KeyFramePtr> LoopCloser::detect(const KeyFramePtr& kf, const BowVector& bow) {
+  if (static_cast<int>(map_.n_keyframes()) < opt_.min_keyframes ||
+      (any_loop_ && kf->id() < last_loop_kf_id_ + static_cast<uint64_t>(opt_.min_keyframes))) {
+    groups_.clear();
+    return {};
+  }
+  // The weakest covisible neighbour's score is the bar a place must clear.
+  double min_score = 1.0;
+  bool any = false;
+  for (KeyFrame* n : kf->best_covisibles(-1)) {
+    if (n->is_bad()) continue;
+    const BowVector b = db_.bow(n->id());
+    if (b.empty()) continue;
+    min_score = std::min(min_score, Vocabulary::score(bow, b));
+    any = true;
+  }
+  if (!any) min_score = 0;
+  const std::vector<KeyFramePtr> cands = db_.loop_candidates(*kf, bow, min_score);
+  std::vector<Group> next;
+  std::vector<KeyFramePtr> accepted;
+  std::vector<uint8_t> prev_used(groups_.size(), 0);
+  for (const KeyFramePtr& c : cands) {
+    Group g;
+    g.ids.push_back(c->id());
+    for (KeyFrame* n : c->best_covisibles(-1)) g.ids.push_back(n->id());
+    std::sort(g.ids.begin(), g.ids.end());
+    bool consistent_any = false, enough = false;
+    for (size_t i = 0; i < groups_.size(); ++i) {
+      const auto& pg = groups_[i].ids;
+      bool shared = false;
+      for (uint64_t id : g.ids)
+        if (std::binary_search(pg.begin(), pg.end(), id)) {
+          shared = true;
+          break;
+        }
+      if (!shared) continue;
+      consistent_any = true;
+      const int count = groups_[i].count + 1;
+      if (!prev_used[i]) {
+        next.push_back({g.ids, count});
+        prev_used[i] = 1;
+      }
+      if (count >= opt_.consistency && !enough) {
+        accepted.push_back(c);
+        enough = true;
+      }
+    }
+    if (!consistent_any) {
+      next.push_back({g.ids, 1});
+      if (opt_.consistency <= 1) accepted.push_back(c);
+    }
+  }
+  groups_ = std::move(next);
+  return accepted;
+}
+
+// ---------------------------------------------------------------------------------------------
+
+bool LoopCloser::verify(const KeyFramePtr& kf, const KeyFramePtr& cand, Match& m) const {
+  // Descriptor matches between the keyframe's and the candidate's map points.
+  std::vector<uint8_t> qmask(kf->size()), tmask(cand->size());
+  for (size_t i = 0; i < kf->size(); ++i) qmask[i] = kf->is_static(i) && good_point(kf->map_point(i));
+  for (size_t i = 0; i < cand->size(); ++i) tmask[i] = good_point(cand->map_point(i));
+  DescriptorMatchOptions mo;
+  mo.ratio = 0.75f;
+  const ProjectionMatchResult r = match_descriptors(kf->descriptors(), kf->keypoints(), &qmask,
+                                                    cand->descriptors(), cand->keypoints(), &tmask,
+                                                    mo);
+  std::vector<int> qi, ti;
+  std::vector<Vec3> pa, pb;  // the same point in the keyframe's and the candidate's camera
+  for (size_t i = 0; i < kf->size(); ++i) {
+    if (r.keypoint[i] < 0) continue;
+    const MapPointPtr& a = kf->map_point(i);
+    const MapPointPtr& b = cand->map_point(r.keypoint[i]);
+    if (a == b) continue;
+    qi.push_back(static_cast<int>(i));
+    ti.push_back(r.keypoint[i]);
+    pa.push_back(kf->T_cw() * a->position());
+    pb.push_back(cand->T_cw() * b->position());
+  }
+  const int n = static_cast<int>(qi.size());
+  if (n < opt_.min_inliers) return false;
+
+  // RANSAC: T_kc maps candidate-camera points into the keyframe's camera.
+  Rng rng = Rng::for_stream(opt_.seed, kf->id() * 1000003ull + cand->id());
+  auto inliers_of = [&](const SE3& T, std::vector<int>& inl) {
+    inl.clear();
+    const SE3 Ti = T.inverse();
+    for (int k = 0; k < n; ++k)
+      if (reproj_chi2(*kf, qi[k], T * pb[k]) < kChi2Reproj &&
+          reproj_chi2(*cand, ti[k], Ti * pa[k]) < kChi2Reproj)
+        inl.push_back(k);
+  };
+  std::vector<int> best, inl;
+  SE3 best_T;
+  for (int it = 0; it < opt_.ransac_iterations; ++it) {
+    std::vector<int> s;
+    while (s.size() < 3) {
+      const int k = static_cast<int>(rng.uniform_int(static_cast<uint64_t>(n)));
+      if (std::find(s.begin(), s.end(), k) == s.end()) s.push_back(k);
+    }
+    SE3 T;
+    if (!fit_rigid(pa, pb, s, T)) continue;
+    inliers_of(T, inl);
+    if (inl.size() > best.size()) best = inl, best_T = T;
+    if (static_cast<int>(best.size()) > 0.8 * n) break;
+  }
+  if (static_cast<int>(best.size()) < opt_.min_inliers) return false;
+  SE3 T;
+  if (fit_rigid(pa, pb, best, T)) {
+    inliers_of(T, inl);
+    if (inl.size() >= best.size()) best = inl, best_T = T;
+  }
+  if (static_cast<int>(best.size()) < opt_.min_inliers) return false;
+  m.ransac_inliers = static_cast<int>(best.size());
+
+  // The keyframe's pose against the candidate's points.
+  std::vector<PoseObservation> obs;
+  std::vector<int> obs_kp;
+  std::vector<MapPointPtr> obs_pt;
+  auto add_obs = [&](int i, const MapPointPtr& p) {
+    PoseObservation o;
+    o.p_w = p->position();
+    o.uv = Eigen::Vector2d(kf->undistorted()[i].x, kf->undistorted()[i].y);
+    o.u_right = kf->u_right(i);
+    o.inv_sigma2 = kf->inv_sigma2(i);
+    obs.push_back(o);
+    obs_kp.push_back(i);
+    obs_pt.push_back(p);
+  };
+  for (int k : best) add_obs(qi[k], cand->map_point(ti[k]));
+  PoseOptimizationResult pr = optimize_pose(best_T * cand->T_cw(), obs, kf->camera());
+  if (!pr.converged || pr.n_inliers < opt_.min_inliers || !pr.T_cw.is_finite()) return false;
+
+  // Projection search of the loop's points (candidate and its neighbours).
+  std::set<const MapPoint*> have;
+  std::vector<uint8_t> usable(kf->size(), 0);
+  for (size_t i = 0; i < kf->size(); ++i) usable[i] = kf->is_static(i);
+  for (size_t j = 0; j < obs.size(); ++j)
+    if (pr.inlier[j]) usable[obs_kp[j]] = 0, have.insert(obs_pt[j].get());
+  std::vector<KeyFrame*> group = cand->best_covisibles(10);
+  group.insert(group.begin(), cand.get());
+  m.loop_points.clear();
+  std::set<const MapPoint*> seen;
+  for (KeyFrame* g : group)
+    for (const auto& p : g->map_points())
+      if (good_point(p) && seen.insert(p.get()).second) m.loop_points.push_back(p);
+  const int n_levels = static_cast<int>(kf->scales().size());
+  const double log_scale = n_levels > 1 ? std::log(kf->scales()[1]) : std::log(1.2);
+  std::vector<ProjectionQuery> q;
+  std::vector<MapPointPtr> qp;
+  for (const auto& p : m.loop_points) {
+    if (have.count(p.get())) continue;
+    const Vec3 pc = pr.T_cw * p->position();
+    if (pc.z() <= 0) continue;
+    const Eigen::Vector2d uv = kf->camera().project(pc);
+    if (!kf->in_image(static_cast<float>(uv.x()), static_cast<float>(uv.y()))) continue;
+    const double dist = pc.norm();
+    if (dist < p->min_distance() || dist > p->max_distance()) continue;
+    ProjectionQuery pq;
+    pq.uv = cv::Point2f(static_cast<float>(uv.x()), static_cast<float>(uv.y()));
+    pq.level = p->predict_level(dist, log_scale, n_levels);
+    pq.descriptor = p->descriptor().ptr<uint8_t>();
+    pq.radius_scale = 10.0f / 7.0f;
+    q.push_back(pq);
+    qp.push_back(p);
+  }
+  ProjectionMatchOptions po;
+  po.max_distance = kOrbThLow;
+  po.ratio = 0.75f;
+  const ProjectionMatchResult pm = match_by_projection(q, kf->grid(), kf->keypoints(),
+                                                       kf->descriptors(), kf->scales(), po, &usable);
+  for (size_t j = 0; j < qp.size(); ++j)
+    if (pm.keypoint[j] >= 0) add_obs(pm.keypoint[j], qp[j]);
+  pr = optimize_pose(pr.T_cw, obs, kf->camera());
+  if (!pr.converged || !pr.T_cw.is_finite()) return false;
+  m.points.assign(kf->size(), nullptr);
+  int good = 0;
+  for (size_t j = 0; j < obs.size(); ++j)
+    if (pr.inlier[j]) m.points[obs_kp[j]] = obs_pt[j], ++good;
+  m.matches = good;
+  if (good < opt_.min_matches) return false;
+  m.loop_kf = cand;
+  m.T_cw = pr.T_cw;
+  return true;
+}
+
+// ---------------------------------------------------------------------------------------------
+
+void LoopCloser::correct(const KeyFramePtr& kf, Match& m) {
+  {
+    std::lock_guard<std::mutex> lk(map_.mutex());
+    correcting_ = true;  // under the lock: no keyframe is created after this
+  }
+  // Local mapping finishes what it has (nothing new arrives) and stays idle.
+  while (mapper_idle_ && !mapper_idle_())
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+
+  PoseGraph graph;
+  std::vector<KeyFramePtr> nodes;
+  LoopEvent ev;
+  {
+    std::lock_guard<std::mutex> lk(map_.mutex());
+    if (kf->is_bad() || m.loop_kf->is_bad()) {
+      correcting_ = false;
+      return;
+    }
+    kf->update_connections();
+    std::vector<KeyFrame*> connected = kf->best_covisibles(-1);
+    connected.insert(connected.begin(), kf.get());
+    std::set<const KeyFrame*> in_connected(connected.begin(), connected.end());
+    std::map<uint64_t, SE3> before;  // uncorrected poses of the connected keyframes
+    std::map<uint64_t, std::set<uint64_t>> old_neighbours;
+    for (KeyFrame* c : connected) {
+      before[c->id()] = c->T_cw();
+      for (KeyFrame* n : c->best_covisibles(-1)) old_neighbours[c->id()].insert(n->id());
+    }
+    const SE3 T_kf_wc_old = kf->T_wc();
+    ev.correction_m = (m.T_cw.inverse().translation() - kf->center()).norm();
+    ev.correction_deg = angle_deg(m.T_cw * T_kf_wc_old);
+    // Move the connected keyframes and their points with the keyframe's correction.
+    std::set<const MapPoint*> moved;
+    for (KeyFrame* c : connected) {
+      const SE3 T_new = c->T_cw() * T_kf_wc_old * m.T_cw;
+      const SE3 T_old = c->T_cw();
+      for (const auto& p : c->map_points()) {
+        if (!good_point(p) || !moved.insert(p.get()).second) continue;
+        p->set_position(T_new.inverse() * (T_old * p->position()));
+      }
+      c->set_pose(T_new);
+    }
+    // Fuse: the loop's points replace the keyframe's own at the matched keypoints.
+    std::set<MapPoint*> touched;
+    for (size_t i = 0; i < m.points.size(); ++i) {
+      const MapPointPtr& L = m.points[i];
+      if (!L || L->is_bad()) continue;
+      const MapPointPtr P = kf->map_point(i);
+      if (P == L) continue;
+      if (P && !P->is_bad()) {
+        P->replace_with(L);
+      } else if (!L->observed_by(kf.get())) {
+        kf->set_map_point(i, L);
+        L->add_observation(kf.get(), static_cast<int>(i));
+      }
+      touched.insert(L.get());
+    }
+    // ... and in the neighbours, found by projection from their corrected poses.
+    const int n_levels = static_cast<int>(kf->scales().size());
+    const double log_scale = n_levels > 1 ? std::log(kf->scales()[1]) : std::log(1.2);
+    for (KeyFrame* c : connected) {
+      if (c == kf.get() || c->is_bad()) continue;
+      std::vector<ProjectionQuery> q;
+      std::vector<MapPointPtr> qp;
+      for (const auto& p : m.loop_points) {
+        if (!good_point(p) || p->observed_by(c)) continue;
+        const Vec3 pc = c->T_cw() * p->position();
+        if (pc.z() <= 0) continue;
+        const Eigen::Vector2d uv = c->camera().project(pc);
+        if (!c->in_image(static_cast<float>(uv.x()), static_cast<float>(uv.y()))) continue;
+        const double dist = pc.norm();
+        if (dist < p->min_distance() || dist > p->max_distance()) continue;
+        ProjectionQuery pq;
+        pq.uv = cv::Point2f(static_cast<float>(uv.x()), static_cast<float>(uv.y()));
+        pq.level = p->predict_level(dist, log_scale, n_levels);
+        pq.descriptor = p->descriptor().ptr<uint8_t>();
+        pq.radius_scale = 4.0f / 7.0f;
+        q.push_back(pq);
+        qp.push_back(p);
+      }
+      std::vector<uint8_t> usable(c->size());
+      for (size_t i = 0; i < c->size(); ++i) usable[i] = c->is_static(i);
+      ProjectionMatchOptions po;
+      po.max_distance = kOrbThLow;
+      po.ratio = 0.8f;
+      po.check_orientation = false;
+      const ProjectionMatchResult pm =
+          match_by_projection(q, c->grid(), c->keypoints(), c->descriptors(), c->scales(), po,
+                              &usable);
+      for (size_t j = 0; j < qp.size(); ++j) {
+        const int k = pm.keypoint[j];
+        if (k < 0) continue;
+        const MapPointPtr& L = qp[j];
+        if (L->is_bad() || L->observed_by(c)) continue;
+        const MapPointPtr P = c->map_point(k);
+        if (P == L) continue;
+        if (P && !P->is_bad()) {
+          P->replace_with(L);
+        } else {
+          c->set_map_point(k, L);
+          L->add_observation(c, k);
+        }
+        touched.insert(L.get());
+      }
+    }
+    for (const auto& p : m.loop_points)
+      if (touched.count(p.get()) && !p->is_bad()) {
+        p->compute_distinctive_descriptor();
+        p->update_normal_and_depth();
+      }
+    map_.purge_bad_points();
+    // New links between the corrected area and the loop.
+    std::vector<std::pair<KeyFrame*, KeyFrame*>> new_links;
+    for (KeyFrame* c : connected) {
+      if (c->is_bad()) continue;
+      c->update_connections();
+      for (KeyFrame* n : c->best_covisibles(-1))
+        if (!in_connected.count(n) && !old_neighbours[c->id()].count(n->id()))
+          new_links.push_back({c, n});
+    }
+    new_links.push_back({kf.get(), m.loop_kf.get()});
+    {
+      std::lock_guard<std::mutex> slk(stats_mutex_);
+      loop_edges_.push_back({kf->id(), m.loop_kf->id()});
+    }
+
+    // The essential graph.
+    std::map<uint64_t, int> index;
+    for (const auto& [id, k] : map_.keyframes()) {
+      if (k->is_bad()) continue;
+      index[id] = static_cast<int>(nodes.size());
+      nodes.push_back(k);
+      graph.nodes.push_back({k->T_cw(), k.get() == m.loop_kf.get()});
+    }
+    auto measured = [&](const KeyFrame* k) {
+      auto it = before.find(k->id());
+      return it != before.end() ? it->second : k->T_cw();
+    };
+    std::set<std::pair<int, int>> have;
+    auto add_edge = [&](int i, int j, const SE3& T_ij) {
+      if (i == j || !have.insert({std::min(i, j), std::max(i, j)}).second) return;
+      graph.edges.push_back({i, j, T_ij, 1.0});
+    };
+    for (const auto& [a, b] : new_links) {
+      auto ia = index.find(a->id()), ib = index.find(b->id());
+      if (ia == index.end() || ib == index.end()) continue;
+      add_edge(ia->second, ib->second, a->T_cw() * b->T_wc());  // corrected poses
+    }
+    std::vector<std::pair<uint64_t, uint64_t>> loops;
+    {
+      std::lock_guard<std::mutex> slk(stats_mutex_);
+      loops = loop_edges_;
+    }
+    for (const auto& [a, b] : loops) {
+      auto ia = index.find(a), ib = index.find(b);
+      if (ia == index.end() || ib == index.end()) continue;
+      add_edge(ia->second, ib->second, nodes[ia->second]->T_cw() * nodes[ib->second]->T_wc());
+    }
+    for (size_t i = 0; i < nodes.size(); ++i) {
+      KeyFrame* k = nodes[i].get();
+      const SE3 Ti = measured(k);
+      if (KeyFrame* p = k->parent()) {
+        auto ip = index.find(p->id());
+        if (ip != index.end()) add_edge(static_cast<int>(i), ip->second, Ti * measured(p).inverse());
+      }
+      for (KeyFrame* n : k->covisibles_with_weight(opt_.covisibility_edges)) {
+        auto in = index.find(n->id());
+        if (in == index.end() || n->id() > k->id()) continue;
+        add_edge(static_cast<int>(i), in->second, Ti * measured(n).inverse());
+      }
+    }
+    ev.kf_id = kf->id();
+    ev.kf_frame_id = kf->frame_id();
+    ev.loop_kf_id = m.loop_kf->id();
+    ev.loop_frame_id = m.loop_kf->frame_id();
+    ev.timestamp = kf->timestamp();
+    ev.ransac_inliers = m.ransac_inliers;
+    ev.matches = m.matches;
+  }
+
+  // Solved without the map's lock: tracking goes on against the map as it is.
+  std::vector<SE3> initial;
+  for (const auto& n : graph.nodes) initial.push_back(n.T_cw);
+  PoseGraphOptions go;
+  go.max_iterations = opt_.pose_graph_iterations;
+  const PoseGraphResult gr = optimize_pose_graph(graph, go);
+  ev.pose_graph_initial_cost = gr.initial_cost;
+  ev.pose_graph_final_cost = gr.final_cost;
+
+  {
+    std::lock_guard<std::mutex> lk(map_.mutex());
+    if (gr.usable) {
+      std::map<const KeyFrame*, size_t> idx;
+      for (size_t i = 0; i < nodes.size(); ++i) idx[nodes[i].get()] = i;
+      // Points follow their reference keyframe's correction.
+      for (const auto& [id, p] : map_.points()) {
+        if (!good_point(p)) continue;
+        auto it = idx.find(p->reference());
+        if (it == idx.end()) continue;
+        const size_t i = it->second;
+        p->set_position(graph.nodes[i].T_cw.inverse() * (initial[i] * p->position()));
+      }
+      for (size_t i = 0; i < nodes.size(); ++i)
+        if (!nodes[i]->is_bad()) nodes[i]->set_pose(graph.nodes[i].T_cw);
+      for (const auto& [id, p] : map_.points())
+        if (good_point(p)) p->update_normal_and_depth();
+    }
+    last_loop_kf_id_ = kf->id();
+    any_loop_ = true;
+    correcting_ = false;
+  }
+  std::lock_guard<std::mutex> slk(stats_mutex_);
+  stats_.loops.push_back(ev);
+}
+
+}  // namespace motionslam

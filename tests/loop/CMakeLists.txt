@@ -1,0 +1,3 @@
+motionslam_add_test(loop vocabulary LABEL unit LIBS motionslam::loop)
+motionslam_add_test(loop pose_graph LABEL unit LIBS motionslam::optim)
+motionslam_add_test(loop loop_closer LABEL unit LIBS motionslam::loop motionslam::sim)
