@@ -74,6 +74,13 @@ std::vector<KeySpec> schema_part_mobile() {
              "live candidate mobile points at most (bounds the work per frame)"),
       number("MobileObjects.MaxNewPerFrame", K::Int, "300", 0, 1000000,
              "candidates started per frame at most"),
+      number("MobileObjects.MarkDynamic", K::Bool, "1", 0, 1,
+             "1: before tracking, keypoints of mobile points and inside predicted object boxes "
+             "(at the object's depth) are dynamic: a moving object does not move the camera"),
+      number("MobileObjects.BoxMargin", K::Real, "8", 0, 1000,
+             "MarkDynamic: predicted object boxes grow by this (px)"),
+      number("MobileObjects.BoxDepthMargin", K::Real, "0.15", 0, 100,
+             "MarkDynamic: keypoints this far outside the object's depth range stay static (m)"),
       number("MobileObjects.StaticPlaneTolerance", K::Real, "0.03", 0, 10,
              "seeds this close to a static plane never start candidates (m)"),
   };

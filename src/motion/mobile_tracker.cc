@@ -106,6 +106,9 @@ MobileObjectOptions MobileObjectOptions::from_settings(const Settings& s) {
   o.max_candidates = s.get_int("MobileObjects.MaxCandidates");
   o.max_new_per_frame = s.get_int("MobileObjects.MaxNewPerFrame");
   o.static_plane_tolerance_m = s.get_real("MobileObjects.StaticPlaneTolerance");
+  o.mark_dynamic = s.get_bool("MobileObjects.MarkDynamic");
+  o.box_margin_px = static_cast<float>(s.get_real("MobileObjects.BoxMargin"));
+  o.box_depth_margin_m = s.get_real("MobileObjects.BoxDepthMargin");
   o.validate();
   return o;
 }
@@ -144,6 +147,8 @@ void MobileObjectOptions::validate() const {
   need(max_candidates >= 1, "MaxCandidates", "must be >= 1");
   need(max_new_per_frame >= 0, "MaxNewPerFrame", "must be >= 0");
   need(static_plane_tolerance_m >= 0, "StaticPlaneTolerance", "must be >= 0 m");
+  need(box_margin_px >= 0, "BoxMargin", "must be >= 0 px");
+  need(box_depth_margin_m >= 0, "BoxDepthMargin", "must be >= 0 m");
 }
 
 double mobile_depth_sigma(const MobileObjectOptions& o, double z) {
@@ -755,6 +760,84 @@ void MobileObjectTracker::skip_frame(double timestamp) {
   d.objects.clear();
   d.stats.candidates = d.cands.size();
   d.last_t = timestamp;
+}
+
+size_t MobileObjectTracker::mark_dynamic(const MobileFrameInput& in,
+                                         std::vector<uint8_t>& is_static) const {
+  const Impl& d = *impl_;
+  if (!in.camera || !in.keypoints || !in.undistorted || !in.descriptors || !in.depth_m ||
+      !in.grid || !in.scales)
+    throw Error("mobile objects: incomplete frame input for mark_dynamic");
+  const size_t n = in.keypoints->size();
+  if (is_static.size() != n || in.undistorted->size() != n || in.depth_m->size() != n ||
+      static_cast<size_t>(in.descriptors->rows) != n)
+    throw Error(cat("mobile objects: mark_dynamic input sizes disagree (", n, " keypoints)"));
+  if (d.objects.empty()) return 0;
+  const PinholeRgbd& cam = *in.camera;
+  const SE3 T_cw = in.T_wc.inverse();
+  const double t = in.timestamp;
+  const int levels = static_cast<int>(in.scales->size());
+  size_t marked = 0;
+  auto mark = [&](int k) {
+    if (is_static[k]) {
+      is_static[k] = 0;
+      ++marked;
+    }
+  };
+  struct Box {
+    float u0 = 1e9f, v0 = 1e9f, u1 = -1e9f, v1 = -1e9f;
+    double z0 = 1e9, z1 = -1e9;
+  };
+  std::vector<Box> boxes(d.objects.size());
+  std::vector<int> area;
+  for (const Candidate& c : d.cands) {
+    int obj = -1;
+    for (size_t i = 0; i < d.objects.size(); ++i)
+      if (c.object == static_cast<int64_t>(d.objects[i].id)) obj = static_cast<int>(i);
+    if (!c.valid && obj < 0) continue;
+    const Vec3 p_c = T_cw * d.predict(c, t);
+    if (p_c.z() < 0.05) continue;
+    const Eigen::Vector2d uv = cam.project(p_c);
+    if (obj >= 0) {
+      Box& b = boxes[obj];
+      b.u0 = std::min(b.u0, static_cast<float>(uv.x()));
+      b.v0 = std::min(b.v0, static_cast<float>(uv.y()));
+      b.u1 = std::max(b.u1, static_cast<float>(uv.x()));
+      b.v1 = std::max(b.v1, static_cast<float>(uv.y()));
+      b.z0 = std::min(b.z0, p_c.z());
+      b.z1 = std::max(b.z1, p_c.z());
+    }
+    if (!c.valid) continue;
+    const float scale = static_cast<float>((*in.scales)[std::min(c.level, levels - 1)]);
+    const float r = 1.5f * d.opt.search_radius_px * (1.0f + 0.5f * c.misses) * scale;
+    in.grid->in_area(static_cast<float>(uv.x()), static_cast<float>(uv.y()), r,
+                     std::max(0, c.level - 1), c.level + 1, area);
+    int best = 257, best_k = -1;
+    for (int k : area) {
+      const int dist = hamming32(c.desc.data(), in.descriptors->ptr<uint8_t>(k));
+      if (dist < best) {
+        best = dist;
+        best_k = k;
+      }
+    }
+    if (best_k >= 0 && best <= d.opt.descriptor_threshold) mark(best_k);
+  }
+  for (const Box& b : boxes) {
+    if (b.u1 < b.u0) continue;
+    const float m = d.opt.box_margin_px;
+    const float cu = 0.5f * (b.u0 + b.u1), cv = 0.5f * (b.v0 + b.v1);
+    const float half = 0.5f * std::max(b.u1 - b.u0, b.v1 - b.v0) + m;
+    in.grid->in_area(cu, cv, half, 0, -1, area);
+    for (int k : area) {
+      const cv::Point2f& u = (*in.undistorted)[k];
+      const float z = (*in.depth_m)[k];
+      if (u.x < b.u0 - m || u.x > b.u1 + m || u.y < b.v0 - m || u.y > b.v1 + m) continue;
+      if (!(z > 0) || z < b.z0 - d.opt.box_depth_margin_m || z > b.z1 + d.opt.box_depth_margin_m)
+        continue;
+      mark(k);
+    }
+  }
+  return marked;
 }
 
 void MobileObjectTracker::set_static_structure(StaticStructure s) {

@@ -90,6 +90,8 @@ struct System::Impl {
   MobileObjectTracker mobile{MobileObjectOptions::from_settings(settings)};
   Vocabulary voc;
   LoopCloser loop;
+  SE3 mobile_last_T_wc, mobile_prev_T_wc;  // the last two poses (mobile-object prediction)
+  int mobile_poses = 0;                    // poses in a row (0 after a lost frame)
   uint64_t next_frame_id = 0;
   double last_stamp = -std::numeric_limits<double>::infinity();
   std::vector<Record> records;
@@ -182,6 +184,20 @@ TrackResult System::track(const RgbdImage& image) {
   d.last_stamp = image.timestamp;
   ++d.next_frame_id;
 
+  // Keypoints of the mobile objects (predicted from the last poses) take no part in the pose:
+  // a moving object is not the world (MobileObjects.MarkDynamic).
+  if (d.mobile.options().enabled && d.mobile.options().mark_dynamic && d.mobile_poses > 0) {
+    const SE3 T_pred = d.mobile_poses > 1 ? d.mobile_last_T_wc * (d.mobile_prev_T_wc.inverse() *
+                                                                  d.mobile_last_T_wc)
+                                          : d.mobile_last_T_wc;
+    std::vector<float> depth;
+    std::vector<uint8_t> has_map_point;
+    const std::vector<OutlierMatch> none;
+    MobileFrameInput in = mobile_input_from_frame(*frame, none, none, depth, has_map_point);
+    in.timestamp = image.timestamp;
+    in.T_wc = T_pred;
+    d.mobile.mark_dynamic(in, frame->is_static());
+  }
   TrackOutput out;
   {
     std::lock_guard<std::mutex> lk(d.map.mutex());
@@ -232,8 +248,12 @@ TrackResult System::track(const RgbdImage& image) {
       std::vector<uint8_t> has_map_point;
       res.mobile_objects = d.mobile.update(mobile_input_from_frame(
           *frame, res.rotation_outliers, res.position_outliers, depth, has_map_point));
+      d.mobile_prev_T_wc = d.mobile_last_T_wc;
+      d.mobile_last_T_wc = res.T_wc;
+      ++d.mobile_poses;
     } else {
       d.mobile.skip_frame(image.timestamp);
+      d.mobile_poses = 0;
     }
     res.timings.mobile_ms = mw.elapsed_ms();
   }

@@ -80,6 +80,12 @@ struct MobileObjectOptions {
   int max_candidates = 1000;            ///< live candidates at most
   int max_new_per_frame = 300;          ///< candidates started per frame at most
   double static_plane_tolerance_m = 0.03;  ///< seeds this close to a static plane are skipped
+  /// Before tracking, keypoints that valid mobile points match at their predicted positions, and
+  /// keypoints inside a reported object's predicted box at its depth, are marked dynamic so that
+  /// a moving object does not move the camera pose (MobileObjects.MarkDynamic).
+  bool mark_dynamic = true;
+  float box_margin_px = 8;           ///< predicted object boxes grow by this (px)
+  double box_depth_margin_m = 0.15;  ///< keypoints this far beyond the object's depth range stay
 
   static MobileObjectOptions from_settings(const Settings& s);
   /// Throws Error naming the MobileObjects.* key that is out of range.
@@ -162,6 +168,12 @@ class MobileObjectTracker {
   const std::vector<MobileObject>& update(const MobileFrameInput& in);
   /// A frame without a pose: candidates are not followed (they miss the frame).
   void skip_frame(double timestamp);
+  /// Before tracking a new frame (its pose not known yet): sets is_static[k] = 0 for keypoints
+  /// that valid mobile points match around their prediction seen from `in.T_wc` (a predicted
+  /// pose), and for keypoints inside a reported object's predicted box (grown by BoxMargin)
+  /// whose depth lies within the object's depth range (+- BoxDepthMargin). Outliers in `in` are
+  /// not used. Returns the number of keypoints newly marked. Changes no tracker state.
+  size_t mark_dynamic(const MobileFrameInput& in, std::vector<uint8_t>& is_static) const;
 
   /// Static structure to exclude from now on (replaces the previous one).
   void set_static_structure(StaticStructure s);
