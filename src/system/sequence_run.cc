@@ -51,6 +51,11 @@ SequenceRunReport run_sequence(System& slam, const TumSequence& seq,
     if (r.timings.keyframe_ms > 0) rep.keyframe.add(r.timings.keyframe_ms);
     if (r.timings.mapping_ms > 0) rep.mapping.add(r.timings.mapping_ms);
     if (r.timings.mobile_ms > 0) rep.mobile.add(r.timings.mobile_ms);
+    if (r.timings.filter_ms > 0) {
+      rep.filter.add(r.timings.filter_ms);
+      rep.inference.add(r.timings.inference_ms);
+      rep.flow.add(r.timings.flow_ms);
+    }
     if (r.has_pose) {
       ++rep.tracked;
       started = true;
@@ -104,6 +109,13 @@ std::string timings_json(const SequenceRunReport& r) {
       << format_number(r.tracking.median() / r.reference_orb.median()) << ",\n"
       << "  \"orb_extraction_over_reference_orb\": "
       << format_number(r.orb_extraction.median() / r.reference_orb.median()) << ",\n";
+  if (r.filter.count() > 0 && r.orb_extraction.median() > 0)
+    o << "  \"filter_over_orb_extraction\": "
+      << format_number(r.filter.median() / r.orb_extraction.median()) << ",\n"
+      << "  \"inference_over_orb_extraction\": "
+      << format_number(r.inference.median() / r.orb_extraction.median()) << ",\n"
+      << "  \"flow_over_orb_extraction\": "
+      << format_number(r.flow.median() / r.orb_extraction.median()) << ",\n";
   if (r.mobile.count() > 0 && r.orb_extraction.median() > 0)
     o << "  \"mobile_over_orb_extraction\": "
       << format_number(r.mobile.median() / r.orb_extraction.median()) << ",\n";
@@ -115,6 +127,11 @@ std::string timings_json(const SequenceRunReport& r) {
   stage(o, "keyframe", r.keyframe, true);
   stage(o, "mapping", r.mapping, true);
   if (r.reference_orb.count() > 0) stage(o, "reference_orb", r.reference_orb, true);
+  if (r.filter.count() > 0) {
+    stage(o, "filter", r.filter, true);
+    stage(o, "inference", r.inference, true);
+    stage(o, "flow", r.flow, true);
+  }
   if (r.mobile.count() > 0) stage(o, "mobile", r.mobile, true);
   stage(o, "image_io", r.image_io, false);
   o << "  }\n}\n";

@@ -11,6 +11,7 @@
 #include "motionslam/core/text.h"
 #include "motionslam/core/timing.h"
 #include "motionslam/feature/orb_extractor.h"
+#include "motionslam/filter/filter_stage.h"
 #include "motionslam/io/ply.h"
 #include "motionslam/loop/loop_closer.h"
 #include "motionslam/loop/vocabulary.h"
@@ -58,6 +59,7 @@ struct System::Impl {
         cam(PinholeRgbd::from_settings(s)),
         orb(OrbOptions::from_settings(s)),
         deterministic(s.get_bool("System.Deterministic")),
+        filters(s),
         tracker(map, cam, orb.scales(), TrackerOptions::from_settings(s)),
         mapper(map, LocalMapperOptions::from_settings(s)),
         voc(load_vocabulary(s)),
@@ -84,6 +86,7 @@ struct System::Impl {
   PinholeRgbd cam;
   OrbExtractor orb;
   bool deterministic;
+  FilterStage filters;  // keypoint filters and their perception (opened first)
   Map map;
   Tracker tracker;
   LocalMapper mapper;
@@ -181,6 +184,18 @@ TrackResult System::track(const RgbdImage& image) {
   Stopwatch sw;
   auto frame = std::make_shared<Frame>(image, cam, d.orb, d.next_frame_id);
   res.timings.orb_extraction_ms = sw.elapsed_ms();
+  // Keypoint filters between extraction and tracking: they mark, the tracker skips.
+  FilterStageResult filtered;
+  if (d.filters.enabled()) {
+    std::vector<float> depth(frame->size());
+    for (size_t i = 0; i < frame->size(); ++i) depth[i] = frame->depth(i);
+    filtered = d.filters.run(image.color, frame->gray(), frame->keypoints(), frame->undistorted(),
+                             depth, cam, image.timestamp);
+    frame->is_static() = filtered.verdicts.is_static;
+    res.timings.filter_ms = filtered.filter_ms;
+    res.timings.inference_ms = filtered.inference_ms;
+    res.timings.flow_ms = filtered.flow_ms;
+  }
   d.last_stamp = image.timestamp;
   ++d.next_frame_id;
 
@@ -211,6 +226,7 @@ TrackResult System::track(const RgbdImage& image) {
     // Queued under the lock, so that a loop correction that starts later sees it.
     if (out.new_keyframe) d.mapper.insert(out.new_keyframe);
   }
+  d.filters.set_pose(out.has_pose, out.T_cw);
   res.timings.tracking_ms = total.elapsed_ms();
   res.timings.local_map_ms = out.local_map_ms;
   res.timings.initial_pose_ms = out.initial_pose_ms;
@@ -239,6 +255,8 @@ TrackResult System::track(const RgbdImage& image) {
     res.verdicts[o.keypoint] = KeypointVerdict::RotationOutlier;
   for (const auto& o : out.position_outliers)
     res.verdicts[o.keypoint] = KeypointVerdict::PositionOutlier;
+  res.dynamic_source.assign(frame->size(), FilterId::None);
+  if (!filtered.verdicts.source.empty()) res.dynamic_source = std::move(filtered.verdicts.source);
   res.rotation_outliers = std::move(out.rotation_outliers);
   res.position_outliers = std::move(out.position_outliers);
   if (d.mobile.options().enabled) {

@@ -29,6 +29,8 @@ struct SequenceRunReport {
   TimingStats orb_extraction, tracking, initial_pose, local_map_tracking, keyframe, mapping,
       reference_orb, image_io;
   TimingStats mobile;  ///< mobile-object tracker (frames it ran on)
+  /// Keypoint filters (frames with a filter only): filters, detector + segmenter, dense flow.
+  TimingStats filter, inference, flow;
   double wall_s = 0;       ///< whole run
   double peak_rss_mb = 0;  ///< of the process, at the end of the run
   std::string error;       ///< non-empty when the run stopped at a bad frame
@@ -41,7 +43,8 @@ SequenceRunReport run_sequence(System& slam, const TumSequence& seq,
 
 /// timings.json: per stage (orb_extraction, tracking, initial_pose, local_map_tracking, keyframe,
 /// mapping,
-/// reference_orb when timed, image_io) the count, median, mean, p95 and max in ms, plus frame
+/// reference_orb when timed, image_io; filter, inference, flow with a keypoint filter, and
+/// filter_over_orb_extraction, the ratio of their medians) the count, median, mean, p95 and max in ms, plus frame
 /// counts, peak RSS and, with reference_orb, the ratio of the medians.
 std::string timings_json(const SequenceRunReport& r);
 

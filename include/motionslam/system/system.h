@@ -24,6 +24,7 @@
 #include "motionslam/core/se3.h"
 #include "motionslam/core/settings.h"
 #include "motionslam/core/timing.h"
+#include "motionslam/filter/keypoint_filter.h"
 #include "motionslam/io/trajectory.h"
 #include "motionslam/loop/loop_closer.h"
 #include "motionslam/motion/mobile_tracker.h"
@@ -47,6 +48,9 @@ struct TrackTimings {
   double local_map_ms = 0;       ///< local-map tracking (part of tracking_ms)
   double keyframe_ms = 0;        ///< keyframe decision and creation (part of tracking_ms)
   double mapping_ms = 0;         ///< local mapping done on the calling thread (deterministic mode)
+  /// Keypoint filters (Filters.Type), parts of tracking_ms: the filters alone (filter_ms), the
+  /// detector and segmenter (inference_ms, wall time; networks or files), dense flow (flow_ms).
+  double filter_ms = 0, inference_ms = 0, flow_ms = 0;
   double mobile_ms = 0;          ///< mobile-object tracker (MobileObjects.*), after tracking_ms
 };
 
@@ -60,6 +64,9 @@ struct TrackResult {
   bool new_keyframe = false;
   std::vector<cv::KeyPoint> keypoints;    ///< level-0 pixels, as detected
   std::vector<KeypointVerdict> verdicts;  ///< one per keypoint
+  /// One per keypoint: the filter that marked it dynamic (verdict Dynamic), else None. The
+  /// Dynamic keypoints are left out of pose and mapping; the mobile-object tracker takes them.
+  std::vector<FilterId> dynamic_source;
   std::vector<OutlierMatch> rotation_outliers;
   std::vector<OutlierMatch> position_outliers;
   /// Mobile objects observed in this frame (world frame; empty when MobileObjects.Enabled is 0).

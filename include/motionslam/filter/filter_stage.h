@@ -1,0 +1,50 @@
+// Copyright (c) 2026, the motionslam developers. BSD-3-Clause.
+#pragma once
+/// \file
+/// The keypoint-filter stage of one System: the configured filter (Filters.Type), the perception
+/// sources it needs (opened at construction, so a missing model is an Error at start-up), the
+/// previous frame, and the constant-velocity prediction of the camera motion from the poses
+/// tracking reported. Runs between Frame construction and tracking.
+
+#include <memory>
+
+#include "motionslam/filter/keypoint_filter.h"
+
+namespace motionslam {
+
+struct FilterStageResult {
+  FilterVerdicts verdicts;  ///< empty when no filter is configured
+  PerceptionResult seen;
+  double filter_ms = 0;     ///< the filters themselves (no inference, no dense flow)
+  double inference_ms = 0;  ///< detector + segmenter (networks or files), wall time
+  double flow_ms = 0;       ///< dense optical flow
+};
+
+class FilterStage {
+ public:
+  explicit FilterStage(const Settings& s);
+  ~FilterStage();
+  FilterStage(FilterStage&&) noexcept;
+  FilterStage& operator=(FilterStage&&) noexcept;
+  bool enabled() const { return static_cast<bool>(filter_); }
+  std::string name() const { return filter_ ? filter_->name() : "none"; }
+
+  /// Filters one frame. bgr / gray: the frame's images; keypoints as detected, undistorted,
+  /// depth (m, 0 = none) per keypoint; t in seconds.
+  FilterStageResult run(const cv::Mat& bgr, const cv::Mat& gray,
+                        const std::vector<cv::KeyPoint>& keypoints,
+                        const std::vector<cv::Point2f>& undistorted,
+                        const std::vector<float>& depth, const PinholeRgbd& cam, double t);
+  /// Tells the stage what tracking made of the frame just filtered (T_cw: world to camera).
+  void set_pose(bool has_pose, const SE3& T_cw);
+
+ private:
+  std::unique_ptr<KeypointFilter> filter_;
+  std::unique_ptr<Perception> perception_;
+  cv::Mat prev_gray_;
+  // Poses of the last two frames, when both were tracked and consecutive.
+  int poses_ = 0;
+  SE3 last_T_cw_, prev_T_cw_;
+};
+
+}  // namespace motionslam
