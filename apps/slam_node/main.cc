@@ -17,8 +17,9 @@ int main(int argc, char** argv) {
             "slam_node", "[options]",
             "Runs SLAM on RGBD_FRAME on its own thread; when it falls behind it takes the\n"
             "newest frame and counts the dropped ones. Out: SLAM_POSE for every processed\n"
-            "frame; FOLLOW_TARGET (robot frame; has_target 0 until a mobile-object tracker\n"
-            "exists; obstacle_ahead from the latest SLAM_PLANES answer, Planes.Obstacle.*);\n"
+            "frame; MOBILE_OBJECTS (MobileObjects.*); FOLLOW_TARGET (robot frame; the same\n"
+            "object while it is reported, else the one with the most points; obstacle_ahead\n"
+            "from the latest SLAM_PLANES answer, Planes.Obstacle.*);\n"
             "SLAM_MAP_POINTS after keyframes, one request outstanding at a time\n"
             "(Lcm.Slam.*). The camera intrinsics come with the frames; --settings gives the\n"
             "rest (ORB, tracking, mapping; Camera.bf for the baseline).");
@@ -33,6 +34,7 @@ int main(int argc, char** argv) {
 
         lcmio::install_stop_signals();
         lcmio::SlamNode node(lcmio::connect(url), opt, lcmio::make_system_backend(settings));
+        node.set_mobile_object_hook(lcmio::make_system_mobile_hook());
         const auto report = [&] {
           std::printf("slam_node: %s\n", node.summary().c_str());
           std::fflush(stdout);

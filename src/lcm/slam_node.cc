@@ -95,6 +95,52 @@ class SystemBackend : public SlamBackend {
 };
 }  // namespace
 
+int FollowChooser::choose(const std::vector<motionslam_lcm::mobile_object_t>& objects,
+                          const Vec3& camera_w) {
+  int best = -1;
+  for (size_t i = 0; i < objects.size(); ++i)
+    if (objects[i].id == current_) return static_cast<int>(i);
+  double best_d = 0;
+  for (size_t i = 0; i < objects.size(); ++i) {
+    const auto& o = objects[i];
+    const double d = (Vec3(o.position[0], o.position[1], o.position[2]) - camera_w).norm();
+    if (best < 0 || o.n_points > objects[best].n_points ||
+        (o.n_points == objects[best].n_points && d < best_d)) {
+      best = static_cast<int>(i);
+      best_d = d;
+    }
+  }
+  current_ = best >= 0 ? objects[best].id : -1;
+  return best;
+}
+
+MobileObjectHook make_system_mobile_hook() {
+  auto chooser = std::make_shared<FollowChooser>();
+  return [chooser](const SlamFrame& f, int64_t) {
+    MobileObjects mo;
+    if (!f.full) return mo;
+    auto clamp16 = [](float v) {
+      return static_cast<int16_t>(std::max(-32768.0f, std::min(32767.0f, std::round(v))));
+    };
+    for (const MobileObject& o : f.full->mobile_objects) {
+      motionslam_lcm::mobile_object_t m{};
+      m.id = static_cast<int32_t>(std::min<uint64_t>(o.id, INT32_MAX));
+      for (int k = 0; k < 3; ++k) {
+        m.position[k] = o.position_w[k];
+        m.velocity[k] = o.velocity_w[k];
+      }
+      m.n_points = o.n_points;
+      m.box[0] = clamp16(o.box.x);
+      m.box[1] = clamp16(o.box.y);
+      m.box[2] = clamp16(o.box.x + o.box.width);
+      m.box[3] = clamp16(o.box.y + o.box.height);
+      mo.objects.push_back(m);
+    }
+    mo.follow = chooser->choose(mo.objects, f.T_wc.translation());
+    return mo;
+  };
+}
+
 std::unique_ptr<SlamBackend> make_system_backend(const Settings& settings) {
   return std::make_unique<SystemBackend>(settings);
 }

@@ -17,6 +17,7 @@
 #include "motionslam/lcm/camera_perception.h"
 #include "motionslam/lcm/channels.h"
 #include "motionslam/lcm/slam_node.h"
+#include "motionslam/system/system.h"
 #include "motionslam_lcm/follow_target_t.hpp"
 #include "motionslam_lcm/map_points_t.hpp"
 #include "motionslam_lcm/slam_pose_t.hpp"
@@ -359,6 +360,70 @@ TEST(LcmSlamNode, MobileObjectHookGivesTheTargetInTheRobotFrame) {
   EXPECT_NEAR(t.angle, 0.0, 1e-5);
   EXPECT_NEAR(t.vx, 0.0, 1e-5);
   EXPECT_NEAR(t.vy, -0.3, 1e-5);  // camera right = robot -y
+}
+
+/// A System-like backend whose full result carries mobile objects: frame 0 objects 3 (10 points)
+/// and 5 (30 points); frame 1 the same with 3 now larger; frame 2 only 3.
+struct MobileBackend : SlamBackend {
+  int calls = 0;
+  TrackResult full;
+  SlamFrame track(const DecodedRgbd&, const PinholeRgbd&, double) override {
+    const int k = calls++;
+    SlamFrame f;
+    f.has_pose = true;
+    f.state = slam_pose_t::STATE_OK;
+    auto object = [](uint64_t id, int n, double x) {
+      MobileObject o;
+      o.id = id;
+      o.n_points = n;
+      o.position_w = Vec3(x, 0.2, 1.5);  // camera frame of a level camera: right, down, ahead
+      o.velocity_w = Vec3(0.25, 0, 0);
+      o.box = cv::Rect2f(100, 50, 40, 60);
+      return o;
+    };
+    full.mobile_objects.clear();
+    if (k == 0) full.mobile_objects = {object(3, 10, -0.5), object(5, 30, 0.5)};
+    if (k == 1) full.mobile_objects = {object(3, 40, -0.5), object(5, 20, 0.5)};
+    if (k == 2) full.mobile_objects = {object(3, 40, -0.5)};
+    f.full = &full;
+    return f;
+  }
+  std::vector<Eigen::Vector3f> map_points() override { return {}; }
+};
+
+TEST(LcmSlamNode, SystemMobileHookPublishesTheTrackersObjectsAndKeepsItsTarget) {
+  auto lc = connect("memq://");
+  ManualClock clock;
+  SlamNode node(lc, quick_options(), std::make_unique<MobileBackend>(), clock, clock);
+  node.set_mobile_object_hook(make_system_mobile_hook());
+  Recorder<follow_target_t> targets{*lc, channels::kFollowTarget};
+  Recorder<mobile_objects_t> objects{*lc, channels::kMobileObjects};
+  for (int i = 0; i < 3; ++i) {
+    const rgbd_frame_t f = frame(i);
+    lc->publish(channels::kRgbdFrame, &f);
+    deliver(*lc);
+    node.process_next(0);
+    deliver(*lc);
+  }
+  ASSERT_EQ(objects.got.size(), 3u);
+  ASSERT_EQ(objects.got[0].n, 2);
+  EXPECT_EQ(objects.got[0].objects[1].id, 5);
+  EXPECT_EQ(objects.got[0].objects[1].n_points, 30);
+  EXPECT_DOUBLE_EQ(objects.got[0].objects[1].position[0], 0.5);
+  EXPECT_DOUBLE_EQ(objects.got[0].objects[1].velocity[0], 0.25);
+  EXPECT_EQ(objects.got[0].objects[1].box[2], 140);
+  EXPECT_EQ(objects.got[0].objects[1].box[3], 110);
+  ASSERT_EQ(targets.got.size(), 3u);
+  EXPECT_EQ(targets.got[0].target_id, 5);  // most points
+  EXPECT_EQ(targets.got[1].target_id, 5);  // still reported: kept, though 3 has more now
+  EXPECT_EQ(targets.got[2].target_id, 3);  // 5 gone
+  EXPECT_TRUE(targets.got[2].has_target);
+  EXPECT_NEAR(targets.got[2].y, 0.5, 1e-5);  // camera left (-x) = robot +y
+  // Another backend (no full result): no objects, no target.
+  FollowChooser c;
+  EXPECT_EQ(c.choose({}, Vec3::Zero()), -1);
+  SlamFrame bare;
+  EXPECT_TRUE(make_system_mobile_hook()(bare, 0).objects.empty());
 }
 
 TEST(LcmSlamNode, WorkerThreadTakesTheNewestWhenBehind) {

@@ -76,7 +76,7 @@ class SlamBackend {
 /// baseline bf/fx kept); a later frame with other intrinsics or size is refused (Error).
 std::unique_ptr<SlamBackend> make_system_backend(const Settings& settings);
 
-/// Hook for the mobile-object tracker (issue 5; none exists yet). Called on the worker thread for
+/// Hook for the mobile-object tracker (make_system_mobile_hook()). Called on the worker thread for
 /// every processed frame; returns the moving objects (SLAM world frame) and the index of the one
 /// to follow (-1: none). With a hook, the node publishes MOBILE_OBJECTS every frame and
 /// FOLLOW_TARGET for the chosen object, converted to the robot frame. Without one (the default),
@@ -86,6 +86,23 @@ struct MobileObjects {
   int follow = -1;
 };
 using MobileObjectHook = std::function<MobileObjects(const SlamFrame& frame, int64_t utime)>;
+
+/// Which mobile object FOLLOW_TARGET follows: the current target while it is still reported,
+/// else the one with the most points (ties: the nearer to the camera). Returns an index into
+/// `objects`, -1 when there are none.
+class FollowChooser {
+ public:
+  int choose(const std::vector<motionslam_lcm::mobile_object_t>& objects, const Vec3& camera_w);
+  int32_t current() const { return current_; }
+
+ private:
+  int32_t current_ = -1;
+};
+
+/// The hook for the System backend: the frame's TrackResult::mobile_objects as MOBILE_OBJECTS
+/// (SLAM world frame), the target from a FollowChooser. Frames without a full result (another
+/// backend) give no objects.
+MobileObjectHook make_system_mobile_hook();
 
 struct SlamNodeOptions {
   double map_request_timeout_s = 2.0;  ///< Lcm.Slam.MapRequestTimeoutS
