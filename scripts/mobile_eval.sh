@@ -50,7 +50,7 @@ tasks=$out/tasks.txt
 : >"$tasks"
 has() { [[ " $only " == *" $1 "* ]]; }
 frames_for() {  # slow objects need a longer history before their motion is significant
-  case $1 in 1) echo 240 ;; 2) echo 150 ;; 5) echo 90 ;; *) echo 60 ;; esac
+  case $1 in 1) echo 180 ;; 2) echo 120 ;; 5) echo 90 ;; *) echo 60 ;; esac
 }
 for seed in $(seq 1 "$trials"); do
   has table1 && echo "table1 s$seed $seed 1 1.5 180" >>"$tasks"
@@ -98,6 +98,10 @@ run_task() {
         "$py" -c "import json,sys; r=json.load(sys.stdin); r.update(protocol='$protocol', seed=$seed, speed_cms=$speed, distance_m=$dist); print(json.dumps(r))"
       ;;
   esac
+  mkdir -p "$out/csv"
+  for o in "$seq".out*; do
+    [[ -f $o/mobile_objects.csv ]] && cp "$o/mobile_objects.csv" "$out/csv/$(basename "$o").csv"
+  done
   rm -rf "$seq" "$seq.out"*
 }
 export -f run_task

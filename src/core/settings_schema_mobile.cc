@@ -64,7 +64,7 @@ std::vector<KeySpec> schema_part_mobile() {
              "... plus this fraction of the faster point's speed"),
       number("MobileObjects.MinObjectPoints", K::Int, "3", 1, 100000,
              "fewest valid mobile points of an object"),
-      number("MobileObjects.MinObjectFrames", K::Int, "3", 1, 100000,
+      number("MobileObjects.MinObjectFrames", K::Int, "5", 1, 100000,
              "an object is reported once seen in this many frames"),
       number("MobileObjects.AssociationRadius", K::Real, "0.5", 1e-3, 100,
              "an object keeps its id within this distance of its predicted position (m)"),

@@ -443,3 +443,34 @@ TEST(MobileTracker, OptionsFromSettingsUseTheSchemaDefaults) {
   s.set("MobileObjects.Sources", "position,wheels");
   EXPECT_THROW(MobileObjectOptions::from_settings(s), Error);
 }
+
+TEST(MobileTracker, MarksTheKeypointsOfMobileObjectsBeforeTracking) {
+  World w(13);
+  w.add_static(400, 3.0);
+  w.add_object(1, 40, Vec3(-0.3, 0, 1.5), Vec3(0.2, 0, 0));
+  MobileObjectTracker tr(MobileObjectOptions{});
+  const RunResult r = run(w, tr, 30, 0.02);
+  ASSERT_FALSE(r.per_frame.back().empty());
+  const double t = 30 / 30.0;
+  const SynthFrame f = w.render(t, SE3());
+  std::vector<uint8_t> is_static(f.kps.size(), 1);
+  const size_t marked = tr.mark_dynamic(w.input(f, t, SE3()), is_static);
+  size_t object_kps = 0, object_marked = 0, static_marked = 0;
+  for (size_t k = 0; k < f.kps.size(); ++k) {
+    if (f.object_of[k]) {
+      ++object_kps;
+      object_marked += !is_static[k];
+    } else {
+      static_marked += !is_static[k];
+    }
+  }
+  EXPECT_EQ(marked, object_marked + static_marked);
+  EXPECT_GE(object_marked, object_kps * 9 / 10);
+  EXPECT_LE(static_marked, 10u);  // static points behind the box are 1.5 m deeper: kept
+  // Nothing is marked without objects, and the tracker's state is unchanged by marking.
+  MobileObjectTracker fresh(MobileObjectOptions{});
+  std::vector<uint8_t> all(f.kps.size(), 1);
+  EXPECT_EQ(fresh.mark_dynamic(w.input(f, t, SE3()), all), 0u);
+  std::vector<uint8_t> wrong(3, 1);
+  EXPECT_THROW(tr.mark_dynamic(w.input(f, t, SE3()), wrong), Error);
+}

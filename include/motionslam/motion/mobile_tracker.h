@@ -74,7 +74,7 @@ struct MobileObjectOptions {
   double group_velocity_mps = 0.05;     ///< velocity difference allowed, absolute part
   double group_velocity_rel = 0.3;      ///< ... plus this fraction of the faster point's speed
   int min_object_points = 3;            ///< fewest valid points of an object
-  int min_object_frames = 3;            ///< frames an object is seen before it is reported
+  int min_object_frames = 5;            ///< frames an object is seen before it is reported
   double association_radius_m = 0.5;    ///< object to track association by predicted position
   double drop_after_s = 1.0;            ///< object tracks unseen this long are dropped
   int max_candidates = 1000;            ///< live candidates at most
