@@ -75,6 +75,9 @@ int main(int argc, char** argv) {
                 "write mobile-object overlays (map points green, mobile-point trails, objects "
                 "with velocity arrows) as DIR/NNNNNN.png and DIR/contact_sheet.png");
     args.option("viz-every", "N", "with --viz: an overlay every N frames", "1");
+    args.option("save-map", "FILE", "write the final map to FILE (binary map file)");
+    args.option("load-map", "FILE", "start from the map in FILE (tracking relocalises in it)");
+    args.flag("localize-only", "with --load-map: track against the map without changing it");
     if (!args.parse(argc, argv)) return 0;
 
     Settings settings = Settings::load(args.require("settings"));
@@ -98,7 +101,11 @@ int main(int argc, char** argv) {
     if (ec) throw Error(cat(out.string(), ": cannot create the output folder: ", ec.message()));
     write_text_atomically((out / "settings_used.yaml").string(), settings.to_yaml());
 
+    if (args.has("localize-only") && !args.has("load-map"))
+      throw UsageError("--localize-only needs --load-map FILE");
     System slam(settings);
+    if (args.has("load-map")) slam.load_map(args.get("load-map"));
+    if (args.has("localize-only")) slam.set_localize_only(true);
     Progress progress(args.has("quiet"));
     SequenceRunOptions ro;
     ro.max_frames = max_frames;
@@ -142,6 +149,9 @@ int main(int argc, char** argv) {
     slam.save_map_ply((out / "map.ply").string());
     write_text_atomically((out / "timings.json").string(), timings_json(rep));
     write_text_atomically((out / "mobile_objects.csv").string(), mobile_csv);
+    const LoopStats loops = slam.loop_stats();
+    write_text_atomically((out / "loops.json").string(), loops_json(loops));
+    if (args.has("save-map")) slam.save_map(args.get("save-map"));
     if (!sheet.empty() &&
         !cv::imwrite((fs::path(viz_dir) / "contact_sheet.png").string(), contact_sheet(sheet, 4, 0.5)))
       throw Error(cat(viz_dir, ": cannot write contact_sheet.png"));
@@ -160,6 +170,12 @@ int main(int argc, char** argv) {
       std::printf(", reference ORB %.2f ms (tracking / reference %.2f)", rep.reference_orb.median(),
                   rep.tracking.median() / rep.reference_orb.median());
     std::printf("; peak RSS %.0f MB\n", rep.peak_rss_mb);
+    std::printf("loops closed %zu", loops.loops.size());
+    for (const LoopEvent& e : loops.loops)
+      std::printf(" [frame %llu with frame %llu, moved %.3f m]",
+                  static_cast<unsigned long long>(e.kf_frame_id),
+                  static_cast<unsigned long long>(e.loop_frame_id), e.correction_m);
+    std::printf("\n");
 
     if (seq.has_groundtruth() && rep.tracked >= 3) {
       const Trajectory est = slam.camera_trajectory();

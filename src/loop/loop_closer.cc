@@ -14,11 +14,29 @@
 #include "motionslam/core/error.h"
 #include "motionslam/core/random.h"
 #include "motionslam/core/settings.h"
+#include "motionslam/core/text.h"
 #include "motionslam/feature/matcher.h"
 #include "motionslam/optim/pose_graph.h"
 #include "motionslam/optim/pose_optimizer.h"
 
 namespace motionslam {
+
+std::string loops_json(const LoopStats& s) {
+  std::string o = cat("{\n  \"keyframes\": ", s.keyframes, ",\n  \"candidates\": ", s.candidates,
+                      ",\n  \"rejected\": ", s.rejected, ",\n  \"loops\": [");
+  for (size_t i = 0; i < s.loops.size(); ++i) {
+    const LoopEvent& e = s.loops[i];
+    o += cat(i ? "," : "", "\n    {\"frame\": ", e.kf_frame_id, ", \"keyframe\": ", e.kf_id,
+             ", \"loop_frame\": ", e.loop_frame_id, ", \"loop_keyframe\": ", e.loop_kf_id,
+             ", \"timestamp\": ", format_number(e.timestamp), ", \"ransac_inliers\": ",
+             e.ransac_inliers, ", \"matches\": ", e.matches, ", \"correction_m\": ",
+             format_number(e.correction_m), ", \"correction_deg\": ",
+             format_number(e.correction_deg), ", \"pose_graph_cost\": [",
+             format_number(e.pose_graph_initial_cost), ", ",
+             format_number(e.pose_graph_final_cost), "]}");
+  }
+  return o + (s.loops.empty() ? "]\n}\n" : "\n  ]\n}\n");
+}
 
 LoopOptions LoopOptions::from_settings(const Settings& s) {
   LoopOptions o;

@@ -17,6 +17,7 @@
 #include "motionslam/loop/vocabulary.h"
 #include "motionslam/map/frame.h"
 #include "motionslam/map/map.h"
+#include "motionslam/map/map_file.h"
 #include "motionslam/mapping/local_mapper.h"
 
 namespace motionslam {
@@ -96,6 +97,7 @@ struct System::Impl {
   SE3 mobile_last_T_wc, mobile_prev_T_wc;  // the last two poses (mobile-object prediction)
   int mobile_poses = 0;                    // poses in a row (0 after a lost frame)
   uint64_t next_frame_id = 0;
+  bool localize_only = false;  // track against the map, change nothing in it
   double last_stamp = -std::numeric_limits<double>::infinity();
   std::vector<Record> records;
   bool shut_down = false;
@@ -219,7 +221,7 @@ TrackResult System::track(const RgbdImage& image) {
     MapperStatus ms;
     ms.idle = d.mapper.idle();
     ms.queued = d.mapper.queued();
-    ms.accepting = !d.loop.correcting();  // set under this lock by the loop closer
+    ms.accepting = !d.loop.correcting() && !d.localize_only;  // correcting: set under this lock
     out = d.tracker.track(frame, ms);
     if (out.has_pose)
       d.records.push_back({image.timestamp, out.reference, out.T_cw * out.reference->T_wc()});
@@ -341,6 +343,33 @@ MapSummary System::map_summary() const {
   s.keyframes_culled = st.keyframes_culled;
   s.points_fused = st.points_fused;
   return s;
+}
+
+void System::save_map(const std::string& path) const {
+  const LoopEdges edges = impl_->loop.loop_edges();
+  std::lock_guard<std::mutex> lk(impl_->map.mutex());
+  save_map_file(path, impl_->map, impl_->cam, edges);
+}
+
+void System::load_map(const std::string& path) {
+  Impl& d = *impl_;
+  if (d.next_frame_id > 0)
+    throw Error(cat(path, ": a map can only be loaded before the first frame"));
+  LoopEdges edges;
+  {
+    std::lock_guard<std::mutex> lk(d.map.mutex());
+    load_map_file(path, d.map, d.cam, edges);
+    d.tracker.relocalize_in_map();
+  }
+  // The database is derived data: rebuilt from the keyframes' descriptors.
+  for (const auto& [id, kf] : d.map.keyframes())
+    d.loop.database().add(kf, keyframe_bow(d.voc, *kf));
+  d.loop.set_loop_edges(edges);
+}
+
+void System::set_localize_only(bool on) {
+  std::lock_guard<std::mutex> lk(impl_->map.mutex());
+  impl_->localize_only = on;
 }
 
 LoopStats System::loop_stats() const {

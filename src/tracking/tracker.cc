@@ -150,6 +150,11 @@ void Tracker::set_relocalization_candidates(
   impl_->reloc_candidates = std::move(candidates);
 }
 
+void Tracker::relocalize_in_map() {
+  reset();
+  state_ = TrackingState::Lost;
+}
+
 void Tracker::reset() {
   Impl& d = *impl_;
   d.last.reset();

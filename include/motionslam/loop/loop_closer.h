@@ -25,6 +25,7 @@
 #include <deque>
 #include <functional>
 #include <mutex>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -66,6 +67,9 @@ struct LoopStats {
   size_t rejected = 0;        ///< of those, rejected by geometry
   std::vector<LoopEvent> loops;
 };
+
+/// The statistics and every loop as JSON (loops.json of rgbd_slam).
+std::string loops_json(const LoopStats& s);
 
 class LoopCloser {
  public:

@@ -103,12 +103,14 @@ class KeyFrame : public std::enable_shared_from_this<KeyFrame> {
   uint64_t fuse_target_for_kf = UINT64_MAX;
 
  private:
+  friend struct MapFileAccess;  // map_file.cc restores saved keyframes
+  KeyFrame() = default;
   void sort_connections();
 
-  uint64_t id_, frame_id_;
-  double timestamp_;
+  uint64_t id_ = 0, frame_id_ = 0;
+  double timestamp_ = 0;
   PinholeRgbd cam_;
-  float th_depth_m_;
+  float th_depth_m_ = 0;
   std::vector<cv::KeyPoint> keypoints_;
   std::vector<cv::Point2f> undistorted_;
   cv::Mat descriptors_;

@@ -45,6 +45,7 @@ class Map {
   void clear();
 
  private:
+  friend struct MapFileAccess;  // map_file.cc restores a saved map
   mutable std::mutex mutex_;
   std::map<uint64_t, KeyFramePtr> keyframes_;
   std::map<uint64_t, MapPointPtr> points_;

@@ -88,6 +88,7 @@ class MapPoint {
   uint64_t ba_kf_id = UINT64_MAX;
 
  private:
+  friend struct MapFileAccess;  // map_file.cc restores saved points
   uint64_t id_, first_kf_id_, first_frame_id_;
   Vec3 p_w_;
   Vec3 normal_ = Vec3::Zero();

@@ -112,6 +112,14 @@ class System {
   std::vector<MobilePointInfo> mobile_points() const;
   /// Static structure (planes, map point ids) whose points never become mobile candidates.
   void set_static_structure(StaticStructure s);
+  /// Writes the map (keyframes, points, covisibility, spanning tree, loop edges; format in
+  /// motionslam/map/map_file.h) atomically; after shutdown() it is the final map.
+  void save_map(const std::string& path) const;
+  /// Loads a map file before the first frame; tracking then relocalises against it. Throws
+  /// Error for a bad file (the map stays empty) or once frames were tracked.
+  void load_map(const std::string& path);
+  /// Localisation only: frames are tracked against the map, which gets no keyframes or points.
+  void set_localize_only(bool on);
   /// What loop closing did (loops closed, with the keyframes and corrections).
   LoopStats loop_stats() const;
   /// Local-mapping time per keyframe (ms).

@@ -97,6 +97,9 @@ class Tracker {
   TrackingState state() const { return state_; }
   /// Makes the next frame start a new map (the caller clears the map).
   void reset();
+  /// The map was loaded, not built here: the next frames relocalise against it instead of
+  /// starting a new map.
+  void relocalize_in_map();
 
  private:
   struct Impl;
