@@ -74,3 +74,13 @@ MobileObjects.MinSeen: 6
 MobileObjects.SpeedSigmas: 5             # velocity significant against depth + pixel noise
 MobileObjects.DepthSigma: [0.0012, 0.0019, 0.4]   # sigma(z) = a + b (z - c)^2 (m)
 MobileObjects.DropAfter: 1.0             # an object unseen this long is dropped (s)
+
+# ---- Loop closing and relocalisation (docs/loop/README.md; keys: src/core/settings_schema_loop.cc) ----
+System.LoopClosing: 1        # 0: no loop closing (the keyframe database still serves relocalisation)
+Loop.Vocabulary: ""          # ORB vocabulary; empty: orb_vocabulary.msv next to this file
+Loop.Consistency: 3          # consecutive keyframes whose candidates agree on a place
+Loop.MinKeyFrames: 10        # keyframes in the map, and since the last loop
+Loop.RansacIterations: 300   # 3D-3D RANSAC of the loop verification
+Loop.MinInliers: 20          # RANSAC inliers a candidate needs
+Loop.MinMatches: 40          # pose inliers after the projection search
+Loop.CovisibilityEdges: 100  # essential-graph covisibility weight
