@@ -1,0 +1,182 @@
+#!/usr/bin/env python3
+# Copyright (c) 2026, the motionslam developers. BSD-3-Clause.
+"""Figures of scripts/loop_bench.sh from rgbd_slam outputs and the sequences' ground truth.
+
+  loop_bench.py closing SEQ ON_DIR OFF_DIR     ATE with / without loop closing, loop frame, revisit
+  loop_bench.py false SEQ RUN_DIR              every closed loop checked against ground truth
+  loop_bench.py gap SEQ RUN_DIR BEGIN END      first tracked frame after a blacked-out gap
+  loop_bench.py same RUN_A RUN_B               largest pose difference between two runs (m, deg)
+
+A view overlap is the fraction of one frame's depth pixels (a 16-px grid) that, moved by the
+ground-truth poses, project inside the other frame in front of it. A loop is true when the two
+frames' overlap is at least 0.2; the revisit is the first frame of the second half of the
+sequence whose overlap with one of the first 30 frames reaches 0.5.
+"""
+import json
+import math
+import sys
+
+import numpy as np
+from PIL import Image
+
+
+def read_tum(path):
+    out = {}
+    for line in open(path):
+        if line.startswith('#') or not line.strip():
+            continue
+        v = [float(x) for x in line.split()]
+        out[v[0]] = np.array(v[1:8])
+    return out
+
+
+def T_of(v):
+    x, y, z, w = v[3:7]
+    R = np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+                  [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+                  [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]])
+    T = np.eye(4)
+    T[:3, :3] = R
+    T[:3, 3] = v[:3]
+    return T
+
+
+class Sequence:
+    def __init__(self, d):
+        self.d = d
+        self.frames = []  # (stamp, depth path)
+        for line in open(d + '/associations.txt'):
+            if line.startswith('#') or not line.strip():
+                continue
+            p = line.split()
+            self.frames.append((float(p[0]), p[3]))
+        gt = read_tum(d + '/groundtruth.txt')
+        keys = sorted(gt)
+        self.gt = []
+        for s, _ in self.frames:
+            k = min(keys, key=lambda t: abs(t - s)) if len(keys) < 50 else keys[
+                int(np.clip(np.searchsorted(keys, s), 0, len(keys) - 1))]
+            self.gt.append(T_of(gt[k]))
+        self.K, self.w, self.h, self.factor = self._camera()
+
+    def _camera(self):
+        vals = {}
+        for line in open(self.d + '/settings.yaml'):
+            if ':' in line and not line.startswith('%'):
+                k, v = line.split(':', 1)
+                try:
+                    vals[k.strip()] = float(v.split('#')[0])
+                except ValueError:
+                    pass
+        K = np.array([[vals['Camera.fx'], 0, vals['Camera.cx']], [0, vals['Camera.fy'], vals['Camera.cy']],
+                      [0, 0, 1]])
+        return K, vals.get('Camera.width', 640), vals.get('Camera.height', 480), vals.get(
+            'DepthMapFactor', 5000)
+
+    def points(self, i, step=16):
+        z = np.asarray(Image.open(self.d + '/' + self.frames[i][1]), dtype=np.float64) / self.factor
+        v, u = np.mgrid[0:z.shape[0]:step, 0:z.shape[1]:step]
+        z = z[v, u]
+        ok = z > 0
+        u, v, z = u[ok], v[ok], z[ok]
+        x = (u - self.K[0, 2]) / self.K[0, 0] * z
+        y = (v - self.K[1, 2]) / self.K[1, 1] * z
+        return np.stack([x, y, z, np.ones_like(z)])
+
+    def overlap(self, i, j, pts=None):
+        """Fraction of frame i's depth points seen by frame j (ground truth)."""
+        P = self.points(i) if pts is None else pts
+        if P.shape[1] == 0:
+            return 0.0
+        Q = np.linalg.inv(self.gt[j]) @ self.gt[i] @ P
+        z = Q[2]
+        front = z > 0.05
+        u = self.K[0, 0] * Q[0] / np.where(front, z, 1) + self.K[0, 2]
+        v = self.K[1, 1] * Q[1] / np.where(front, z, 1) + self.K[1, 2]
+        inside = front & (u >= 0) & (u < self.w) & (v >= 0) & (v < self.h)
+        return float(inside.mean())
+
+
+def index_of(seq, frame_stamp_or_id):
+    return int(frame_stamp_or_id)
+
+
+def closing(seq_dir, on, off):
+    seq = Sequence(seq_dir)
+    a_on = json.load(open(on + '/ate.json'))['ate']['rmse']
+    a_off = json.load(open(off + '/ate.json'))['ate']['rmse']
+    loops = json.load(open(on + '/loops.json'))['loops']
+    n = len(seq.frames)
+    early = [seq.points(i) for i in range(0, min(30, n), 5)]
+    revisit = None
+    for f in range(n // 2, n):
+        if max(seq.overlap(e, f, P) for e, P in zip(range(0, 30, 5), early)) >= 0.5:
+            revisit = f
+            break
+    first = loops[0]['frame'] if loops else None
+    print(f"ATE RMSE with loop closing {a_on:.4f} m, without {a_off:.4f} m, ratio {a_on / a_off:.3f} "
+          f"(target <= 0.5)")
+    print(f"loops closed {len(loops)}; first at frame {first}" +
+          (f" with frame {loops[0]['loop_frame']} (overlap "
+           f"{seq.overlap(loops[0]['frame'], loops[0]['loop_frame']):.2f})" if loops else ""))
+    print(f"revisit (overlap >= 0.5 with one of frames 0..29): frame {revisit}; "
+          f"closed {first - revisit if first is not None and revisit is not None else 'n/a'} frames "
+          f"after it (target <= 30)")
+    ok = loops and revisit is not None and a_on <= 0.5 * a_off and first - revisit <= 30
+    return 0 if ok else 1
+
+
+def false_loops(seq_dir, run):
+    seq = Sequence(seq_dir)
+    loops = json.load(open(run + '/loops.json'))['loops']
+    bad = 0
+    for l in loops:
+        o = max(seq.overlap(l['frame'], l['loop_frame']), seq.overlap(l['loop_frame'], l['frame']))
+        true = o >= 0.2
+        bad += not true
+        print(f"  loop frame {l['frame']} with {l['loop_frame']}: ground-truth overlap {o:.2f} -> "
+              f"{'true' if true else 'FALSE'}")
+    print(f"{seq_dir.rstrip('/').split('/')[-1]}: loops closed {len(loops)}, false {bad}")
+    return 1 if bad else 0
+
+
+def gap(seq_dir, run, begin, end):
+    seq = Sequence(seq_dir)
+    est = read_tum(run + '/CameraTrajectory.txt')
+    stamps = [s for s, _ in seq.frames]
+    tracked = [i for i, s in enumerate(stamps) if any(abs(s - t) < 1e-4 for t in est)]
+    after = [i for i in tracked if i >= end]
+    in_gap = [i for i in tracked if begin <= i < end]
+    first = after[0] if after else None
+    print(f"blacked-out frames {begin}..{end - 1}: tracked in the gap {len(in_gap)}; first tracked "
+          f"frame after it {first} ({first - end if first is not None else 'n/a'} frames after the first "
+          f"usable frame, target <= 10)")
+    return 0 if first is not None and first - end <= 10 else 1
+
+
+def same(a, b):
+    A = read_tum(a + '/CameraTrajectory.txt')
+    B = read_tum(b + '/CameraTrajectory.txt')
+    common = sorted(set(A) & set(B))
+    worst_t, worst_r = 0.0, 0.0
+    for s in common:
+        Ta, Tb = T_of(A[s]), T_of(B[s])
+        worst_t = max(worst_t, float(np.linalg.norm(Ta[:3, 3] - Tb[:3, 3])))
+        R = Ta[:3, :3].T @ Tb[:3, :3]
+        worst_r = max(worst_r, math.degrees(math.acos(max(-1.0, min(1.0, (np.trace(R) - 1) / 2)))))
+    print(f"poses compared {len(common)} (first run {len(A)}, second run {len(B)}); largest "
+          f"difference {worst_t * 100:.3f} cm, {worst_r:.3f} deg (target < 1 cm)")
+    return 0 if common and len(common) == len(A) and worst_t < 0.01 else 1
+
+
+if __name__ == '__main__':
+    cmd = sys.argv[1]
+    if cmd == 'closing':
+        sys.exit(closing(*sys.argv[2:5]))
+    if cmd == 'false':
+        sys.exit(false_loops(*sys.argv[2:4]))
+    if cmd == 'gap':
+        sys.exit(gap(sys.argv[2], sys.argv[3], int(sys.argv[4]), int(sys.argv[5])))
+    if cmd == 'same':
+        sys.exit(same(sys.argv[2], sys.argv[3]))
+    sys.exit(__doc__)
