@@ -176,7 +176,7 @@ int run_real(const ArgParser& args) {
     cv::drawContours(overlay, contours, -1, cv::Scalar(0, 255, 0), 2);
     for (const auto& d : seen.detections)
       if (d.dynamic) cv::rectangle(overlay, d.box, cv::Scalar(0, 255, 255), 2);
-    const std::string png = (out / ("overlay_" + frames[f].stem().string() + ".png")).string();
+    const std::string png = (out / ("overlay_" + frames[f].stem().string() + ".jpg")).string();
     cv::imwrite(png, overlay);
     int people = 0;
     for (const auto& d : seen.detections) people += d.dynamic;

@@ -261,11 +261,11 @@ class EpipolarFilter : public KeypointFilter {
 
 // combined: (1) bbox_reduction marks the segmented people (the report's method); (2) the
 // geometric test (flow_rigid or epipolar) runs on every keypoint; its evidence counts (a) through
-// the object vote: a dynamic box or a segment of any class (e.g. a chair) whose keypoints move
-// becomes dynamic as a whole, which also catches what the segmentation's contour misses inside a
-// moving person's box; (b) alone, where at least ClusterMinPoints moving keypoints lie within
-// ClusterRadiusPx (coherent motion of something neither detected nor segmented). Isolated
-// geometric outliers stay static.
+// the object vote: a dynamic box's reduced region or a segment of any class (e.g. a chair) whose
+// keypoints move becomes dynamic as a whole; (b) alone inside a dynamic box (what the
+// segmentation's contour misses); (c) alone elsewhere where at least ClusterMinPoints moving
+// keypoints lie within ClusterRadiusPx (coherent motion of something neither detected nor
+// segmented, or a missed detection). Isolated geometric outliers outside boxes stay static.
 class CombinedFilter : public KeypointFilter {
  public:
   explicit CombinedFilter(const FilterOptions& o) : o_(o), rigid_(o), epi_(o) {}
@@ -288,6 +288,14 @@ class CombinedFilter : public KeypointFilter {
       if (g.moves[i] == 1) moving.push_back(i);
     for (size_t i : moving) {
       if (!out.is_static[i]) continue;
+      // Inside a dynamic box the detector already vouches for motion nearby: the geometric
+      // verdict alone counts (the contour pixels segmentation missed).
+      bool in_box = false;
+      for (const auto& d : in.seen->detections) in_box |= d.dynamic && d.box.contains(kps[i].pt);
+      if (in_box) {
+        out.mark(i, by);
+        continue;
+      }
       int support = 0;
       for (size_t j : moving) {
         const double dx = kps[i].pt.x - kps[j].pt.x, dy = kps[i].pt.y - kps[j].pt.y;
