@@ -17,7 +17,35 @@ std::vector<KeySpec> schema_part_planes() {
                 {"any", "axis"},
                 "any: planes of every orientation; axis: with Planes.Up known, only horizontal "
                 "and vertical planes (PCL perpendicular / parallel plane models)"};
+  KeySpec static_labels{"Planes.StaticLabels",
+                        K::String,
+                        "ground,wall,horizontal",
+                        false,
+                        -kInf,
+                        kInf,
+                        {},
+                        "labels of the map planes that are static structure, comma-separated: "
+                        "ground, wall, horizontal, unlabelled; or none"};
+  KeySpec exclusion{"Planes.MobileExclusion",
+                    K::String,
+                    "ids",
+                    false,
+                    -kInf,
+                    kInf,
+                    {"none", "ids", "planes"},
+                    "what the mobile-object tracker ignores: ids = seeds matched to map points of "
+                    "static planes; planes = also seeds within MobileObjects.StaticPlaneTolerance "
+                    "of a static plane's (unbounded) equation; none = nothing"};
   return {
+      number("Planes.Enabled", K::Bool, "1", 0, 1,
+             "1: the System segments the map's planes after map updates (own thread; in order "
+             "when System.Deterministic is 1)"),
+      number("Planes.EveryKeyFrames", K::Int, "1", 1, 1000000,
+             "segment after every N-th keyframe that local mapping processed"),
+      number("Planes.MinInterval", K::Real, "0", 0, 1e6,
+             "and at least this much sequence time after the previous segmentation (s)"),
+      static_labels,
+      exclusion,
       number("Planes.DistanceThreshold", K::Real, "0.03", 1e-5, 10,
              "RANSAC inlier distance to a plane (m)"),
       number("Planes.MaxPlanes", K::Int, "20", 1, 1000, "most planes per segmentation"),

@@ -4,7 +4,7 @@
 # installed motionslam's users could not resolve (the package config does not look for PCL).
 motionslam_add_module(plane
   SOURCES plane_segmenter.cc plane_options.cc plane_geometry.cc pcl_ransac.cc obstacles.cc
-          plane_json.cc
+          plane_json.cc map_planes.cc
   PUBLIC motionslam::core Eigen3::Eigen
   PRIVATE pcl_common pcl_sample_consensus pcl_search pcl_kdtree)
 target_include_directories(motionslam_plane SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})

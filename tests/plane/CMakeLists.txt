@@ -1,6 +1,7 @@
 # Tests of the plane module (multi-plane RANSAC, labels, obstacles) and segment_planes.
 if(TARGET motionslam::plane)
   motionslam_add_test(plane plane_segmenter LABEL unit LIBS motionslam::plane motionslam::core)
+  motionslam_add_test(plane map_planes LABEL unit LIBS motionslam::plane motionslam::core)
   if(TARGET motionslam::sim)
     motionslam_add_test(plane static_room LABEL unit LIBS motionslam::plane motionslam::sim)
   endif()
