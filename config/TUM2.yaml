@@ -84,3 +84,11 @@ Loop.RansacIterations: 300   # 3D-3D RANSAC of the loop verification
 Loop.MinInliers: 20          # RANSAC inliers a candidate needs
 Loop.MinMatches: 40          # pose inliers after the projection search
 Loop.CovisibilityEdges: 100  # essential-graph covisibility weight
+
+# ---- Planes of the map (docs/planes/README.md; every key: src/core/settings_schema_planes.cc) ----
+Planes.Enabled: 1                  # segment the map after map updates (own thread; in order if deterministic)
+Planes.EveryKeyFrames: 1           # after every N-th keyframe local mapping processed
+Planes.MinInterval: 0              # and at least this much sequence time apart (s)
+Planes.UpHint: [0, -1, 0]          # map = first camera frame of a roughly level camera: up is about -y
+Planes.StaticLabels: "ground,wall,horizontal"   # planes the mobile-object tracker treats as static
+Planes.MobileExclusion: "ids"      # none | ids (their map points) | planes (also the plane equations)

@@ -17,8 +17,10 @@
 #include "motionslam/eval/trajectory_eval.h"
 #include "motionslam/eval/trajectory_plot.h"
 #include "motionslam/motion/mobile_output.h"
+#include "motionslam/plane/map_planes.h"
 #include "motionslam/system/sequence_run.h"
 #include "motionslam/system/system.h"
+#include "plane_viz.h"
 
 using namespace motionslam;
 namespace fs = std::filesystem;
@@ -58,7 +60,8 @@ int main(int argc, char** argv) {
                    "RGB-D SLAM over a TUM-layout sequence (rgb.txt, depth.txt, optional\n"
                    "associations and groundtruth.txt). Writes CameraTrajectory.txt,\n"
                    "KeyFrameTrajectory.txt (TUM format), map.ply, timings.json and\n"
-                   "mobile_objects.csv; with ground\n"
+                   "mobile_objects.csv; with Planes.Enabled also planes.json (map.ply is\n"
+                   "then coloured by plane label); with ground\n"
                    "truth also ate.json and trajectory.png.");
     args.option("settings", "FILE", "settings YAML (ORB-SLAM2 form, e.g. config/TUM3.yaml)");
     args.option("sequence", "DIR", "sequence folder");
@@ -73,7 +76,8 @@ int main(int argc, char** argv) {
     args.flag("quiet", "no progress output");
     args.option("viz", "DIR",
                 "write mobile-object overlays (map points green, mobile-point trails, objects "
-                "with velocity arrows) as DIR/NNNNNN.png and DIR/contact_sheet.png");
+                "with velocity arrows, map planes shaded by label) as DIR/NNNNNN.png and "
+                "DIR/contact_sheet.png");
     args.option("viz-every", "N", "with --viz: an overlay every N frames", "1");
     args.option("save-map", "FILE", "write the final map to FILE (binary map file)");
     args.option("load-map", "FILE", "start from the map in FILE (tracking relocalises in it)");
@@ -125,6 +129,11 @@ int main(int argc, char** argv) {
       const RgbdImage img = seq.load(i);
       MobileOverlayInput ov;
       ov.bgr = &img.color;
+      cv::Mat shaded;
+      if (const std::shared_ptr<const MapPlanes> planes = slam.planes(); planes && r.has_pose) {
+        shaded = shade_planes(img.color, *planes, slam.camera(), r.T_wc);
+        ov.bgr = &shaded;
+      }
       for (size_t k = 0; k < r.keypoints.size(); ++k)
         if (r.verdicts[k] == KeypointVerdict::Matched) ov.map_points.push_back(r.keypoints[k].pt);
       ov.mobile_points = slam.mobile_points();
@@ -146,6 +155,12 @@ int main(int argc, char** argv) {
     // Everything tracked so far is written, even when a bad frame stopped the run.
     slam.save_camera_trajectory((out / "CameraTrajectory.txt").string());
     slam.save_keyframe_trajectory((out / "KeyFrameTrajectory.txt").string());
+    // The planes of the final map: they colour map.ply, whose vertex order planes.json indexes.
+    if (settings.get_bool("Planes.Enabled")) {
+      const std::shared_ptr<const MapPlanes> planes = slam.segment_planes();
+      write_text_atomically((out / "planes.json").string(),
+                            to_json(planes->segmentation, planes->time_ms));
+    }
     slam.save_map_ply((out / "map.ply").string());
     write_text_atomically((out / "timings.json").string(), timings_json(rep));
     write_text_atomically((out / "mobile_objects.csv").string(), mobile_csv);

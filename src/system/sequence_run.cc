@@ -81,6 +81,7 @@ SequenceRunReport run_sequence(System& slam, const TumSequence& seq,
     // Threaded mapping: its per-keyframe times come from the mapper.
     rep.mapping = slam.mapping_timings();
   }
+  rep.planes = slam.plane_timings();
   rep.wall_s = wall.elapsed_ms() / 1000.0;
   rep.peak_rss_mb = peak_rss_mb();
   return rep;
@@ -119,6 +120,9 @@ std::string timings_json(const SequenceRunReport& r) {
   if (r.mobile.count() > 0 && r.orb_extraction.median() > 0)
     o << "  \"mobile_over_orb_extraction\": "
       << format_number(r.mobile.median() / r.orb_extraction.median()) << ",\n";
+  if (r.planes.count() > 0 && r.orb_extraction.median() > 0)
+    o << "  \"planes_over_orb_extraction\": "
+      << format_number(r.planes.median() / r.orb_extraction.median()) << ",\n";
   o << "  \"stages\": {\n";
   stage(o, "orb_extraction", r.orb_extraction, true);
   stage(o, "tracking", r.tracking, true);
@@ -133,6 +137,7 @@ std::string timings_json(const SequenceRunReport& r) {
     stage(o, "flow", r.flow, true);
   }
   if (r.mobile.count() > 0) stage(o, "mobile", r.mobile, true);
+  if (r.planes.count() > 0) stage(o, "planes", r.planes, true);
   stage(o, "image_io", r.image_io, false);
   o << "  }\n}\n";
   return o.str();

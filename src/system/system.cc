@@ -19,6 +19,7 @@
 #include "motionslam/map/map.h"
 #include "motionslam/map/map_file.h"
 #include "motionslam/mapping/local_mapper.h"
+#include "motionslam/plane/map_planes.h"
 
 namespace motionslam {
 namespace {
@@ -101,6 +102,46 @@ struct System::Impl {
   double last_stamp = -std::numeric_limits<double>::infinity();
   std::vector<Record> records;
   bool shut_down = false;
+  // Planes of the map (Planes.*) and the static structure the mobile-object tracker gets.
+  MapPlaneWorker planes{MapPlaneOptions::from_settings(settings),
+                        [this] { return snapshot_points(); }, !deterministic};
+  std::shared_ptr<const MapPlanes> planes_applied;  // the result the tracker has
+  bool static_dirty = false;                        // set_static_structure() since
+  StaticStructure user_static, applied_static;      // given; given + planes
+  mutable std::mutex static_mutex;                  // applied_static
+
+  // The map points in id order (the order of save_map_ply), under the map lock.
+  MapPointSnapshot snapshot_points() const {
+    MapPointSnapshot s;
+    std::lock_guard<std::mutex> lk(map.mutex());
+    s.ids.reserve(map.n_points());
+    s.xyz.reserve(map.n_points());
+    for (const auto& [id, p] : map.points()) {
+      if (p->is_bad()) continue;
+      s.ids.push_back(id);
+      s.xyz.push_back(p->position().cast<float>());
+    }
+    return s;
+  }
+
+  // Hands the newest planes to the mobile-object tracker (calling thread, before its update).
+  void apply_planes() {
+    std::shared_ptr<const MapPlanes> p = planes.latest();
+    if (p == planes_applied && !static_dirty) return;
+    planes_applied = p;
+    static_dirty = false;
+    StaticStructure s = user_static;
+    const PlaneExclusion ex = planes.options().exclusion;
+    if (p && ex != PlaneExclusion::None) {
+      if (ex == PlaneExclusion::Planes)
+        for (const MapPlane& pl : p->planes)
+          if (pl.is_static) s.planes.push_back(pl.coefficients.cast<double>());
+      s.point_ids.insert(p->static_point_ids.begin(), p->static_point_ids.end());
+    }
+    mobile.set_static_structure(s);
+    std::lock_guard<std::mutex> lk(static_mutex);
+    applied_static = std::move(s);
+  }
 
   SE3 corrected_T_cw(const Record& r) const {
     SE3 T = r.T_c_ref;
@@ -129,6 +170,7 @@ void System::shutdown() {
     impl_->mapper.stop();
     impl_->loop.stop();
   }
+  impl_->planes.stop();
 }
 
 const PinholeRgbd& System::camera() const {
@@ -239,6 +281,13 @@ TrackResult System::track(const RgbdImage& image) {
     d.loop.process_all();
     res.timings.mapping_ms = ms.elapsed_ms();
   }
+  // Planes after map updates (keyframes processed): in order here in deterministic mode, else
+  // posted to the planes thread, which snapshots the map itself (newest map wins).
+  if (d.planes.options().enabled && !d.localize_only) {
+    Stopwatch pw;
+    if (d.planes.map_updated(d.mapper.stats().keyframes, image.timestamp) && d.deterministic)
+      res.timings.plane_ms = pw.elapsed_ms();
+  }
 
   res.state = out.state;
   res.has_pose = out.has_pose;
@@ -263,6 +312,7 @@ TrackResult System::track(const RgbdImage& image) {
   res.position_outliers = std::move(out.position_outliers);
   if (d.mobile.options().enabled) {
     Stopwatch mw;
+    d.apply_planes();
     if (out.has_pose) {
       std::vector<float> depth;
       std::vector<uint8_t> has_map_point;
@@ -321,15 +371,22 @@ std::vector<Vec3> System::map_points() const {
 
 void System::save_map_ply(const std::string& path) const {
   PointCloud cloud;
+  std::vector<uint64_t> ids;
   {
     std::lock_guard<std::mutex> lk(impl_->map.mutex());
     for (const auto& [id, p] : impl_->map.points()) {
       if (p->is_bad()) continue;
       cloud.xyz.push_back(p->position().cast<float>());
       cloud.label.push_back(p->n_observations());
+      ids.push_back(id);
     }
   }
-  write_ply(path, cloud, "motionslam map points (world frame, metres); label = observations");
+  std::string comment = "motionslam map points (world frame, metres); label = observations";
+  if (const std::shared_ptr<const MapPlanes> planes = impl_->planes.latest()) {
+    cloud.rgb = map_point_colours(*planes, ids);
+    comment += "; colour = plane label (" + std::string(plane_colour_legend()) + ")";
+  }
+  write_ply(path, cloud, comment);
 }
 
 MapSummary System::map_summary() const {
@@ -381,7 +438,35 @@ std::vector<MobilePointInfo> System::mobile_points() const {
 }
 
 void System::set_static_structure(StaticStructure s) {
-  impl_->mobile.set_static_structure(std::move(s));
+  impl_->mobile.set_static_structure(s);  // validates
+  impl_->user_static = std::move(s);
+  impl_->static_dirty = true;  // planes are added back before the next update
+}
+
+std::shared_ptr<const MapPlanes> System::planes() const {
+  return impl_->planes.latest();
+}
+
+std::shared_ptr<const MapPlanes> System::segment_planes() {
+  return impl_->planes.segment_now(impl_->mapper.stats().keyframes, impl_->last_stamp);
+}
+
+std::vector<uint64_t> System::static_plane_point_ids() const {
+  const std::shared_ptr<const MapPlanes> p = impl_->planes.latest();
+  return p ? p->static_point_ids : std::vector<uint64_t>{};
+}
+
+StaticStructure System::static_structure() const {
+  std::lock_guard<std::mutex> lk(impl_->static_mutex);
+  return impl_->applied_static;
+}
+
+TimingStats System::plane_timings() const {
+  return impl_->planes.timings();
+}
+
+MapPlaneWorkerStats System::plane_stats() const {
+  return impl_->planes.stats();
 }
 
 TimingStats System::mapping_timings() const {

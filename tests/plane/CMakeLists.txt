@@ -2,6 +2,11 @@
 if(TARGET motionslam::plane)
   motionslam_add_test(plane plane_segmenter LABEL unit LIBS motionslam::plane motionslam::core)
   motionslam_add_test(plane map_planes LABEL unit LIBS motionslam::plane motionslam::core)
+  # The System's plane stage on rendered frames (three short deterministic runs).
+  if(TARGET motionslam::system AND TARGET motionslam::sim)
+    motionslam_add_test(plane system_planes LABEL integration
+      LIBS motionslam::system motionslam::plane motionslam::sim)
+  endif()
   if(TARGET motionslam::sim)
     motionslam_add_test(plane static_room LABEL unit LIBS motionslam::plane motionslam::sim)
   endif()

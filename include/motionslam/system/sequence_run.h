@@ -29,6 +29,8 @@ struct SequenceRunReport {
   TimingStats orb_extraction, tracking, initial_pose, local_map_tracking, keyframe, mapping,
       reference_orb, image_io;
   TimingStats mobile;  ///< mobile-object tracker (frames it ran on)
+  /// Plane segmentation of the map, one sample per segmentation (Planes.*; either mode).
+  TimingStats planes;
   /// Keypoint filters (frames with a filter only): filters, detector + segmenter, dense flow.
   TimingStats filter, inference, flow;
   double wall_s = 0;       ///< whole run

@@ -52,6 +52,9 @@ struct TrackTimings {
   /// detector and segmenter (inference_ms, wall time; networks or files), dense flow (flow_ms).
   double filter_ms = 0, inference_ms = 0, flow_ms = 0;
   double mobile_ms = 0;          ///< mobile-object tracker (MobileObjects.*), after tracking_ms
+  /// Plane segmentation of the map on the calling thread (Planes.*, deterministic mode, after a
+  /// map update), after tracking_ms; with a thread it runs there (System::plane_timings).
+  double plane_ms = 0;
 };
 
 struct TrackResult {
@@ -73,6 +76,9 @@ struct TrackResult {
   std::vector<MobileObject> mobile_objects;
   TrackTimings timings;
 };
+
+struct MapPlanes;  // motionslam/plane/map_planes.h (include it to read the planes)
+struct MapPlaneWorkerStats;
 
 struct MapSummary {
   size_t keyframes = 0, points = 0;
@@ -112,6 +118,21 @@ class System {
   std::vector<MobilePointInfo> mobile_points() const;
   /// Static structure (planes, map point ids) whose points never become mobile candidates.
   void set_static_structure(StaticStructure s);
+  /// The newest planes of the map (Planes.*): segmented after map updates on the thread
+  /// 'ms-planes' (newest map wins), or in order in deterministic mode. Null before the first
+  /// segmentation and when Planes.Enabled is 0.
+  std::shared_ptr<const MapPlanes> planes() const;
+  /// Segments the current map now on the calling thread (also with Planes.Enabled 0, e.g. the
+  /// final map after shutdown()); the result becomes planes().
+  std::shared_ptr<const MapPlanes> segment_planes();
+  /// Ids of the map points on static planes (Planes.StaticLabels) of planes(), ascending.
+  std::vector<uint64_t> static_plane_point_ids() const;
+  /// What the mobile-object tracker last got as static structure: set_static_structure()'s, plus
+  /// the static planes' point ids (and equations: Planes.MobileExclusion).
+  StaticStructure static_structure() const;
+  /// Time of each plane segmentation (ms) and the worker's counts.
+  TimingStats plane_timings() const;
+  MapPlaneWorkerStats plane_stats() const;
   /// Writes the map (keyframes, points, covisibility, spanning tree, loop edges; format in
   /// motionslam/map/map_file.h) atomically; after shutdown() it is the final map.
   void save_map(const std::string& path) const;
