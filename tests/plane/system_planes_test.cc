@@ -25,14 +25,16 @@ struct PlaneRun {
   StaticStructure structure;
   std::vector<uint64_t> static_ids;
   size_t segmentations = 0, plane_frames = 0;
+  uint64_t requested = 0;
+  std::shared_ptr<const MapPlanes> final_planes;
 };
 
-PlaneRun run(const std::vector<std::string>& sets) {
+PlaneRun run(const std::vector<std::string>& sets, bool deterministic = true) {
   static sim::World world(sim::load_scenario(sim::resolve_scenario_path("static_room"),
                                              {"frames=" + std::to_string(kFrames)}));
   static sim::Renderer renderer(world);
   Settings s = Settings::load(testing::source_dir() + "/config/synthetic.yaml");
-  s.set("System.Deterministic", "1");
+  s.set("System.Deterministic", deterministic ? "1" : "0");
   for (const auto& kv : sets) s.set_assignment(kv);
   System slam(s);
   PlaneRun r;
@@ -47,6 +49,10 @@ PlaneRun run(const std::vector<std::string>& sets) {
   r.static_ids = slam.static_plane_point_ids();
   r.segmentations = slam.plane_timings().count();
   slam.shutdown();
+  if (!deterministic) {  // the final map, segmented on this thread after the planes thread stopped
+    r.requested = slam.plane_stats().requested;
+    r.final_planes = slam.segment_planes();
+  }
   r.trajectory = slam.camera_trajectory();
   return r;
 }
@@ -96,6 +102,17 @@ TEST(SystemPlanes, StaticPlanePointsReachTheMobileTracker) {
   ASSERT_EQ(off.trajectory.poses.size(), on.trajectory.poses.size());
   for (size_t i = 0; i < off.trajectory.poses.size(); ++i)
     ASSERT_EQ(off.trajectory.poses[i].matrix(), on.trajectory.poses[i].matrix()) << i;
+}
+
+// With mapping and planes on their own threads: requests are posted after map updates (how many
+// run depends on timing), tracking never waits, and the final map can be segmented after shutdown.
+TEST(SystemPlanes, PlanesThreadFollowsTheMap) {
+  const PlaneRun r = run({"Planes.Enabled=1"}, false);
+  EXPECT_GT(r.requested, 0u);
+  EXPECT_EQ(r.plane_frames, 0u);  // never on the calling thread
+  ASSERT_TRUE(r.final_planes);
+  EXPECT_GT(r.final_planes->n_points, 100u);
+  EXPECT_FALSE(r.final_planes->planes.empty());
 }
 
 }  // namespace
