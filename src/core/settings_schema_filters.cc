@@ -37,9 +37,9 @@ std::vector<KeySpec> schema_part_filters() {
              "depth noise"),
       number("Filters.FlowRigid.DepthNoise", K::Real, "1", 0, 100,
              "flow_rigid: scale of the depth noise model sigma(z) = 0.0012 + 0.0019 (z - 0.4)^2 m"),
-      number("Filters.FlowRigid.Refine", K::Bool, "1", 0, 1,
-             "flow_rigid: refine the predicted camera motion on the flow of the keypoints "
-             "outside dynamic boxes (robust, a few Gauss-Newton steps)"),
+      number("Filters.FlowRigid.Refine", K::Bool, "0", 0, 1,
+             "flow_rigid: 1: refine the predicted camera motion on the flow of the keypoints "
+             "outside dynamic boxes (robust Gauss-Newton); without a prediction it always does"),
       number(
           "Filters.Epipolar.ThresholdPx", K::Real, "1", 0, 1000,
           "epipolar: a tracked keypoint farther than this from its epipolar line is dynamic (px)"),

@@ -56,7 +56,8 @@ GeometricResult RigidFlowTest::run(const FilterInput& in) const {
   }
   // T maps this camera to the previous one.
   SE3 T = in.has_motion ? in.T_cur_prev.inverse() : SE3();
-  if (o_.rigid_refine) {
+  // Without a prediction (the first frames) the fit starts from identity.
+  if (o_.rigid_refine || !in.has_motion) {
     // Keypoints in dynamic boxes do not vote for the camera motion.
     std::vector<uint8_t> use(idx.size(), 1);
     for (const auto& d : in.seen->detections) {

@@ -184,9 +184,11 @@ TEST(KeypointFilter, FlowRigidHoldsUnderRotationWhereTheMedianFails) {
   int errors = 0;
   for (size_t i = 0; i < s.moving.size(); ++i) errors += v.is_static[i] != (s.moving[i] ? 0 : 1);
   EXPECT_EQ(errors, 0);
-  // Without refinement and without a prediction, the rotation's flow looks like motion.
+  // A wrong prediction (no motion) without refinement: the rotation's flow looks like motion.
   FilterOptions o;
   o.rigid_refine = false;
+  in.has_motion = true;
+  in.T_cur_prev = SE3();
   v = run_filter("flow_rigid", in, o);
   int marked = 0;
   for (uint8_t st : v.is_static) marked += st == 0;

@@ -81,7 +81,7 @@ struct FilterOptions {
   int bbox_threshold_px = 2;
   double flow_median_delta_px = 2;
   double rigid_threshold_px = 1.5, rigid_depth_sigmas = 3, rigid_depth_noise = 1;
-  bool rigid_refine = true;
+  bool rigid_refine = false;
   double epi_threshold_px = 1, epi_ransac_px = 0.7;
   int lk_window = 15, lk_levels = 2;
   double vote_fraction = 0.3;
