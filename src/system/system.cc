@@ -45,6 +45,14 @@ std::string vocabulary_path(const Settings& s) {
                   " and the shipped config/orb_vocabulary.msv); set Loop.Vocabulary"));
 }
 
+// Planes.*: the map frame is the first camera frame, so with neither Planes.Up nor Planes.UpHint
+// given, up is estimated near -y of that frame (a roughly level camera: x right, y down).
+MapPlaneOptions map_plane_options(const Settings& s) {
+  MapPlaneOptions o = MapPlaneOptions::from_settings(s);
+  if (o.plane.up.isZero() && o.plane.up_hint.isZero()) o.plane.up_hint = Eigen::Vector3f(0, -1, 0);
+  return o;
+}
+
 Vocabulary load_vocabulary(const Settings& s) {
   try {
     return Vocabulary::load(vocabulary_path(s));
@@ -103,8 +111,8 @@ struct System::Impl {
   std::vector<Record> records;
   bool shut_down = false;
   // Planes of the map (Planes.*) and the static structure the mobile-object tracker gets.
-  MapPlaneWorker planes{MapPlaneOptions::from_settings(settings),
-                        [this] { return snapshot_points(); }, !deterministic};
+  MapPlaneWorker planes{map_plane_options(settings), [this] { return snapshot_points(); },
+                        !deterministic};
   std::shared_ptr<const MapPlanes> planes_applied;  // the result the tracker has
   bool static_dirty = false;                        // set_static_structure() since
   StaticStructure user_static, applied_static;      // given; given + planes
