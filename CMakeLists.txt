@@ -17,6 +17,8 @@ option(MOTIONSLAM_BUILD_TESTS "Build the gtest suite and register it with ctest"
 option(MOTIONSLAM_BUILD_BENCHMARKS "Build the Google Benchmark programs in tests/bench" ON)
 option(MOTIONSLAM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(MOTIONSLAM_UNIT_TESTS_ONLY "Build only the tests labelled unit (the sanitizer run)" OFF)
+option(MOTIONSLAM_FAST_LINK "Link with gold (binutils) where the compiler accepts it: several times faster than the default linker on our ~150 executables" ON)
+option(MOTIONSLAM_TEST_PCH "Precompile the headers every test includes (gtest, Eigen, OpenCV core)" ON)
 set(MOTIONSLAM_SKIP_DIRS "" CACHE STRING
   "Developers only: folder names (e.g. plane;control) skipped in src/, apps/ and tests/ while someone else has them half-written")
 
@@ -28,6 +30,14 @@ include(MotionslamLcmTypes)
 
 set(MOTIONSLAM_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH
     "Shared data and models (tests that need it skip when it is absent)")
+
+if(MOTIONSLAM_FAST_LINK)
+  include(CheckLinkerFlag)
+  check_linker_flag(CXX "-fuse-ld=gold" MOTIONSLAM_LINKER_HAS_GOLD)
+  if(MOTIONSLAM_LINKER_HAS_GOLD)
+    add_link_options(-fuse-ld=gold)
+  endif()
+endif()
 
 motionslam_lcm_types(lcmtypes)
 add_subdirectory(src)

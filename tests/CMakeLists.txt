@@ -18,6 +18,12 @@ function(motionslam_add_test module name)
   add_executable(${target} ${CMAKE_CURRENT_SOURCE_DIR}/${name}_test.cc)
   target_link_libraries(${target} PRIVATE ${T_LIBS} motionslam_test_support GTest::gtest_main)
   target_compile_options(${target} PRIVATE ${MOTIONSLAM_WARNINGS})
+  if(TARGET motionslam_test_pch)
+    # -pthread everywhere: LCM's pkg-config flags add it (it defines _REENTRANT), and a precompiled
+    # header is only used where the defines match.
+    target_compile_options(${target} PRIVATE -pthread)
+    target_precompile_headers(${target} REUSE_FROM motionslam_test_pch)
+  endif()
   set_target_properties(${target} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
   add_test(NAME ${module}/${name} COMMAND ${target})
   set_tests_properties(${module}/${name} PROPERTIES LABELS ${T_LABEL} TIMEOUT ${T_TIMEOUT}
@@ -30,6 +36,16 @@ target_link_libraries(motionslam_test_support PUBLIC GTest::gtest motionslam::co
 target_compile_definitions(motionslam_test_support PRIVATE
   MOTIONSLAM_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}" MOTIONSLAM_TEST_BINARY_DIR="${PROJECT_BINARY_DIR}"
   MOTIONSLAM_TEST_SHARED_DIR="${MOTIONSLAM_SHARED_DIR}")
+
+# The headers nearly every test includes, parsed once (a third of a test's compile time). The
+# owner is an executable so that its flags (-fPIE, warnings, defines) are exactly the tests'; a
+# test whose flags differ (e.g. PCL's defines) silently parses the headers itself.
+if(MOTIONSLAM_TEST_PCH)
+  add_executable(motionslam_test_pch support/pch_main.cc)
+  target_link_libraries(motionslam_test_pch PRIVATE motionslam_test_support GTest::gtest_main)
+  target_compile_options(motionslam_test_pch PRIVATE ${MOTIONSLAM_WARNINGS} -pthread)
+  target_precompile_headers(motionslam_test_pch PRIVATE support/test_pch.h)
+endif()
 
 file(GLOB test_dirs LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*)
 foreach(dir ${test_dirs})
