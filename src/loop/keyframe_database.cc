@@ -85,10 +85,11 @@ std::map<uint64_t, int> KeyFrameDatabase::common_words(const BowVector& bow, Ski
 
 std::vector<KeyFramePtr> KeyFrameDatabase::rank(const BowVector& bow,
                                                 const std::map<uint64_t, int>& common,
-                                                double min_score, size_t max_out) const {
+                                                double min_score, size_t max_out,
+                                                double common_ratio, double group_ratio) const {
   int max_common = 0;
   for (const auto& [id, n] : common) max_common = std::max(max_common, n);
-  const int min_common = static_cast<int>(0.8 * max_common);
+  const int min_common = static_cast<int>(common_ratio * max_common);
   std::map<uint64_t, double> score;
   for (const auto& [id, n] : common) {
     if (n <= min_common) continue;
@@ -121,7 +122,7 @@ std::vector<KeyFramePtr> KeyFrameDatabase::rank(const BowVector& bow,
   std::vector<KeyFramePtr> out;
   std::set<uint64_t> taken;
   for (const Group& g : groups) {
-    if (g.acc < 0.75 * best_acc) break;
+    if (g.acc < group_ratio * best_acc) break;
     if (!taken.insert(g.best).second) continue;
     out.push_back(entries_.at(g.best).kf);
     if (out.size() >= max_out) break;
@@ -137,14 +138,16 @@ std::vector<KeyFramePtr> KeyFrameDatabase::loop_candidates(const KeyFrame& kf,
   std::lock_guard<std::mutex> lk(mutex_);
   const auto common =
       common_words(bow, [&](const KeyFrame& k) { return excluded.count(k.id()) != 0; });
-  return rank(bow, common, min_score, SIZE_MAX);
+  return rank(bow, common, min_score, SIZE_MAX, 0.8, 0.75);
 }
 
 std::vector<KeyFramePtr> KeyFrameDatabase::relocalization_candidates(const BowVector& bow,
                                                                      size_t max_candidates) const {
   std::lock_guard<std::mutex> lk(mutex_);
   const auto common = common_words(bow, [](const KeyFrame&) { return false; });
-  return rank(bow, common, 0.0, max_candidates);
+  // Wider than for loops: the tracker checks every candidate geometrically, and a lost camera
+  // may see a place that only part of one keyframe shows.
+  return rank(bow, common, 0.0, max_candidates, 0.5, 0.0);
 }
 
 }  // namespace motionslam

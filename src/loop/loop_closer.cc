@@ -206,8 +206,8 @@ void LoopCloser::process(const KeyFramePtr& kf) {
     if (kf->is_bad()) return;
     if (opt_.enabled) cands = detect(kf, bow);
     db_.add(kf, bow);
+    db_.purge_bad();  // under the map's lock: culling writes the flags it reads
   }
-  db_.purge_bad();
   for (const KeyFramePtr& cand : cands) {
     Match m;
     bool ok;

@@ -105,7 +105,9 @@ class MapFile : public ::testing::Test {
     Map m;
     LoopEdges e;
     const std::string err = error_of([&] { load_map_file(p, m, camera(), e); });
-    if (!err.empty()) EXPECT_TRUE(m.keyframes().empty() && m.points().empty());
+    if (!err.empty()) {
+      EXPECT_TRUE(m.keyframes().empty() && m.points().empty());
+    }
     return err;
   }
   TestMap m_;
@@ -134,7 +136,9 @@ TEST_F(MapFile, RoundTripIsExact) {
       EXPECT_EQ(o->is_static(i), kf->is_static(i));
       EXPECT_EQ(o->keypoints()[i].pt, kf->keypoints()[i].pt);
       EXPECT_EQ(!!o->map_point(i), !!kf->map_point(i));
-      if (kf->map_point(i)) EXPECT_EQ(o->map_point(i)->id(), kf->map_point(i)->id());
+      if (kf->map_point(i)) {
+        EXPECT_EQ(o->map_point(i)->id(), kf->map_point(i)->id());
+      }
     }
     EXPECT_EQ(o->best_covisibles(-1).size(), kf->best_covisibles(-1).size());
     for (KeyFrame* n : kf->best_covisibles(-1)) EXPECT_EQ(o->weight(loaded.keyframe(n->id()).get()), kf->weight(n));

@@ -43,7 +43,8 @@ class KeyFrameDatabase {
   /// covisibility group, by decreasing accumulated score.
   std::vector<KeyFramePtr> loop_candidates(const KeyFrame& kf, const BowVector& bow,
                                            double min_score) const;
-  /// Relocalisation candidates for a frame's vector (no exclusion, no minimum score); at most
+  /// Relocalisation candidates for a frame's vector (no exclusion, no minimum score; keyframes
+  /// sharing at least half the best count of common words, every group kept); at most
   /// `max_candidates`, by decreasing accumulated score.
   std::vector<KeyFramePtr> relocalization_candidates(const BowVector& bow,
                                                      size_t max_candidates = 20) const;
@@ -57,7 +58,8 @@ class KeyFrameDatabase {
   template <typename Skip>
   std::map<uint64_t, int> common_words(const BowVector& bow, Skip skip) const;
   std::vector<KeyFramePtr> rank(const BowVector& bow, const std::map<uint64_t, int>& common,
-                                double min_score, size_t max_out) const;
+                                double min_score, size_t max_out, double common_ratio,
+                                double group_ratio) const;
 
   const Vocabulary& voc_;
   mutable std::mutex mutex_;
