@@ -89,5 +89,6 @@ int run(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  return motionslam::run_main("train_vocabulary", [&] { return run(argc, argv); }, 2);
+  return motionslam::run_main(
+      "train_vocabulary", [&] { return run(argc, argv); }, 2);
 }

@@ -10,7 +10,13 @@ std::vector<KeySpec> schema_part_loop() {
   return {
       number("System.LoopClosing", K::Bool, "1", 0, 1,
              "1: detect and close loops (the keyframe database serves relocalisation either way)"),
-      KeySpec{"Loop.Vocabulary", K::String, "", false, 0, 0, {},
+      KeySpec{"Loop.Vocabulary",
+              K::String,
+              "",
+              false,
+              0,
+              0,
+              {},
               "ORB vocabulary file (apps/train_vocabulary); relative paths from the settings "
               "file's folder; empty: orb_vocabulary.msv next to the settings file, else the "
               "one shipped in config/"},
@@ -20,8 +26,7 @@ std::vector<KeySpec> schema_part_loop() {
              "keyframes in the map, and since the last loop, before a loop is searched"),
       number("Loop.RansacIterations", K::Int, "300", 1, 100000,
              "3D-3D RANSAC iterations of the loop verification"),
-      number("Loop.MinInliers", K::Int, "20", 3, 100000,
-             "RANSAC inliers a loop candidate needs"),
+      number("Loop.MinInliers", K::Int, "20", 3, 100000, "RANSAC inliers a loop candidate needs"),
       number("Loop.MinMatches", K::Int, "40", 3, 100000,
              "pose inliers after the projection search that accept a loop"),
       number("Loop.CovisibilityEdges", K::Int, "100", 1, 100000,

@@ -130,8 +130,7 @@ std::vector<KeyFramePtr> KeyFrameDatabase::rank(const BowVector& bow,
   return out;
 }
 
-std::vector<KeyFramePtr> KeyFrameDatabase::loop_candidates(const KeyFrame& kf,
-                                                           const BowVector& bow,
+std::vector<KeyFramePtr> KeyFrameDatabase::loop_candidates(const KeyFrame& kf, const BowVector& bow,
                                                            double min_score) const {
   std::set<uint64_t> excluded = {kf.id()};
   for (KeyFrame* n : kf.best_covisibles(-1)) excluded.insert(n->id());

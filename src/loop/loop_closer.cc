@@ -28,12 +28,12 @@ std::string loops_json(const LoopStats& s) {
     const LoopEvent& e = s.loops[i];
     o += cat(i ? "," : "", "\n    {\"frame\": ", e.kf_frame_id, ", \"keyframe\": ", e.kf_id,
              ", \"loop_frame\": ", e.loop_frame_id, ", \"loop_keyframe\": ", e.loop_kf_id,
-             ", \"timestamp\": ", format_number(e.timestamp), ", \"ransac_inliers\": ",
-             e.ransac_inliers, ", \"matches\": ", e.matches, ", \"correction_m\": ",
-             format_number(e.correction_m), ", \"correction_deg\": ",
-             format_number(e.correction_deg), ", \"pose_graph_cost\": [",
-             format_number(e.pose_graph_initial_cost), ", ",
-             format_number(e.pose_graph_final_cost), "]}");
+             ", \"timestamp\": ", format_number(e.timestamp),
+             ", \"ransac_inliers\": ", e.ransac_inliers, ", \"matches\": ", e.matches,
+             ", \"correction_m\": ", format_number(e.correction_m),
+             ", \"correction_deg\": ", format_number(e.correction_deg), ", \"pose_graph_cost\": [",
+             format_number(e.pose_graph_initial_cost), ", ", format_number(e.pose_graph_final_cost),
+             "]}");
   }
   return o + (s.loops.empty() ? "]\n}\n" : "\n  ]\n}\n");
 }
@@ -289,13 +289,14 @@ std::vector<KeyFramePtr> LoopCloser::detect(const KeyFramePtr& kf, const BowVect
 bool LoopCloser::verify(const KeyFramePtr& kf, const KeyFramePtr& cand, Match& m) const {
   // Descriptor matches between the keyframe's and the candidate's map points.
   std::vector<uint8_t> qmask(kf->size()), tmask(cand->size());
-  for (size_t i = 0; i < kf->size(); ++i) qmask[i] = kf->is_static(i) && good_point(kf->map_point(i));
+  for (size_t i = 0; i < kf->size(); ++i)
+    qmask[i] = kf->is_static(i) && good_point(kf->map_point(i));
   for (size_t i = 0; i < cand->size(); ++i) tmask[i] = good_point(cand->map_point(i));
   DescriptorMatchOptions mo;
   mo.ratio = 0.75f;
-  const ProjectionMatchResult r = match_descriptors(kf->descriptors(), kf->keypoints(), &qmask,
-                                                    cand->descriptors(), cand->keypoints(), &tmask,
-                                                    mo);
+  const ProjectionMatchResult r =
+      match_descriptors(kf->descriptors(), kf->keypoints(), &qmask, cand->descriptors(),
+                        cand->keypoints(), &tmask, mo);
   std::vector<int> qi, ti;
   std::vector<Vec3> pa, pb;  // the same point in the keyframe's and the candidate's camera
   for (size_t i = 0; i < kf->size(); ++i) {
@@ -398,8 +399,8 @@ bool LoopCloser::verify(const KeyFramePtr& kf, const KeyFramePtr& cand, Match& m
   ProjectionMatchOptions po;
   po.max_distance = kOrbThLow;
   po.ratio = 0.75f;
-  const ProjectionMatchResult pm = match_by_projection(q, kf->grid(), kf->keypoints(),
-                                                       kf->descriptors(), kf->scales(), po, &usable);
+  const ProjectionMatchResult pm = match_by_projection(
+      q, kf->grid(), kf->keypoints(), kf->descriptors(), kf->scales(), po, &usable);
   for (size_t j = 0; j < qp.size(); ++j)
     if (pm.keypoint[j] >= 0) add_obs(pm.keypoint[j], qp[j]);
   pr = optimize_pose(pr.T_cw, obs, kf->camera());
@@ -423,8 +424,7 @@ void LoopCloser::correct(const KeyFramePtr& kf, Match& m) {
     correcting_ = true;  // under the lock: no keyframe is created after this
   }
   // Local mapping finishes what it has (nothing new arrives) and stays idle.
-  while (mapper_idle_ && !mapper_idle_())
-    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  while (mapper_idle_ && !mapper_idle_()) std::this_thread::sleep_for(std::chrono::milliseconds(1));
 
   PoseGraph graph;
   std::vector<KeyFramePtr> nodes;
@@ -503,9 +503,8 @@ void LoopCloser::correct(const KeyFramePtr& kf, Match& m) {
       po.max_distance = kOrbThLow;
       po.ratio = 0.8f;
       po.check_orientation = false;
-      const ProjectionMatchResult pm =
-          match_by_projection(q, c->grid(), c->keypoints(), c->descriptors(), c->scales(), po,
-                              &usable);
+      const ProjectionMatchResult pm = match_by_projection(
+          q, c->grid(), c->keypoints(), c->descriptors(), c->scales(), po, &usable);
       for (size_t j = 0; j < qp.size(); ++j) {
         const int k = pm.keypoint[j];
         if (k < 0) continue;
@@ -580,7 +579,8 @@ void LoopCloser::correct(const KeyFramePtr& kf, Match& m) {
       const SE3 Ti = measured(k);
       if (KeyFrame* p = k->parent()) {
         auto ip = index.find(p->id());
-        if (ip != index.end()) add_edge(static_cast<int>(i), ip->second, Ti * measured(p).inverse());
+        if (ip != index.end())
+          add_edge(static_cast<int>(i), ip->second, Ti * measured(p).inverse());
       }
       for (KeyFrame* n : k->covisibles_with_weight(opt_.covisibility_edges)) {
         auto in = index.find(n->id());

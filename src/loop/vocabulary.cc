@@ -35,8 +35,8 @@ void majority(const std::vector<Desc>& ds, uint8_t out[32]) {
 }
 
 // k-majority clustering of `ds` into at most k groups (k-means++ seeding, Hamming distance).
-std::vector<std::vector<Desc>> cluster(const std::vector<Desc>& ds, int k, int iterations,
-                                       Rng& rng, std::vector<std::array<uint8_t, 32>>& centres) {
+std::vector<std::vector<Desc>> cluster(const std::vector<Desc>& ds, int k, int iterations, Rng& rng,
+                                       std::vector<std::array<uint8_t, 32>>& centres) {
   centres.clear();
   if (static_cast<int>(ds.size()) <= k) {
     std::vector<std::vector<Desc>> groups;
@@ -152,8 +152,8 @@ Vocabulary Vocabulary::train(const std::vector<cv::Mat>& images,
       Node n;
       std::memcpy(n.desc, centres[g].data(), 32);
       v.nodes_.push_back(n);
-      queue.push_back({static_cast<uint32_t>(v.nodes_.size() - 1), w.level + 1,
-                       std::move(groups[g])});
+      queue.push_back(
+          {static_cast<uint32_t>(v.nodes_.size() - 1), w.level + 1, std::move(groups[g])});
     }
   }
   v.index_words();
@@ -170,8 +170,9 @@ Vocabulary Vocabulary::train(const std::vector<cv::Mat>& images,
   }
   for (size_t w = 0; w < v.words_.size(); ++w)
     v.nodes_[v.words_[w]].weight =
-        n_images[w] > 0 ? static_cast<float>(std::log(static_cast<double>(n_nonempty) / n_images[w]))
-                        : static_cast<float>(std::log(static_cast<double>(n_nonempty)));
+        n_images[w] > 0
+            ? static_cast<float>(std::log(static_cast<double>(n_nonempty) / n_images[w]))
+            : static_cast<float>(std::log(static_cast<double>(n_nonempty)));
   return v;
 }
 
@@ -200,7 +201,8 @@ uint32_t Vocabulary::word(const uint8_t* d) const {
   return word_of_node_[n];
 }
 
-BowVector Vocabulary::transform(const cv::Mat& descriptors, const std::vector<uint8_t>* mask) const {
+BowVector Vocabulary::transform(const cv::Mat& descriptors,
+                                const std::vector<uint8_t>* mask) const {
   BowVector out;
   if (nodes_.empty() || descriptors.empty()) return out;
   std::map<uint32_t, float> acc;
@@ -267,7 +269,8 @@ Vocabulary Vocabulary::load(const std::string& path) {
     throw fail("has the wrong magic (not a motionslam vocabulary)");
   auto get32 = [&](size_t off) {
     uint32_t v = 0;
-    for (int b = 0; b < 4; ++b) v |= static_cast<uint32_t>(static_cast<uint8_t>(bytes[off + b])) << (8 * b);
+    for (int b = 0; b < 4; ++b)
+      v |= static_cast<uint32_t>(static_cast<uint8_t>(bytes[off + b])) << (8 * b);
     return v;
   };
   const uint32_t version = get32(8);
@@ -294,15 +297,16 @@ Vocabulary Vocabulary::load(const std::string& path) {
     std::memcpy(n.desc, bytes.data() + off + 12, 32);
     if (!std::isfinite(n.weight)) throw fail(cat("node ", i, " has a non-finite weight"));
     if (n.n_children > branching ||
-        (n.n_children > 0 && (n.first_child <= i ||
-                              static_cast<uint64_t>(n.first_child) + n.n_children > n_nodes)))
+        (n.n_children > 0 &&
+         (n.first_child <= i || static_cast<uint64_t>(n.first_child) + n.n_children > n_nodes)))
       throw fail(cat("node ", i, " has invalid children (corrupt)"));
   }
   // Each node but the root is the child of exactly one node, and depth is bounded (children
   // always have larger indices, so the descent terminates).
   std::vector<uint8_t> parented(n_nodes, 0);
   for (uint32_t i = 0; i < n_nodes; ++i)
-    for (uint32_t c = v.nodes_[i].first_child; c < v.nodes_[i].first_child + v.nodes_[i].n_children; ++c) {
+    for (uint32_t c = v.nodes_[i].first_child; c < v.nodes_[i].first_child + v.nodes_[i].n_children;
+         ++c) {
       if (parented[c]) throw fail(cat("node ", c, " has two parents (corrupt)"));
       parented[c] = 1;
     }

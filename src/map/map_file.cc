@@ -220,8 +220,8 @@ struct MapFileAccess {
                         " cx ", c[2], " cy ", c[3], " bf ", c[9], "; the settings say fx ", cam.fx,
                         " fy ", cam.fy, " cx ", cam.cx, " cy ", cam.cy, " bf ", cam.bf, ")"));
     if (width != cam.width || height != cam.height)
-      throw Error(cat(path, ": the map was made for ", width, "x", height, " images; the settings say ",
-                      cam.width, "x", cam.height));
+      throw Error(cat(path, ": the map was made for ", width, "x", height,
+                      " images; the settings say ", cam.width, "x", cam.height));
     const uint64_t next_kf = r.get<uint64_t>(), next_pt = r.get<uint64_t>();
     const uint64_t origin = r.get<uint64_t>();
 
@@ -266,7 +266,8 @@ struct MapFileAccess {
         if (wgt <= 0) r.fail("has a covisibility weight <= 0");
       }
       k.parent = r.get<uint64_t>();
-      k.root = r.get<uint8_t>(), k.not_erase = r.get<uint8_t>(), k.first_connection = r.get<uint8_t>();
+      k.root = r.get<uint8_t>(), k.not_erase = r.get<uint8_t>(),
+      k.first_connection = r.get<uint8_t>();
     }
     // Points.
     std::vector<PointRecord> pts(r.count(8 * 3 + 48 + 1 + 32 + 4 + 8 + 8 + 8, "map points"));
@@ -331,7 +332,8 @@ struct MapFileAccess {
         const PointRecord& p = pts[pt_index[k.point_ids[i]]];
         bool found = false;
         for (const auto& [id, kp] : p.obs) found |= id == k.id && kp == i;
-        if (!found) r.fail(cat("keyframe ", k.id, " sees map point ", p.id, " that lacks the observation"));
+        if (!found)
+          r.fail(cat("keyframe ", k.id, " sees map point ", p.id, " that lacks the observation"));
       }
 
     // Everything is consistent: build the objects.

@@ -141,7 +141,8 @@ TEST_F(MapFile, RoundTripIsExact) {
       }
     }
     EXPECT_EQ(o->best_covisibles(-1).size(), kf->best_covisibles(-1).size());
-    for (KeyFrame* n : kf->best_covisibles(-1)) EXPECT_EQ(o->weight(loaded.keyframe(n->id()).get()), kf->weight(n));
+    for (KeyFrame* n : kf->best_covisibles(-1))
+      EXPECT_EQ(o->weight(loaded.keyframe(n->id()).get()), kf->weight(n));
     EXPECT_EQ(o->parent() ? o->parent()->id() : 99u, kf->parent() ? kf->parent()->id() : 99u);
     EXPECT_EQ(o->in_area(320, 240, 30), kf->in_area(320, 240, 30));
   }
@@ -161,9 +162,9 @@ TEST_F(MapFile, RoundTripIsExact) {
 TEST_F(MapFile, BadFilesAreClearErrors) {
   Map m;
   LoopEdges e;
-  EXPECT_NE(error_of([&] { load_map_file(dir_ + "/missing.msmap", m, camera(), e); })
-                .find("cannot open"),
-            std::string::npos);
+  EXPECT_NE(
+      error_of([&] { load_map_file(dir_ + "/missing.msmap", m, camera(), e); }).find("cannot open"),
+      std::string::npos);
   std::string b = bytes_;
   b[1] = 'X';
   EXPECT_NE(load_bytes(b).find("wrong magic"), std::string::npos);

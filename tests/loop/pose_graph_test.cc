@@ -16,9 +16,9 @@ namespace {
 // Camera i on a circle of radius 2 m, looking outward (T_cw).
 SE3 truth(int i, int n) {
   const double a = 2 * M_PI * i / n;
-  const Mat3 R_wc = (Eigen::AngleAxisd(a, Vec3::UnitZ()) *
-                     Eigen::AngleAxisd(-M_PI / 2, Vec3::UnitX()))
-                        .toRotationMatrix();
+  const Mat3 R_wc =
+      (Eigen::AngleAxisd(a, Vec3::UnitZ()) * Eigen::AngleAxisd(-M_PI / 2, Vec3::UnitX()))
+          .toRotationMatrix();
   const SE3 T_wc(R_wc, Vec3(2 * std::cos(a), 2 * std::sin(a), 1.0));
   return T_wc.inverse();
 }
@@ -38,7 +38,8 @@ TEST(PoseGraph, LoopEdgeRemovesDrift) {
     g.nodes.push_back({est, i == 0});
   }
   const double drift_before =
-      (g.nodes[n - 1].T_cw.inverse().translation() - truth(n - 1, n).inverse().translation()).norm();
+      (g.nodes[n - 1].T_cw.inverse().translation() - truth(n - 1, n).inverse().translation())
+          .norm();
   EXPECT_GT(drift_before, 0.2);
   g.edges.push_back({n - 1, 0, truth(n - 1, n) * truth(0, n).inverse(), 1.0});  // the loop
   const PoseGraphResult r = optimize_pose_graph(g);
@@ -46,9 +47,9 @@ TEST(PoseGraph, LoopEdgeRemovesDrift) {
   EXPECT_LT(r.final_cost, r.initial_cost);
   double worst = 0;
   for (int i = 0; i < n; ++i)
-    worst = std::max(worst, (g.nodes[i].T_cw.inverse().translation() -
-                             truth(i, n).inverse().translation())
-                                .norm());
+    worst = std::max(
+        worst,
+        (g.nodes[i].T_cw.inverse().translation() - truth(i, n).inverse().translation()).norm());
   EXPECT_LT(worst, 1e-4);
   EXPECT_LT((g.nodes[0].T_cw.translation() - truth(0, n).translation()).norm(), 1e-12);
 }

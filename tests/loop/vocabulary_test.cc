@@ -48,7 +48,8 @@ Vocabulary small_vocabulary(const Synthetic& s) {
   std::vector<cv::Mat> images;
   for (int i = 0; i < 20; ++i) {
     std::vector<int> which;
-    for (int c = 0; c < 8; ++c) which.push_back((i * 3 + c * 5) % static_cast<int>(s.centres.size()));
+    for (int c = 0; c < 8; ++c)
+      which.push_back((i * 3 + c * 5) % static_cast<int>(s.centres.size()));
     images.push_back(s.image(which, 5, 100 + i));
   }
   VocabularyTrainOptions o;

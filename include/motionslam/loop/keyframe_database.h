@@ -8,7 +8,8 @@
 /// covisible keyframes so that a place seen by several keyframes wins over one lucky match.
 ///
 /// Thread safety: the index has its own mutex; the queries read the keyframes' covisibility,
-/// so their caller holds the map's mutex. Culled (bad) keyframes are skipped; purge_bad() drops them.
+/// so their caller holds the map's mutex. Culled (bad) keyframes are skipped; purge_bad() drops
+/// them.
 
 #include <cstdint>
 #include <map>

@@ -37,12 +37,12 @@ namespace motionslam {
 class Settings;
 
 struct LoopOptions {
-  bool enabled = true;          ///< System.LoopClosing (the database is kept either way)
-  int consistency = 3;          ///< Loop.Consistency: consecutive keyframes agreeing on a place
-  int min_keyframes = 10;       ///< Loop.MinKeyFrames: map size, and keyframes since the last loop
-  int ransac_iterations = 300;  ///< Loop.RansacIterations
-  int min_inliers = 20;         ///< Loop.MinInliers: 3D-3D RANSAC inliers
-  int min_matches = 40;         ///< Loop.MinMatches: inliers after the projection search
+  bool enabled = true;           ///< System.LoopClosing (the database is kept either way)
+  int consistency = 3;           ///< Loop.Consistency: consecutive keyframes agreeing on a place
+  int min_keyframes = 10;        ///< Loop.MinKeyFrames: map size, and keyframes since the last loop
+  int ransac_iterations = 300;   ///< Loop.RansacIterations
+  int min_inliers = 20;          ///< Loop.MinInliers: 3D-3D RANSAC inliers
+  int min_matches = 40;          ///< Loop.MinMatches: inliers after the projection search
   int covisibility_edges = 100;  ///< Loop.CovisibilityEdges: essential-graph weight threshold
   int pose_graph_iterations = 20;
   uint64_t seed = 0;  ///< System.Seed
@@ -52,9 +52,9 @@ struct LoopOptions {
 
 /// One closed loop.
 struct LoopEvent {
-  uint64_t kf_id = 0, kf_frame_id = 0;      ///< the keyframe that closed it
+  uint64_t kf_id = 0, kf_frame_id = 0;         ///< the keyframe that closed it
   uint64_t loop_kf_id = 0, loop_frame_id = 0;  ///< the earlier keyframe it matched
-  double timestamp = 0;                      ///< of the closing keyframe (s)
+  double timestamp = 0;                        ///< of the closing keyframe (s)
   int ransac_inliers = 0, matches = 0;
   double correction_m = 0;    ///< how far the closing keyframe moved (m)
   double correction_deg = 0;  ///< and turned (deg)
@@ -62,9 +62,9 @@ struct LoopEvent {
 };
 
 struct LoopStats {
-  size_t keyframes = 0;       ///< processed
-  size_t candidates = 0;      ///< consistent candidates verified
-  size_t rejected = 0;        ///< of those, rejected by geometry
+  size_t keyframes = 0;   ///< processed
+  size_t candidates = 0;  ///< consistent candidates verified
+  size_t rejected = 0;    ///< of those, rejected by geometry
   std::vector<LoopEvent> loops;
 };
 
@@ -111,8 +111,8 @@ class LoopCloser {
   /// What geometric verification found (exposed for tests).
   struct Match {
     KeyFramePtr loop_kf;
-    SE3 T_cw;                        ///< corrected world-to-camera pose of the keyframe
-    std::vector<MapPointPtr> points;  ///< per keypoint of the keyframe: loop point or null
+    SE3 T_cw;                              ///< corrected world-to-camera pose of the keyframe
+    std::vector<MapPointPtr> points;       ///< per keypoint of the keyframe: loop point or null
     std::vector<MapPointPtr> loop_points;  ///< the candidate's and its neighbours' points
     int ransac_inliers = 0, matches = 0;
   };

@@ -72,7 +72,7 @@ class Vocabulary {
 
   int branching_ = 0, depth_ = 0;
   std::vector<Node> nodes_;
-  std::vector<uint32_t> words_;      // word id -> node index
+  std::vector<uint32_t> words_;         // word id -> node index
   std::vector<uint32_t> word_of_node_;  // node index -> word id (leaves)
 };
 
