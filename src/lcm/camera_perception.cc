@@ -97,7 +97,9 @@ motionslam_lcm::rgbd_frame_t CameraPerception::render(const control::MbotSim& si
     f.depth_encoding = motionslam_lcm::rgbd_frame_t::DEPTH_PNG16;
     std::vector<uchar> c, d;
     cv::imencode(".jpg", m.frame.color, c, {cv::IMWRITE_JPEG_QUALITY, m.o.jpeg_quality});
-    cv::imencode(".png", m.frame.depth, d, {cv::IMWRITE_PNG_COMPRESSION, 1});
+    // OpenCV's speed path (SUB filter, zlib level 1, RLE), as camera_driver's encoder.
+    cv::imencode(".png", m.frame.depth, d,
+                 {cv::IMWRITE_PNG_STRATEGY, cv::IMWRITE_PNG_STRATEGY_RLE});
     f.color.assign(c.begin(), c.end());
     f.depth.assign(d.begin(), d.end());
   } else {
@@ -121,7 +123,9 @@ motionslam_lcm::rgbd_frame_t CameraPerception::render(const control::MbotSim& si
 
 MbotSimNode::PerceptionHook CameraPerception::hook() {
   return [this](MbotSimNode& node, const control::MbotSim& sim) {
-    node.publish_message(channels::kRgbdFrame, render(sim, node.stamp()));
+    // The capture time on the simulation's clock: with a machine that cannot render in real
+    // time, wall-clock stamps would make the world seem to move at a varying speed.
+    node.publish_message(channels::kRgbdFrame, render(sim, node.sim_stamp()));
   };
 }
 

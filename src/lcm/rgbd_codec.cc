@@ -50,15 +50,22 @@ void encode_images(const cv::Mat& color, const cv::Mat& depth, const RgbdEncodin
     f.color.assign(c.data, c.data + c.total() * c.elemSize());
   }
   if (f.depth_encoding == rgbd_frame_t::DEPTH_PNG16) {
-    if (depth_png && !depth_png->empty()) {
+    if (e.pass_depth_png && depth_png && !depth_png->empty()) {
       f.depth = *depth_png;
     } else {
-      // Huffman only: the same size as the default strategy on noisy depth, ~1.5x faster.
+      // Level 1 is OpenCV's speed path, taken only when no IMWRITE_PNG_COMPRESSION is given:
+      // the SUB row filter (one add per byte to undo) and zlib level 1 with run-length matches.
+      // An explicit level brings libpng's adaptive filters (Paeth: the slowest to undo). On a TUM
+      // depth frame (loaded machine) this decodes in 16 ms against 27 ms for level 1 + Huffman
+      // only (the previous choice) at 75 KB against 110 KB; on the noisy synthetic depth both
+      // are ~450 KB and decode alike. Encoding is 2-3x faster too.
+      const std::vector<int> params =
+          e.png_level == 1
+              ? std::vector<int>{cv::IMWRITE_PNG_STRATEGY, cv::IMWRITE_PNG_STRATEGY_RLE}
+              : std::vector<int>{cv::IMWRITE_PNG_COMPRESSION, e.png_level, cv::IMWRITE_PNG_STRATEGY,
+                                 cv::IMWRITE_PNG_STRATEGY_RLE};
       std::vector<uchar> d;
-      if (!cv::imencode(".png", depth, d,
-                        {cv::IMWRITE_PNG_COMPRESSION, e.png_level, cv::IMWRITE_PNG_STRATEGY,
-                         cv::IMWRITE_PNG_STRATEGY_HUFFMAN_ONLY}))
-        throw Error("RGBD_FRAME: PNG encoding failed");
+      if (!cv::imencode(".png", depth, d, params)) throw Error("RGBD_FRAME: PNG encoding failed");
       f.depth.assign(d.begin(), d.end());
     }
   } else {

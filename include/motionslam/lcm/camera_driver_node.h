@@ -34,8 +34,8 @@ struct CameraFrame {
   double t_color_s = 0;      ///< colour capture time (s, source clock)
   double t_depth_s = 0;      ///< depth capture time (s, same clock)
   int64_t depth_index = -1;  ///< device frame number of the depth image; -1 when unknown
-  /// The depth image already encoded as PNG-16 (a sequence's file), sent as is when compressing;
-  /// empty: encoded here.
+  /// The depth image already encoded as PNG-16 (a sequence's file), sent as is when compressing
+  /// with RgbdEncoding::pass_depth_png; empty or without it: encoded here.
   std::vector<uint8_t> depth_png;
 };
 

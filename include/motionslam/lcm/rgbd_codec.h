@@ -22,13 +22,18 @@ struct RgbdEncoding {
   bool raw_depth = false;
   int jpeg_quality = 90;  ///< [1, 100]
   int png_level = 1;      ///< zlib level of the depth PNG, [0, 9] (1: fast)
+  /// Send a source's own depth PNG (a sequence's file) as is instead of encoding the depth here.
+  /// Off by default: files written with an explicit zlib level carry libpng's adaptive (Paeth)
+  /// row filters, which take longer to undo in slam_node than the SUB filter used here.
+  bool pass_depth_png = false;
   /// Throws Error for a value out of range.
   void validate() const;
 };
 
 /// Fills size, encodings and image bytes of `f` from `color` (CV_8UC3, BGR) and `depth`
-/// (CV_16UC1, same size). `depth_png`, when given and compressing, is `depth` already encoded as
-/// PNG-16 and sent as is. Throws Error for wrong types or sizes, or when encoding fails.
+/// (CV_16UC1, same size). `depth_png`, when given, compressing and `e.pass_depth_png`, is `depth`
+/// already encoded as PNG-16 and sent as is. Throws Error for wrong types or sizes, or when
+/// encoding fails.
 void encode_images(const cv::Mat& color, const cv::Mat& depth, const RgbdEncoding& e,
                    motionslam_lcm::rgbd_frame_t& f,
                    const std::vector<uint8_t>* depth_png = nullptr);
