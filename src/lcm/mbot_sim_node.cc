@@ -1,6 +1,7 @@
 // Copyright (c) 2026, the motionslam developers. BSD-3-Clause.
 #include "motionslam/lcm/mbot_sim_node.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -92,22 +93,45 @@ void MbotSimNode::advance(double sim_seconds) {
   while (sim_.time() + 0.5 * dt_ < end) step_once();
 }
 
+int64_t MbotSimNode::sim_stamp() {
+  if (!stamp_epoch_set_) {
+    stamp_epoch_ = stamp() - static_cast<int64_t>(std::llround(sim_.time() / o_.speed * 1e6));
+    stamp_epoch_set_ = true;
+  }
+  return stamp_epoch_ + static_cast<int64_t>(std::llround(sim_.time() / o_.speed * 1e6));
+}
+
 void MbotSimNode::tick(int64_t now_utime) {
   if (!started_) {
     clock_start_ = now_utime;
     started_ = true;
+    sim_stamp();  // the epoch: now, at the simulated time the clock starts from
   }
   const double want = (now_utime - clock_start_) * 1e-6 * o_.speed;
   // At most one simulated second per tick: a stalled process does not run away afterwards.
-  const double end = std::min(want, sim_.time() + 1.0);
+  const double end = std::min({want, sim_.time() + 1.0, end_sim_});
   while (sim_.time() + 0.5 * dt_ < end) step_once();
   if (want > end) clock_start_ += static_cast<int64_t>((want - end) / o_.speed * 1e6);
+  if (done_ && ((external_stop_ && external_stop_->load()) || sim_.time() + 0.5 * dt_ >= end_sim_))
+    done_->store(true);
 }
 
 void MbotSimNode::run(const std::atomic<bool>& stop, double duration_s) {
   // Ticks at up to 200 Hz of the clock; each tick steps the simulation up to the clock.
   const double tick_hz = std::min(200.0, o_.sim_rate_hz * o_.speed);
-  Node::run(stop, tick_hz, duration_s > 0 ? duration_s / o_.speed : 0);
+  std::atomic<bool> done{stop.load()};
+  end_sim_ = duration_s > 0 ? sim_.time() + duration_s : std::numeric_limits<double>::infinity();
+  external_stop_ = &stop;
+  done_ = &done;
+  try {
+    Node::run(done, tick_hz, 0);
+  } catch (...) {
+    external_stop_ = nullptr, done_ = nullptr;
+    end_sim_ = std::numeric_limits<double>::infinity();
+    throw;
+  }
+  external_stop_ = nullptr, done_ = nullptr;
+  end_sim_ = std::numeric_limits<double>::infinity();
 }
 
 double MbotSimNode::recent_target_distance() const {

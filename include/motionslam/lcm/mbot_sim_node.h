@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <deque>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <string>
 #include <utility>
@@ -56,7 +57,8 @@ class MbotSimNode : public Node {
   /// Advances simulated time by `sim_seconds` in steps of 1 / sim_rate_hz, publishing what is
   /// due; does not look at the clock (deterministic, for tests).
   void advance(double sim_seconds);
-  /// Runs until `stop`, or until `duration_s` (> 0) of simulated time has passed.
+  /// Runs until `stop`, or until `duration_s` (> 0) of simulated time has passed (simulated,
+  /// not the clock's: a loaded machine that cannot render in real time still runs them all).
   void run(const std::atomic<bool>& stop, double duration_s = 0);
 
   void set_perception_hook(PerceptionHook hook) { hook_ = std::move(hook); }
@@ -65,6 +67,13 @@ class MbotSimNode : public Node {
   bool publish_message(const std::string& channel, const Msg& m) {
     return publish(channel, m);
   }
+
+  /// The stamp of something captured now in the simulation (a rendered camera frame): the stamp
+  /// clock at the first tick (or at this call, before one) plus simulated time / speed. Equals
+  /// the stamp clock while the simulation keeps up with it; on a machine too loaded to render in
+  /// real time it falls behind, but frame timestamps stay true to the world's motion (SLAM's and
+  /// the mobile-object tracker's constant-velocity predictions use them).
+  int64_t sim_stamp();
 
   const control::MbotSim& sim() const { return sim_; }
   const MbotSimNodeOptions& options() const { return o_; }
@@ -86,7 +95,12 @@ class MbotSimNode : public Node {
   double next_odometry_ = 0, next_perception_ = 0;
   int64_t last_left_ = 0, last_right_ = 0;
   int64_t clock_start_ = 0;
+  double end_sim_ = std::numeric_limits<double>::infinity();  // run(): simulated end time
+  const std::atomic<bool>* external_stop_ = nullptr;          // run(): the caller's stop flag
+  std::atomic<bool>* done_ = nullptr;                         // run(): ends Node::run
   bool started_ = false;
+  int64_t stamp_epoch_ = 0;  // stamp clock at simulated time 0 (sim_stamp)
+  bool stamp_epoch_set_ = false;
   uint64_t commands_ = 0;
   std::deque<std::pair<double, double>> distances_;  // (sim time, target distance)
 };
