@@ -1,8 +1,10 @@
 // Copyright (c) 2026, the motionslam developers. BSD-3-Clause.
 #include "motionslam/lcm/slam_node.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <optional>
 
 #include "motionslam/core/error.h"
@@ -157,6 +159,8 @@ void SlamNodeOptions::validate() const {
   if (seq_base < -1) throw Error(cat("slam node: seq base ", seq_base, " < -1"));
   if (!(obstacle_max_age_s > 0))
     throw Error(cat("Lcm.Slam.ObstacleMaxAgeS ", obstacle_max_age_s, " must be > 0"));
+  if (!(mobile_clearance_m >= 0))
+    throw Error(cat("Lcm.Slam.MobileClearanceM ", mobile_clearance_m, " must be >= 0"));
   obstacle.validate();
 }
 
@@ -166,6 +170,7 @@ SlamNodeOptions SlamNodeOptions::from_settings(const Settings& s) {
   o.map_min_interval_s = s.get_real("Lcm.Slam.MapPointsMinIntervalS");
   o.camera_height_m = s.get_real("Lcm.Slam.CameraHeightM");
   o.obstacle_max_age_s = s.get_real("Lcm.Slam.ObstacleMaxAgeS");
+  o.mobile_clearance_m = s.get_real("Lcm.Slam.MobileClearanceM");
   o.obstacle = ObstacleOptions::from_settings(s);
   o.validate();
   return o;
@@ -308,7 +313,9 @@ void SlamNode::maybe_request_map(int64_t t) {
   ++map_requests_;
 }
 
-bool SlamNode::obstacle_ahead(const SlamFrame& f, int64_t t) {
+bool SlamNode::obstacle_ahead(const SlamFrame& f, int64_t t,
+                              const std::vector<motionslam_lcm::mobile_object_t>& mobile,
+                              const PendingFrame& frame) {
   std::shared_ptr<const PlanesAnswer> a;
   {
     std::lock_guard<std::mutex> lock(map_mutex_);
@@ -317,7 +324,48 @@ bool SlamNode::obstacle_ahead(const SlamFrame& f, int64_t t) {
   if (!a || !a->points || !f.has_pose) return false;
   if (t - a->recv_utime > static_cast<int64_t>(o_.obstacle_max_age_s * 1e6)) return false;
   const Eigen::Isometry3f T_wr = robot_pose_from_camera(f.T_wc, o_.camera_height_m);
-  return find_obstacles(*a->points, a->segmentation, T_wr, o_.obstacle).blocked;
+  const ObstacleResult r = find_obstacles(*a->points, a->segmentation, T_wr, o_.obstacle);
+  if (!r.blocked) return false;
+  // Leave out the points near a mobile object, compared in the robot's ground plane (an object's
+  // position is the median of its points, up on its body; its feet are as near horizontally).
+  const Eigen::Isometry3f T_rw = T_wr.inverse();
+  std::vector<Eigen::Vector2f> objects;
+  for (const auto& o : mobile) {
+    const Eigen::Vector3f p =
+        T_rw * Eigen::Vector3f(float(o.position[0]), float(o.position[1]), float(o.position[2]));
+    objects.emplace_back(p.x(), p.y());
+  }
+  const float r2 = float(o_.mobile_clearance_m * o_.mobile_clearance_m);
+  // Seen through: the current depth image has nothing at or in front of the point.
+  const cv::Mat& depth = frame.images.depth;
+  const PinholeRgbd& cam = frame.camera;
+  const SE3 T_cw = f.T_wc.inverse();
+  const auto seen_through = [&](const Eigen::Vector3f& pw) {
+    if (depth.empty() || depth.type() != CV_16UC1) return false;
+    const Vec3 pc = T_cw * pw.cast<double>();
+    if (!(pc.z() > 0.1)) return false;
+    const int u = static_cast<int>(std::lround(cam.fx * pc.x() / pc.z() + cam.cx));
+    const int v = static_cast<int>(std::lround(cam.fy * pc.y() / pc.z() + cam.cy));
+    if (u < 1 || v < 1 || u >= depth.cols - 1 || v >= depth.rows - 1) return false;
+    double nearest = std::numeric_limits<double>::infinity();
+    for (int dv = -1; dv <= 1; ++dv)
+      for (int du = -1; du <= 1; ++du) {
+        const uint16_t d = depth.at<uint16_t>(v + dv, u + du);
+        if (d > 0) nearest = std::min(nearest, d / cam.depth_factor);
+      }
+    return std::isfinite(nearest) && nearest > pc.z() * 1.05 + 0.15;
+  };
+  int left = 0;
+  for (int i : r.points) {
+    const Eigen::Vector3f& pw = (*a->points)[size_t(i)];
+    const Eigen::Vector3f p = T_rw * pw;
+    bool near = false;
+    if (o_.mobile_clearance_m > 0)
+      for (const Eigen::Vector2f& q : objects) near = near || (p.head<2>() - q).squaredNorm() < r2;
+    if (near || seen_through(pw)) continue;
+    if (++left >= o_.obstacle.min_points) return true;
+  }
+  return false;
 }
 
 void SlamNode::process(const PendingFrame& m) {
@@ -367,13 +415,15 @@ void SlamNode::process(const PendingFrame& m) {
     motionslam_lcm::follow_target_t ft{};
     ft.utime = m.utime;
     ft.target_id = -1;
+    MobileObjects mo;
     if (hook_) {
-      MobileObjects mo = hook_(f, m.utime);
+      mo = hook_(f, m.utime);
       motionslam_lcm::mobile_objects_t out{};
       out.utime = m.utime;
       out.n = static_cast<int32_t>(mo.objects.size());
       out.objects = mo.objects;
       publish_locked(channels::kMobileObjects, out);
+      if (!mo.objects.empty()) ++mobile_frames_;
       if (mo.follow >= 0 && size_t(mo.follow) < mo.objects.size()) {
         const auto& o = mo.objects[size_t(mo.follow)];
         const Eigen::Isometry3f T_rw = robot_pose_from_camera(f.T_wc, o_.camera_height_m).inverse();
@@ -384,9 +434,10 @@ void SlamNode::process(const PendingFrame& m) {
         ft.target_id = o.id;
         ft.x = pr.x(), ft.y = pr.y(), ft.angle = std::atan2(pr.y(), pr.x());
         ft.vx = vr.x(), ft.vy = vr.y();
+        ++target_frames_;
       }
     }
-    ft.obstacle_ahead = obstacle_ahead(f, t);
+    ft.obstacle_ahead = obstacle_ahead(f, t, mo.objects, m);
     if (ft.obstacle_ahead) ++obstacle_frames_;
     publish_locked(channels::kFollowTarget, ft);
   }
@@ -485,6 +536,8 @@ SlamNodeStats SlamNode::stats() const {
   s.map_timeouts = map_timeouts_;
   s.stale_answers = stale_answers_;
   s.obstacle_frames = obstacle_frames_;
+  s.mobile_frames = mobile_frames_;
+  s.target_frames = target_frames_;
   std::lock_guard<std::mutex> lock(timing_mutex_);
   const double n = s.frames_processed > 0 ? double(s.frames_processed) : 1.0;
   s.wait_ms_mean = wait_ms_sum_ / n;
@@ -515,7 +568,8 @@ std::string SlamNode::summary() const {
              s.frames_dropped, " dropped, ", s.frames_undecodable, " undecodable, ",
              s.frames_refused, " refused; map requests ", s.map_requests, ", answered ",
              s.map_answers, ", timed out ", s.map_timeouts, ", stale answers ", s.stale_answers,
-             "; obstacle frames ", s.obstacle_frames, "; per frame: wait ",
+             "; obstacle frames ", s.obstacle_frames, ", with mobile objects ", s.mobile_frames,
+             ", with a target ", s.target_frames, "; per frame: wait ",
              format_number(std::round(s.wait_ms_mean * 100) / 100), " ms, decode ",
              format_number(std::round(s.decode_ms_mean * 100) / 100), " ms, track ",
              format_number(std::round(s.track_ms_mean * 100) / 100), " ms; ", line,

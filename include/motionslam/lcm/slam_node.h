@@ -109,7 +109,14 @@ struct SlamNodeOptions {
   double map_min_interval_s = 0.5;     ///< Lcm.Slam.MapPointsMinIntervalS
   double camera_height_m = 0.2;        ///< Lcm.Slam.CameraHeightM
   double obstacle_max_age_s = 5.0;     ///< Lcm.Slam.ObstacleMaxAgeS
-  ObstacleOptions obstacle;            ///< Planes.Obstacle.*: the corridor ahead of the robot
+  /// Lcm.Slam.MobileClearanceM: corridor points closer than this (horizontal distance, m) to a
+  /// mobile object of the frame do not count for obstacle_ahead (a followed target inside the
+  /// corridor would otherwise stop the robot short of its following distance). Corridor points
+  /// that the frame's depth image sees through (the nearest depth around their pixel lies more
+  /// than 0.15 m + 5 % behind them) do not count either: map points left where a person stood
+  /// are not an obstacle once the camera sees the space empty.
+  double mobile_clearance_m = 0.4;
+  ObstacleOptions obstacle;  ///< Planes.Obstacle.*: the corridor ahead of the robot
   /// The first SLAM_MAP_POINTS request is seq_base + 1. -1: the stamp clock's microseconds at
   /// construction, so that a restarted slam_node never takes a late answer to its predecessor's
   /// request for its own.
@@ -130,6 +137,8 @@ struct SlamNodeStats {
   uint64_t map_timeouts = 0;        ///< requests given up after the timeout
   uint64_t stale_answers = 0;       ///< SLAM_PLANES with another seq (late or foreign)
   uint64_t obstacle_frames = 0;     ///< FOLLOW_TARGET with obstacle_ahead raised
+  uint64_t mobile_frames = 0;       ///< MOBILE_OBJECTS with at least one object
+  uint64_t target_frames = 0;       ///< FOLLOW_TARGET with has_target
   double wait_ms_mean = 0;          ///< processed frames: receive -> worker start (mailbox), ms
   double decode_ms_mean = 0;        ///< processed frames: JPEG/PNG decoding, ms
   double track_ms_mean = 0;         ///< processed frames: the backend's track() call, ms
@@ -187,7 +196,9 @@ class SlamNode : public Node {
   /// Decoder step: the newest raw frame into frames_; false when none came.
   bool decode_next(int timeout_ms);
   void maybe_request_map(int64_t now);
-  bool obstacle_ahead(const SlamFrame& f, int64_t now);
+  bool obstacle_ahead(const SlamFrame& f, int64_t now,
+                      const std::vector<motionslam_lcm::mobile_object_t>& mobile,
+                      const PendingFrame& frame);
   template <class Msg>
   void publish_locked(const std::string& channel, const Msg& m);
 
@@ -209,7 +220,7 @@ class SlamNode : public Node {
 
   std::atomic<uint64_t> received_{0}, processed_{0}, undecodable_{0}, refused_{0};
   std::atomic<uint64_t> map_requests_{0}, map_answers_{0}, map_timeouts_{0}, stale_answers_{0};
-  std::atomic<uint64_t> obstacle_frames_{0};
+  std::atomic<uint64_t> obstacle_frames_{0}, mobile_frames_{0}, target_frames_{0};
   mutable std::mutex timing_mutex_;
   double wait_ms_sum_ = 0, decode_ms_sum_ = 0, track_ms_sum_ = 0;
   std::string last_refusal_;
