@@ -12,6 +12,9 @@
 # Options:
 #   --sequence DIR    TUM-layout folder for camera_driver (e.g. from make_sequence)
 #   --sim-camera      no camera_driver: mbot_sim --perception camera
+#   --sim-duration S  mbot_sim stops after S simulated seconds and the pipeline with it; prints
+#                     mbot_sim's final "target_distance D" and "target_distance_mean10 D" (m)
+#   --sim-speed X     mbot_sim's simulated seconds per real second (default 1)
 #   --settings FILE   settings for every program (camera_driver needs Camera.*; default
 #                     DIR/settings.yaml when the sequence has one)
 #   --set KEY=VALUE   passed to every program (repeatable)
@@ -35,7 +38,7 @@ set -u
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 bin=$root/build/bin
 url='udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304'
-raw_depth=0 sequence="" sim_camera=0 settings="" duration="" rate=1 loop=0 netns=0 out="" log=1
+raw_depth=0 sequence="" sim_camera=0 sim_duration="" sim_speed=1 settings="" duration="" rate=1 loop=0 netns=0 out="" log=1
 sets=() also=()
 orig_args=("$@")
 
@@ -46,6 +49,8 @@ while (($#)); do
   case $1 in
     --sequence) sequence=${2:?--sequence needs a folder}; shift ;;
     --sim-camera) sim_camera=1 ;;
+    --sim-duration) sim_duration=${2:?--sim-duration needs seconds}; shift ;;
+    --sim-speed) sim_speed=${2:?--sim-speed needs a factor}; shift ;;
     --settings) settings=${2:?--settings needs a file}; shift ;;
     --set) sets+=(--set "${2:?--set needs KEY=VALUE}"); shift ;;
     --duration) duration=${2:?--duration needs seconds}; shift ;;
@@ -117,11 +122,14 @@ for i in "${!also[@]}"; do start "also$((i + 1))" bash -c "exec ${also[i]}"; don
 start plane_node "$bin/plane_node" "${common[@]}" --stats-interval 5
 start slam_node "$bin/slam_node" "${common[@]}" --stats-interval 5
 start mbot_follower "$bin/mbot_follower" "${common[@]}" --stats-interval 5
+sim=("$bin/mbot_sim" "${common[@]}" --speed "$sim_speed" --stats-interval 5)
+[[ -n $sim_duration ]] && sim+=(--duration "$sim_duration")
 if ((sim_camera)); then
-  start mbot_sim "$bin/mbot_sim" "${common[@]}" --perception camera --stats-interval 5
+  start mbot_sim "${sim[@]}" --perception camera
 else
-  start mbot_sim "$bin/mbot_sim" "${common[@]}" --perception none --stats-interval 5
+  start mbot_sim "${sim[@]}" --perception none
 fi
+sim_pid=${pids[-1]}
 sleep 1  # let the subscribers come up before the first frame
 camera_pid=""
 if ((!sim_camera)); then
@@ -136,7 +144,11 @@ fi
 t0=$SECONDS
 limit=${duration:-60}
 [[ -z $duration && -n $camera_pid ]] && limit=1000000000
+[[ -z $duration && -n $sim_duration ]] && limit=1000000000
 while ((!stopping)); do
+  if [[ -n $sim_duration ]] && ! kill -0 "$sim_pid" 2>/dev/null; then
+    break  # the simulation has run its simulated seconds
+  fi
   if [[ -n $camera_pid && -z $duration ]] && ! kill -0 "$camera_pid" 2>/dev/null; then
     sleep 2  # the last frames through SLAM, the last answer from plane_node
     break
@@ -157,12 +169,23 @@ for i in "${!pids[@]}"; do
   n=${names[i]}
   echo "alive $n ${alive[$n]}"
   echo "rc $n $rc"
-  # camera_driver may end on its own (end of the sequence); everything else must run to the end.
-  if [[ $n != camera_driver && ${alive[$n]} = 0 && $stopping = 0 ]]; then status=1; fi
+  # camera_driver may end on its own (end of the sequence), mbot_sim with --sim-duration;
+  # everything else must run to the end.
+  ended_ok=0
+  [[ $n = camera_driver ]] && ended_ok=1
+  [[ $n = mbot_sim && -n $sim_duration ]] && ended_ok=1
+  if [[ $ended_ok = 0 && ${alive[$n]} = 0 && $stopping = 0 ]]; then status=1; fi
   if ((rc != 0)); then status=1; fi
 done
 if ((log)) && [[ -f $out/pipeline.lcmlog.part ]]; then
   mv -f "$out/pipeline.lcmlog.part" "$out/pipeline.lcmlog" && echo "recording $out/pipeline.lcmlog"
+fi
+if [[ -n $sim_duration ]]; then
+  # mbot_sim's last summary: "target distance D m (mean of last 10 s M m)"
+  line=$(grep 'target distance' "$out/mbot_sim.log" | tail -n 1)
+  d=$(sed -n 's/.*target distance \([-0-9.naif]*\) m (mean of last 10 s \([-0-9.naif]*\) m).*/\1 \2/p' <<<"$line")
+  echo "target_distance ${d% *}"
+  echo "target_distance_mean10 ${d#* }"
 fi
 echo "logs $out"
 exit $status

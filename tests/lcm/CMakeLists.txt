@@ -28,6 +28,19 @@ if(TARGET motionslam::lcm)
       add_dependencies(test_lcm_pipeline_multiprocess camera_driver slam_node plane_node
                        make_sequence mbot_sim mbot_follower lcm_pipeline_probe)
     endif()
+    # The full camera loop: mbot_sim --perception camera -> slam_node -> mbot_follower (issue 7's
+    # acceptance run, 20 simulated seconds). Opt-in until it passes: in the runs so far the
+    # mobile-object tracker reports the walking person in ~50 % of the frames from the moving
+    # robot, and obstacle_ahead stops the robot (or Explore turns it away) before it follows.
+    option(MOTIONSLAM_CAMERA_LOOP_TEST "register lcm/camera_loop_multiprocess (not yet passing)"
+           OFF)
+    if(MOTIONSLAM_CAMERA_LOOP_TEST AND TARGET slam_node AND TARGET plane_node AND TARGET mbot_sim
+       AND TARGET mbot_follower)
+      motionslam_add_test(lcm camera_loop_multiprocess LABEL integration LIBS motionslam::core
+                          TIMEOUT 240)
+      add_dependencies(test_lcm_camera_loop_multiprocess slam_node plane_node mbot_sim
+                       mbot_follower)
+    endif()
   endif()
   if(TARGET mbot_sim AND TARGET mbot_follower)
     motionslam_add_test(lcm multiprocess LABEL integration LIBS motionslam::core TIMEOUT 120)
