@@ -31,9 +31,9 @@ int main(int argc, char** argv) {
         args.flag("loop", "start the sequence over at its end (until SIGINT/SIGTERM)");
         args.flag("raw", "raw BGR8 colour and u16 depth (Lcm.Camera.Compress=0)");
         args.flag("raw-depth", "JPEG colour but raw u16 depth (Lcm.Camera.RawDepth=1)");
-        args.flag("pass-depth-png",
-                  "send a sequence's depth PNG files as they are (no re-encoding; files with\n"
-                  "adaptive row filters decode slower in slam_node)");
+        args.flag("reencode-depth",
+                  "encode a sequence's depth again (PNG SUB filter, quicker to decode) instead\n"
+                  "of sending its PNG files as they are");
         args.flag("drop-repeated", "do not publish frames with repeated or stale depth");
         args.option("max-frames", "N", "stop after publishing N frames (0: no limit)", "0");
         args.option("duration", "S", "stop after S seconds (0: no limit)", "0");
@@ -50,7 +50,7 @@ int main(int argc, char** argv) {
         if (args.has("raw")) opt.encoding.compress = false;
         if (args.has("raw-depth")) opt.encoding.raw_depth = true;
         if (args.has("drop-repeated")) opt.drop_suspect_depth = true;
-        if (args.has("pass-depth-png")) opt.encoding.pass_depth_png = true;
+        if (args.has("reencode-depth")) opt.encoding.pass_depth_png = false;
         const std::string url = lcmio::lcm_url(args, settings);
 
         std::unique_ptr<lcmio::FrameSource> source;

@@ -23,9 +23,11 @@ struct RgbdEncoding {
   int jpeg_quality = 90;  ///< [1, 100]
   int png_level = 1;      ///< zlib level of the depth PNG, [0, 9] (1: fast)
   /// Send a source's own depth PNG (a sequence's file) as is instead of encoding the depth here.
-  /// Off by default: files written with an explicit zlib level carry libpng's adaptive (Paeth)
-  /// row filters, which take longer to undo in slam_node than the SUB filter used here.
-  bool pass_depth_png = false;
+  /// Re-encoding (false) gives the SUB filter, quicker to undo than the adaptive (Paeth) filters
+  /// of files written with an explicit zlib level, but on the noisy synthetic depth slam_node's
+  /// decoding went only from 33 to 30 ms (loaded machine) while the driver's encoding held a
+  /// looped 30 Hz sequence to ~12 frames/s there; so on by default.
+  bool pass_depth_png = true;
   /// Throws Error for a value out of range.
   void validate() const;
 };
