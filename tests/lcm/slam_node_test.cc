@@ -58,9 +58,11 @@ struct FakeBackend : SlamBackend {
   std::vector<Eigen::Vector3f> map_points() override { return points; }
 };
 
-rgbd_frame_t frame(int64_t seq, int w = 32, int h = 24) {
+// A small frame; every depth pixel reads `depth_raw` / 5000 m (default 1 m).
+rgbd_frame_t frame(int64_t seq, int w = 32, int h = 24, uint16_t depth_raw = 5000) {
   rgbd_frame_t f{};
-  cv::Mat color(h, w, CV_8UC3, cv::Scalar(10, 20, 30)), depth(h, w, CV_16UC1, cv::Scalar(5000));
+  cv::Mat color(h, w, CV_8UC3, cv::Scalar(10, 20, 30)),
+      depth(h, w, CV_16UC1, cv::Scalar(depth_raw));
   RgbdEncoding e;
   e.compress = false;
   encode_images(color, depth, e, f);
@@ -315,16 +317,26 @@ TEST(LcmSlamNode, ObstacleAheadFromThePlanesAnswer) {
   fx.answer(1, {plane_msg(ground, motionslam_lcm::plane_t::LABEL_GROUND)});
   deliver(*fx.lc);
   EXPECT_EQ(fx.node->outstanding_request(), -1);
-  fx.send(frame(1));  // camera at z = 0.1: the points are 0.5 m ahead, inside the corridor
+  // Camera at z = 0.1: the points are 0.5 m ahead, inside the corridor, and the depth image
+  // sees something at 0.4 m there (it does not see through them).
+  fx.send(frame(1, 32, 24, 2000));
   deliver(*fx.lc);
   fx.node->process_next(0);
   deliver(*fx.lc);
   EXPECT_TRUE(fx.targets.got.back().obstacle_ahead);
   EXPECT_FALSE(fx.targets.got.back().has_target);
   EXPECT_EQ(fx.node->stats().obstacle_frames, 1u);
+  // A depth image that reads 1 m where the points are sees through them: stale map points (where
+  // someone stood) are no obstacle.
+  fx.send(frame(2, 32, 24, 5000));
+  deliver(*fx.lc);
+  fx.node->process_next(0);
+  deliver(*fx.lc);
+  EXPECT_FALSE(fx.targets.got.back().obstacle_ahead);
+  EXPECT_EQ(fx.node->stats().obstacle_frames, 1u);
   // Once the answer is older than Lcm.Slam.ObstacleMaxAgeS it no longer counts.
   fx.clock.advance_s(6);
-  fx.send(frame(2));
+  fx.send(frame(3, 32, 24, 2000));
   deliver(*fx.lc);
   fx.node->process_next(0);
   deliver(*fx.lc);
