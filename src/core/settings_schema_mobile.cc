@@ -74,7 +74,7 @@ std::vector<KeySpec> schema_part_mobile() {
              "live candidate mobile points at most (bounds the work per frame)"),
       number("MobileObjects.MaxNewPerFrame", K::Int, "300", 0, 1000000,
              "candidates started per frame at most"),
-      number("MobileObjects.MarkDynamic", K::Bool, "1", 0, 1,
+      number("MobileObjects.MarkDynamic", K::Bool, "0", 0, 1,
              "1: before tracking, keypoints of mobile points and inside predicted object boxes "
              "(at the object's depth) are dynamic: a moving object does not move the camera"),
       number("MobileObjects.BoxMargin", K::Real, "8", 0, 1000,

@@ -82,8 +82,9 @@ struct MobileObjectOptions {
   double static_plane_tolerance_m = 0.03;  ///< seeds this close to a static plane are skipped
   /// Before tracking, keypoints that valid mobile points match at their predicted positions, and
   /// keypoints inside a reported object's predicted box at its depth, are marked dynamic so that
-  /// a moving object does not move the camera pose (MobileObjects.MarkDynamic).
-  bool mark_dynamic = true;
+  /// a moving object does not move the camera pose (MobileObjects.MarkDynamic). Off by default:
+  /// on the static 901-frame synthetic loop its false marks raised the ATE from 0.0039 to 0.0100 m.
+  bool mark_dynamic = false;
   float box_margin_px = 8;           ///< predicted object boxes grow by this (px)
   double box_depth_margin_m = 0.15;  ///< keypoints this far beyond the object's depth range stay
 
