@@ -87,7 +87,8 @@ int main(int argc, char** argv) {
     Settings settings = Settings::load(args.require("settings"));
     for (const auto& kv : args.get_all("set")) settings.set_assignment(kv);
     // File-backed and simulated perception and the oracle filter read the sequence folder.
-    if (!settings.has("Perception.DataDir")) settings.set("Perception.DataDir", args.require("sequence"));
+    if (!settings.has("Perception.DataDir"))
+      settings.set("Perception.DataDir", args.require("sequence"));
     if (args.has("deterministic")) settings.set("System.Deterministic", "1");
     const size_t max_frames = static_cast<size_t>(args.get_int("max-frames", 0, 1LL << 40));
 
@@ -167,8 +168,8 @@ int main(int argc, char** argv) {
     const LoopStats loops = slam.loop_stats();
     write_text_atomically((out / "loops.json").string(), loops_json(loops));
     if (args.has("save-map")) slam.save_map(args.get("save-map"));
-    if (!sheet.empty() &&
-        !cv::imwrite((fs::path(viz_dir) / "contact_sheet.png").string(), contact_sheet(sheet, 4, 0.5)))
+    if (!sheet.empty() && !cv::imwrite((fs::path(viz_dir) / "contact_sheet.png").string(),
+                                       contact_sheet(sheet, 4, 0.5)))
       throw Error(cat(viz_dir, ": cannot write contact_sheet.png"));
 
     const MapSummary ms = slam.map_summary();

@@ -55,8 +55,8 @@ std::vector<KeySpec> base_schema() {
 const std::vector<KeySpec>& settings_schema() {
   static const std::vector<KeySpec> schema = [] {
     std::vector<KeySpec> all = base_schema();
-    for (const auto& part : {schema_part_tracking(), schema_part_planes(), schema_part_control(), schema_part_filters(),
-                             schema_part_loop()})
+    for (const auto& part : {schema_part_tracking(), schema_part_planes(), schema_part_control(),
+                             schema_part_filters(), schema_part_loop()})
       all.insert(all.end(), part.begin(), part.end());
     const auto mobile = schema_part_mobile();
     all.insert(all.end(), mobile.begin(), mobile.end());

@@ -254,8 +254,8 @@ TrackResult System::track(const RgbdImage& image) {
   // Keypoints of the mobile objects (predicted from the last poses) take no part in the pose:
   // a moving object is not the world (MobileObjects.MarkDynamic).
   if (d.mobile.options().enabled && d.mobile.options().mark_dynamic && d.mobile_poses > 0) {
-    const SE3 T_pred = d.mobile_poses > 1 ? d.mobile_last_T_wc * (d.mobile_prev_T_wc.inverse() *
-                                                                  d.mobile_last_T_wc)
+    const SE3 T_pred = d.mobile_poses > 1 ? d.mobile_last_T_wc *
+                                                (d.mobile_prev_T_wc.inverse() * d.mobile_last_T_wc)
                                           : d.mobile_last_T_wc;
     std::vector<float> depth;
     std::vector<uint8_t> has_map_point;

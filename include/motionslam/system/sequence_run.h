@@ -46,8 +46,8 @@ SequenceRunReport run_sequence(System& slam, const TumSequence& seq,
 /// timings.json: per stage (orb_extraction, tracking, initial_pose, local_map_tracking, keyframe,
 /// mapping,
 /// reference_orb when timed, image_io; filter, inference, flow with a keypoint filter, and
-/// filter_over_orb_extraction, the ratio of their medians) the count, median, mean, p95 and max in ms, plus frame
-/// counts, peak RSS and, with reference_orb, the ratio of the medians.
+/// filter_over_orb_extraction, the ratio of their medians) the count, median, mean, p95 and max in
+/// ms, plus frame counts, peak RSS and, with reference_orb, the ratio of the medians.
 std::string timings_json(const SequenceRunReport& r);
 
 /// Peak resident set size of this process (MB), from getrusage.
