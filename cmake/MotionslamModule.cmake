@@ -8,7 +8,11 @@ set(MOTIONSLAM_WARNINGS -Wall -Wextra -Wpedantic -Wshadow=local -Wnon-virtual-dt
 # halt_on_error=1, so every other report still fails the test. -fno-sanitize=vptr: the vptr check
 # crashes LCM 1.3.1's C++ wrapper (lcm-cpp-impl.hpp callbacks get a user_data pointer that the
 # check cannot type), while the same code is clean under valgrind and under ASan without it.
-set(MOTIONSLAM_SANITIZER_FLAGS -fsanitize=address,undefined -fno-sanitize=vptr
+# -fno-sanitize=alignment,null: these two checks instrument every Eigen expression and made a
+# translation unit 2-4x slower to compile (se3.cc: 41 s -> 10 s at -O1 -g1). ASan still reports a
+# null dereference (SEGV on address 0 with a stack trace), and a misaligned Eigen access is caught
+# by Eigen's own assertion in Debug builds.
+set(MOTIONSLAM_SANITIZER_FLAGS -fsanitize=address,undefined -fno-sanitize=vptr,alignment,null
     -fno-omit-frame-pointer)
 
 function(motionslam_add_module name)

@@ -31,8 +31,9 @@ start=$(date +%s)
 if ((sanitize)); then
   build_dir=${build_dir:-$root/build-asan}
   label=${label:-unit}
-  # Only what the unit tests need, at -O1 (fast to compile, still instrumented well).
-  config=(-DCMAKE_BUILD_TYPE=Debug "-DCMAKE_CXX_FLAGS_DEBUG=-O1 -g" -DMOTIONSLAM_SANITIZE=ON
+  # Only what the unit tests need, at -O1 with line tables only (-g1: sanitizer reports still name
+  # file:line; full -g doubled the compile time of an Eigen-heavy file).
+  config=(-DCMAKE_BUILD_TYPE=Debug "-DCMAKE_CXX_FLAGS_DEBUG=-O1 -g1" -DMOTIONSLAM_SANITIZE=ON
     -DMOTIONSLAM_BUILD_BENCHMARKS=OFF -DMOTIONSLAM_BUILD_APPS=OFF -DMOTIONSLAM_UNIT_TESTS_ONLY=ON)
   export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=0:strict_string_checks=1:detect_stack_use_after_return=1}
   export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$root/scripts/lsan.supp:print_suppressions=0}

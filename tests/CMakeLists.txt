@@ -26,7 +26,16 @@ function(motionslam_add_test module name)
   endif()
   set_target_properties(${target} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
   add_test(NAME ${module}/${name} COMMAND ${target})
-  set_tests_properties(${module}/${name} PROPERTIES LABELS ${T_LABEL} TIMEOUT ${T_TIMEOUT}
+  # COST orders a bare run (no CTestCostData.txt yet, as in CI): slow tests start first, then
+  # integration, then unit, so that the long ones do not start last and stretch `ctest -j`.
+  if(T_LABEL STREQUAL "slow")
+    set(cost 1000)
+  elseif(T_LABEL STREQUAL "integration")
+    set(cost 100)
+  else()
+    set(cost 1)
+  endif()
+  set_tests_properties(${module}/${name} PROPERTIES LABELS ${T_LABEL} TIMEOUT ${T_TIMEOUT} COST ${cost}
     ENVIRONMENT "MOTIONSLAM_SOURCE_DIR=${PROJECT_SOURCE_DIR};MOTIONSLAM_BINARY_DIR=${PROJECT_BINARY_DIR};MOTIONSLAM_SHARED_DIR=${MOTIONSLAM_SHARED_DIR}")
 endfunction()
 

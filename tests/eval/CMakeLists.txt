@@ -9,5 +9,6 @@ if(TARGET evaluate AND NOT MOTIONSLAM_UNIT_TESTS_ONLY)
     COMMAND ${CMAKE_COMMAND} -E env ${PROJECT_BINARY_DIR}/venv/bin/python3
             ${CMAKE_CURRENT_SOURCE_DIR}/evo_agreement.py --evaluate $<TARGET_FILE:evaluate>
             --data ${MOTIONSLAM_SHARED_DIR}/data/trajectories --out ${PROJECT_BINARY_DIR}/evo_agreement.json)
-  set_tests_properties(eval/evo_agreement PROPERTIES LABELS integration SKIP_RETURN_CODE 77 TIMEOUT 600)
+  set_tests_properties(eval/evo_agreement PROPERTIES LABELS integration SKIP_RETURN_CODE 77 TIMEOUT 600
+    COST 100)
 endif()

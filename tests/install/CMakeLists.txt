@@ -8,4 +8,4 @@ add_test(NAME install/find_package
           -DWORK=${PROJECT_BINARY_DIR}/test_scratch/install -DGENERATOR=${CMAKE_GENERATOR}
           -DCONFIG=${PROJECT_SOURCE_DIR}/config/TUM3.yaml
           -P ${CMAKE_CURRENT_SOURCE_DIR}/install_test.cmake)
-set_tests_properties(install/find_package PROPERTIES LABELS integration TIMEOUT 600)
+set_tests_properties(install/find_package PROPERTIES LABELS integration TIMEOUT 600 COST 100)
