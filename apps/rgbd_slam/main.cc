@@ -86,8 +86,9 @@ int main(int argc, char** argv) {
 
     Settings settings = Settings::load(args.require("settings"));
     for (const auto& kv : args.get_all("set")) settings.set_assignment(kv);
-    // File-backed and simulated perception and the oracle filter read the sequence folder.
-    if (!settings.has("Perception.DataDir"))
+    // File-backed and simulated perception and the oracle filter read the sequence folder (an
+    // empty value, as make_sequence writes it, means "the sequence").
+    if (!settings.has("Perception.DataDir") || settings.get_string("Perception.DataDir").empty())
       settings.set("Perception.DataDir", args.require("sequence"));
     if (args.has("deterministic")) settings.set("System.Deterministic", "1");
     const size_t max_frames = static_cast<size_t>(args.get_int("max-frames", 0, 1LL << 40));
