@@ -41,6 +41,7 @@ struct FakeBackend : SlamBackend {
   std::atomic<int> calls{0};
   int delay_ms = 0;
   std::vector<Eigen::Vector3f> points;
+  double hold_z = -1;  ///< >= 0: the camera stays at this z instead of moving 0.1 m per frame
   SlamFrame track(const DecodedRgbd& im, const PinholeRgbd& cam, double) override {
     if (cam.width != im.color.cols) throw Error("size");
     if (cam.fx == 77) throw Error("refused");  // a frame the backend cannot use
@@ -48,7 +49,7 @@ struct FakeBackend : SlamBackend {
     const int k = calls++;
     SlamFrame f;
     f.has_pose = true;
-    f.T_wc = SE3(Eigen::Quaterniond::Identity(), Vec3(0, 0, 0.1 * k));
+    f.T_wc = SE3(Eigen::Quaterniond::Identity(), Vec3(0, 0, hold_z >= 0 ? hold_z : 0.1 * k));
     f.state = slam_pose_t::STATE_OK;
     f.inliers = 100 + k;
     f.map_changed = k % 3 == 0;
@@ -334,9 +335,32 @@ TEST(LcmSlamNode, ObstacleAheadFromThePlanesAnswer) {
   deliver(*fx.lc);
   EXPECT_FALSE(fx.targets.got.back().obstacle_ahead);
   EXPECT_EQ(fx.node->stats().obstacle_frames, 1u);
+  // A mobile object standing among the points (within Lcm.Slam.MobileClearanceM, 0.4 m, in the
+  // ground plane; its position is up on its body) clears them: the followed person is no
+  // obstacle. 0.5 m to the side it does not. The camera stays at z = 0.1.
+  fx.backend->hold_z = 0.1;
+  bool beside = false;
+  fx.node->set_mobile_object_hook([&beside](const SlamFrame&, int64_t) {
+    MobileObjects mo;
+    motionslam_lcm::mobile_object_t o{};
+    o.id = 4;
+    o.position[0] = beside ? 0.55 : 0.05, o.position[1] = -0.3, o.position[2] = 0.65;
+    o.n_points = 20;
+    mo.objects.push_back(o);
+    return mo;
+  });
+  for (const bool side : {false, true}) {
+    beside = side;
+    fx.send(frame(side ? 4 : 3, 32, 24, 2000));
+    deliver(*fx.lc);
+    fx.node->process_next(0);
+    deliver(*fx.lc);
+    EXPECT_EQ(fx.targets.got.back().obstacle_ahead, side) << "object beside: " << side;
+  }
+  EXPECT_EQ(fx.node->stats().obstacle_frames, 2u);
   // Once the answer is older than Lcm.Slam.ObstacleMaxAgeS it no longer counts.
   fx.clock.advance_s(6);
-  fx.send(frame(3, 32, 24, 2000));
+  fx.send(frame(5, 32, 24, 2000));
   deliver(*fx.lc);
   fx.node->process_next(0);
   deliver(*fx.lc);
