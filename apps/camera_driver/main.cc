@@ -41,17 +41,14 @@ int main(int argc, char** argv) {
         const bool device = args.has("device");
         if (device == !args.positional().empty())
           throw UsageError("give either a sequence folder or --device");
-        const double duration = args.get_double("duration", 0, 1e9);
-        const double interval = args.get_double("stats-interval", 0, 1e9);
-        const Settings settings = lcmio::load_settings(args);
-        auto opt = lcmio::CameraDriverOptions::from_settings(settings);
+        const lcmio::CommonArgs c = lcmio::read_common(args);
+        auto opt = lcmio::CameraDriverOptions::from_settings(c.settings);
         opt.rate = args.get_double("rate", 1e-3, 1000);
         opt.max_frames = args.get_int("max-frames", 0, 1LL << 40);
         if (args.has("raw")) opt.encoding.compress = false;
         if (args.has("raw-depth")) opt.encoding.raw_depth = true;
         if (args.has("drop-repeated")) opt.drop_suspect_depth = true;
         if (args.has("reencode-depth")) opt.encoding.pass_depth_png = false;
-        const std::string url = lcmio::lcm_url(args, settings);
 
         std::unique_ptr<lcmio::FrameSource> source;
         if (device) {
@@ -60,20 +57,20 @@ int main(int argc, char** argv) {
           source = lcmio::open_openni2_source();
         } else {
           source = lcmio::open_tum_source(args.positional()[0],
-                                          PinholeRgbd::from_settings(settings), args.has("loop"));
+                                          PinholeRgbd::from_settings(c.settings), args.has("loop"));
         }
         lcmio::install_stop_signals();
-        lcmio::CameraDriverNode node(lcmio::connect(url), opt, std::move(source));
+        lcmio::CameraDriverNode node(lcmio::connect(c.url), opt, std::move(source));
         const auto report = [&] {
           std::printf("camera_driver: %s\n", node.summary().c_str());
           std::fflush(stdout);
         };
-        node.set_progress(interval, report);
-        std::printf("camera_driver: %s, %s, %s, rate x%g\n", url.c_str(),
+        node.set_progress(c.stats_interval_s, report);
+        std::printf("camera_driver: %s, %s, %s, rate x%g\n", c.url.c_str(),
                     node.source().describe().c_str(), opt.encoding.compress ? "JPEG/PNG-16" : "raw",
                     opt.rate);
         std::fflush(stdout);
-        node.run(lcmio::stop_requested(), duration);
+        node.run(lcmio::stop_requested(), c.duration_s);
         report();
         return 0;
       },

@@ -23,14 +23,11 @@ int main(int argc, char** argv) {
         lcmio::add_common_options(args);
         args.option("duration", "S", "stop after S seconds (0: run until SIGINT/SIGTERM)", "0");
         if (!args.parse(argc, argv)) return 0;
-        const double duration = args.get_double("duration", 0, 1e9);
-        const double interval = args.get_double("stats-interval", 0, 1e9);
-        const Settings settings = lcmio::load_settings(args);
-        const auto opt = lcmio::FollowerNodeOptions::from_settings(settings);
-        const std::string url = lcmio::lcm_url(args, settings);
+        const lcmio::CommonArgs c = lcmio::read_common(args);
+        const auto opt = lcmio::FollowerNodeOptions::from_settings(c.settings);
 
         lcmio::install_stop_signals();
-        lcmio::FollowerNode node(lcmio::connect(url), opt);
+        lcmio::FollowerNode node(lcmio::connect(c.url), opt);
         const auto report = [&] {
           const auto& st = node.controller().status();
           std::printf("mbot_follower: %s%s, v %.3f m/s, w %.3f rad/s; %s\n",
@@ -38,12 +35,12 @@ int main(int argc, char** argv) {
                       st.command.v, st.command.w, node.stats_line().c_str());
           std::fflush(stdout);
         };
-        node.set_report(interval, report);
+        node.set_report(c.stats_interval_s, report);
         std::printf("mbot_follower: %s, %.0f Hz, watchdog %.2f s, follow distance %.2f m\n",
-                    url.c_str(), opt.controller.rate_hz, opt.controller.watchdog_s,
+                    c.url.c_str(), opt.controller.rate_hz, opt.controller.watchdog_s,
                     opt.controller.follow_distance_m);
         std::fflush(stdout);
-        node.run(lcmio::stop_requested(), duration);
+        node.run(lcmio::stop_requested(), c.duration_s);
         report();
         return 0;
       },

@@ -30,18 +30,15 @@ int main(int argc, char** argv) {
         args.option("camera-height", "M", "camera mode: camera height above the floor (m)", "0.2");
         args.flag("raw", "camera mode: raw BGR8 colour and u16 depth instead of JPEG / PNG-16");
         if (!args.parse(argc, argv)) return 0;
-        const double duration = args.get_double("duration", 0, 1e9);
-        const double interval = args.get_double("stats-interval", 0, 1e9);
-        const Settings settings = lcmio::load_settings(args);
-        auto opt = lcmio::MbotSimNodeOptions::from_settings(settings);
+        const lcmio::CommonArgs c = lcmio::read_common(args);
+        auto opt = lcmio::MbotSimNodeOptions::from_settings(c.settings);
         opt.perception = lcmio::parse_perception_mode(
             args.get_choice("perception", {"oracle", "camera", "none"}));
         opt.speed = args.get_double("speed", 1e-3, 1000);
         const double camera_height = args.get_double("camera-height", 0.02, 2.5);
-        const std::string url = lcmio::lcm_url(args, settings);
 
         lcmio::install_stop_signals();
-        lcmio::MbotSimNode node(lcmio::connect(url), opt);
+        lcmio::MbotSimNode node(lcmio::connect(c.url), opt);
         std::unique_ptr<lcmio::CameraPerception> camera;
         if (opt.perception == lcmio::PerceptionMode::Camera) {
           lcmio::CameraPerceptionOptions co;
@@ -55,11 +52,11 @@ int main(int argc, char** argv) {
           std::printf("mbot_sim: %s; %s\n", node.summary().c_str(), node.stats_line().c_str());
           std::fflush(stdout);
         };
-        node.set_report(interval, report);
-        std::printf("mbot_sim: %s, perception %s, room %.1f x %.1f m, speed x%g\n", url.c_str(),
+        node.set_report(c.stats_interval_s, report);
+        std::printf("mbot_sim: %s, perception %s, room %.1f x %.1f m, speed x%g\n", c.url.c_str(),
                     args.get("perception").c_str(), opt.sim.room_x_m, opt.sim.room_y_m, opt.speed);
         std::fflush(stdout);
-        node.run(lcmio::stop_requested(), duration);
+        node.run(lcmio::stop_requested(), c.duration_s);
         report();
         return 0;
       },

@@ -22,23 +22,20 @@ int main(int argc, char** argv) {
         lcmio::add_common_options(args);
         args.option("duration", "S", "stop after S seconds (0: run until SIGINT/SIGTERM)", "0");
         if (!args.parse(argc, argv)) return 0;
-        const double duration = args.get_double("duration", 0, 1e9);
-        const double interval = args.get_double("stats-interval", 0, 1e9);
-        const Settings settings = lcmio::load_settings(args);
-        const auto opt = lcmio::PlaneNodeOptions::from_settings(settings);
-        const std::string url = lcmio::lcm_url(args, settings);
+        const lcmio::CommonArgs c = lcmio::read_common(args);
+        const auto opt = lcmio::PlaneNodeOptions::from_settings(c.settings);
 
         lcmio::install_stop_signals();
-        lcmio::PlaneNode node(lcmio::connect(url), opt);
+        lcmio::PlaneNode node(lcmio::connect(c.url), opt);
         const auto report = [&] {
           std::printf("plane_node: %s\n", node.summary().c_str());
           std::fflush(stdout);
         };
-        node.set_report(interval, report);
-        std::printf("plane_node: %s, up to %d planes, distance threshold %.3f m\n", url.c_str(),
+        node.set_report(c.stats_interval_s, report);
+        std::printf("plane_node: %s, up to %d planes, distance threshold %.3f m\n", c.url.c_str(),
                     opt.planes.max_planes, opt.planes.distance_threshold_m);
         std::fflush(stdout);
-        node.run(lcmio::stop_requested(), duration);
+        node.run(lcmio::stop_requested(), c.duration_s);
         report();
         return 0;
       },

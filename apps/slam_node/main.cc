@@ -26,24 +26,21 @@ int main(int argc, char** argv) {
         lcmio::add_common_options(args);
         args.option("duration", "S", "stop after S seconds (0: run until SIGINT/SIGTERM)", "0");
         if (!args.parse(argc, argv)) return 0;
-        const double duration = args.get_double("duration", 0, 1e9);
-        const double interval = args.get_double("stats-interval", 0, 1e9);
-        const Settings settings = lcmio::load_settings(args);
-        const auto opt = lcmio::SlamNodeOptions::from_settings(settings);
-        const std::string url = lcmio::lcm_url(args, settings);
+        const lcmio::CommonArgs c = lcmio::read_common(args);
+        const auto opt = lcmio::SlamNodeOptions::from_settings(c.settings);
 
         lcmio::install_stop_signals();
-        lcmio::SlamNode node(lcmio::connect(url), opt, lcmio::make_system_backend(settings));
+        lcmio::SlamNode node(lcmio::connect(c.url), opt, lcmio::make_system_backend(c.settings));
         node.set_mobile_object_hook(lcmio::make_system_mobile_hook());
         const auto report = [&] {
           std::printf("slam_node: %s\n", node.summary().c_str());
           std::fflush(stdout);
         };
-        node.set_report(interval, report);
+        node.set_report(c.stats_interval_s, report);
         std::printf("slam_node: %s, map request timeout %.2f s, camera height %.2f m\n",
-                    url.c_str(), opt.map_request_timeout_s, opt.camera_height_m);
+                    c.url.c_str(), opt.map_request_timeout_s, opt.camera_height_m);
         std::fflush(stdout);
-        node.run(lcmio::stop_requested(), duration);
+        node.run(lcmio::stop_requested(), c.duration_s);
         report();
         return 0;
       },

@@ -32,4 +32,13 @@ std::string lcm_url(const ArgParser& args, const Settings& s) {
   return s.get_string("Lcm.Url");
 }
 
+CommonArgs read_common(const ArgParser& args) {
+  CommonArgs c;
+  c.duration_s = args.get_double("duration", 0, 1e9);
+  c.stats_interval_s = args.get_double("stats-interval", 0, 1e9);
+  c.settings = load_settings(args);
+  c.url = lcm_url(args, c.settings);
+  return c;
+}
+
 }  // namespace motionslam::lcmio
