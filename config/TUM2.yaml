@@ -67,7 +67,7 @@ Perception.Flow.Type: "dis_ultrafast"
 # ---- Mobile objects (docs/motion/README.md; every key: src/core/settings_schema_mobile.cc) ----
 MobileObjects.Enabled: 1
 # Candidate sources: rotation, position (tracking outliers), dynamic (filters), unmatched.
-MobileObjects.Sources: "rotation,position"
+MobileObjects.Sources: "rotation,position,dynamic"
 MobileObjects.DescriptorThreshold: 50    # Hamming distance: 50 low (strict), 100 high (lax)
 MobileObjects.SeenWindow: 8              # interview: seen in MinSeen of the last SeenWindow frames
 MobileObjects.MinSeen: 6

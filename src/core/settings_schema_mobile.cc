@@ -11,15 +11,17 @@ std::vector<KeySpec> schema_part_mobile() {
   return {
       number("MobileObjects.Enabled", K::Bool, "1", 0, 1,
              "1: follow tracking's rejected keypoints and report mobile objects"),
-      KeySpec{"MobileObjects.Sources",
-              K::String,
-              "rotation,position",
-              false,
-              -kInf,
-              kInf,
-              {},
-              "candidate sources, comma-separated: rotation, position (tracking outliers), "
-              "dynamic (filters), unmatched (no map point); or rot_pos, pos, all"},
+      KeySpec{
+          "MobileObjects.Sources",
+          K::String,
+          "rotation,position,dynamic",
+          false,
+          -kInf,
+          kInf,
+          {},
+          "candidate sources, comma-separated: rotation, position (tracking outliers), "
+          "dynamic (filters; the tracker skips them, so without this a filtered person is never "
+          "a mobile object), unmatched (no map point); or rot_pos, pos, all"},
       number("MobileObjects.DescriptorThreshold", K::Int, "50", 0, 256,
              "Hamming distance of a candidate match (50: low / strict, 100: high / lax)"),
       number("MobileObjects.Ratio", K::Real, "0.9", 0.01, 1,

@@ -24,6 +24,7 @@ struct SynthPoint {
   std::array<uint8_t, 32> d{};
   int object = 0;            // 0 static
   bool as_rotation = false;  // reported as a rotation outlier instead of a position outlier
+  bool as_dynamic = false;   // marked dynamic by a keypoint filter: skipped by tracking, no outlier
 };
 
 struct SynthFrame {
@@ -34,7 +35,8 @@ struct SynthFrame {
   KeypointGrid grid;
   std::vector<OutlierMatch> rot, pos;
   std::vector<uint8_t> has_mp;
-  std::vector<int> object_of;  // per keypoint
+  std::vector<uint8_t> is_static;  // the filters' verdict per keypoint
+  std::vector<int> object_of;      // per keypoint
 };
 
 class World {
@@ -64,11 +66,12 @@ class World {
       points_.push_back({Vec3(x(rng_), y(rng_), z), Vec3::Zero(), random_desc(), 0});
   }
   // An object: n points on a 0.3 m square around `centre`, moving with v.
-  void add_object(int id, int n, const Vec3& centre, const Vec3& v, bool as_rotation = false) {
+  void add_object(int id, int n, const Vec3& centre, const Vec3& v, bool as_rotation = false,
+                  bool as_dynamic = false) {
     std::uniform_real_distribution<double> u(-0.15, 0.15);
     for (int i = 0; i < n; ++i)
-      points_.push_back(
-          {centre + Vec3(u(rng_), u(rng_), 0.3 * u(rng_)), v, random_desc(), id, as_rotation});
+      points_.push_back({centre + Vec3(u(rng_), u(rng_), 0.3 * u(rng_)), v, random_desc(), id,
+                         as_rotation, as_dynamic});
   }
 
   // Keypoints of frame time t seen from T_wc. Static points each have `static_outlier_prob` of
@@ -104,11 +107,14 @@ class World {
       }
       rows.push_back(d);
       f.object_of.push_back(sp.object);
+      f.is_static.push_back(sp.object && sp.as_dynamic ? 0 : 1);
       OutlierMatch o;
       o.keypoint = k;
       o.point_id = static_cast<uint64_t>(k) + 1;
       o.depth_m = static_cast<float>(z);
-      if (sp.object) {
+      if (sp.object && sp.as_dynamic) {
+        f.has_mp.push_back(0);
+      } else if (sp.object) {
         (sp.as_rotation ? f.rot : f.pos).push_back(o);
         f.has_mp.push_back(0);
       } else if (u01(rng_) < static_outlier_prob) {
@@ -140,6 +146,7 @@ class World {
     in.rotation_outliers = &f.rot;
     in.position_outliers = &f.pos;
     in.has_map_point = &f.has_mp;
+    in.is_static = &f.is_static;
     return in;
   }
 
@@ -317,6 +324,17 @@ TEST(MobileTracker, SourcesDecideWhichOutliersStartCandidates) {
       EXPECT_GE(r.first_detection, 0);
     else
       EXPECT_LT(r.first_detection, 0);
+  }
+  // An object a keypoint filter marked dynamic never shows up as a tracking outlier: it is found
+  // by default, and not with rotation and position outliers alone.
+  for (const bool defaults : {true, false}) {
+    World w(8);
+    w.add_static(300, 3.0);
+    w.add_object(1, 40, Vec3(-0.3, 0, 1.5), Vec3(0.2, 0, 0), false, /*as_dynamic=*/true);
+    MobileObjectOptions o;
+    if (!defaults) o.sources = parse_candidate_sources("rot_pos");
+    MobileObjectTracker tr(o);
+    EXPECT_EQ(run(w, tr, 30).first_detection >= 0, defaults) << "default sources: " << defaults;
   }
   EXPECT_EQ(parse_candidate_sources("rotation, position"), kSourceRotation | kSourcePosition);
   EXPECT_EQ(parse_candidate_sources("all"), 15u);

@@ -49,8 +49,10 @@ unsigned parse_candidate_sources(const std::string& text);
 std::string candidate_sources_name(unsigned sources);
 
 struct MobileObjectOptions {
-  bool enabled = true;                                   ///< MobileObjects.Enabled
-  unsigned sources = kSourceRotation | kSourcePosition;  ///< MobileObjects.Sources
+  bool enabled = true;  ///< MobileObjects.Enabled
+  /// MobileObjects.Sources. With a keypoint filter on, the tracker skips the keypoints it marks
+  /// dynamic, so they are never tracking outliers: they must be a source of their own.
+  unsigned sources = kSourceRotation | kSourcePosition | kSourceDynamic;
   int descriptor_threshold = 50;   ///< Hamming distance of a match (50 low/strict, 100 high/lax)
   float ratio = 0.9f;              ///< best < ratio * second best
   float search_radius_px = 8;      ///< window half-size around the prediction (level 0)
