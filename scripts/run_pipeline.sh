@@ -11,7 +11,9 @@
 #
 # Options:
 #   --sequence DIR    TUM-layout folder for camera_driver (e.g. from make_sequence)
-#   --sim-camera      no camera_driver: mbot_sim --perception camera
+#   --sim-camera      no camera_driver: mbot_sim --perception camera (slam_node then runs the
+#                     flow_rigid keypoint filter with DIS flow, unless --set or --settings
+#                     names Filters.Type)
 #   --sim-duration S  mbot_sim stops after S simulated seconds and the pipeline with it; prints
 #                     mbot_sim's final "target_distance D" and "target_distance_mean10 D" (m)
 #   --sim-speed X     mbot_sim's simulated seconds per real second (default 1)
@@ -120,7 +122,16 @@ if ((log)); then
 fi
 for i in "${!also[@]}"; do start "also$((i + 1))" bash -c "exec ${also[i]}"; done
 start plane_node "$bin/plane_node" "${common[@]}" --stats-interval 5
-start slam_node "$bin/slam_node" "${common[@]}" --stats-interval 5
+slam=("$bin/slam_node")
+# The simulated camera rides 0.2 m above the floor behind the person it follows, who fills much of
+# the view: unfiltered, SLAM locks onto the person (offline on the robot_follow scenario: ATE 1.15 m
+# and two false loop closures; with flow_rigid 6 mm). Detector-free, so it works on rendered
+# frames. Left out when a --set or the --settings file names Filters.Type.
+if ((sim_camera)) && [[ " ${sets[*]} " != *" Filters.Type="* ]] &&
+  ! { [[ -n $settings ]] && grep -q '^Filters\.Type:' "$settings"; }; then
+  slam+=(--set Filters.Type=flow_rigid --set Perception.Flow.Type=dis_fast)
+fi
+start slam_node "${slam[@]}" "${common[@]}" --stats-interval 5
 start mbot_follower "$bin/mbot_follower" "${common[@]}" --stats-interval 5
 sim=("$bin/mbot_sim" "${common[@]}" --speed "$sim_speed" --stats-interval 5)
 [[ -n $sim_duration ]] && sim+=(--duration "$sim_duration")
