@@ -5,8 +5,11 @@
 #
 # Installs what is missing, builds the programs (Release, build/), generates the built-in
 # synthetic dynamic sequence (default: walking_xyz, 300 frames) into build/demo/NAME, runs
-# rgbd_slam on it (deterministic mode; no keypoint filter yet, so the walking people are
-# tracked as if static) and prints the ATE / RPE. Results in build/demo/NAME-slam. Idempotent.
+# rgbd_slam on it twice and prints the ATE / RPE of each:
+#   1. the combined keypoint filter (deterministic mode), with the simulated detector and
+#      segmenter standing in for the networks (the real ones: docs/filters) and DIS flow;
+#   2. the same tracker unfiltered (threaded), which takes the walking people for the world.
+# Results in build/demo/NAME-slam and build/demo/NAME-unfiltered. Idempotent.
 set -euo pipefail
 
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -40,8 +43,14 @@ echo "demo: generating synthetic sequence '$scenario' ($frames frames, seed $see
 "$root/build/bin/make_sequence" --scenario "$scenario_file" --out "$out" --frames "$frames" --seed "$seed"
 echo
 echo
-echo "demo: rgbd_slam on $out (unfiltered)"
+echo "demo: rgbd_slam on $out, combined keypoint filter (deterministic)"
 "$root/build/bin/rgbd_slam" --settings "$out/settings.yaml" --sequence "$out" --out "$out-slam" \
-  --deterministic
+  --deterministic --set Filters.Type=combined --set Perception.Detector.Type=sim \
+  --set Perception.Segmenter.Type=sim --set Perception.Flow.Type=dis_ultrafast
+echo
+echo "demo: rgbd_slam on $out, unfiltered (threaded), for comparison"
+"$root/build/bin/rgbd_slam" --settings "$out/settings.yaml" --sequence "$out" \
+  --out "$out-unfiltered"
 echo
 echo "demo: trajectories, map.ply, timings.json, ate.json and trajectory.png in $out-slam"
+echo "      (filtered) and $out-unfiltered"
