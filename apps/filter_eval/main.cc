@@ -58,14 +58,23 @@ int run_sequence_eval(const ArgParser& args) {
   System slam(s);
   KeypointScore score;
   std::map<std::string, size_t> by_source;
+  // Per source: marks on truly dynamic / truly static keypoints (where false positives come from).
+  std::map<std::string, std::pair<size_t, size_t>> source_tp_fp;
+  std::vector<int8_t> truth;
   SequenceRunOptions ro;
   ro.max_frames = static_cast<size_t>(args.get_int("max-frames", 0, 1LL << 40));
   ro.on_frame = [&](size_t i, size_t, const TrackResult& r) {
     std::vector<uint8_t> st(r.verdicts.size());
     for (size_t k = 0; k < st.size(); ++k) st[k] = r.verdicts[k] != KeypointVerdict::Dynamic;
-    score.add(r.keypoints, st, gt.moving_mask(r.timestamp));
-    for (FilterId f : r.dynamic_source)
-      if (f != FilterId::None) ++by_source[to_string(f)];
+    score.add(r.keypoints, st, gt.moving_mask(r.timestamp), 2, &truth);
+    for (size_t k = 0; k < r.dynamic_source.size(); ++k) {
+      const FilterId f = r.dynamic_source[k];
+      if (f == FilterId::None) continue;
+      ++by_source[to_string(f)];
+      auto& c = source_tp_fp[to_string(f)];
+      if (k < truth.size() && truth[k] == 1) ++c.first;
+      if (k < truth.size() && truth[k] == 0) ++c.second;
+    }
   };
   const SequenceRunReport rep = run_sequence(slam, seq, ro);
   slam.save_camera_trajectory((out / "CameraTrajectory.txt").string());
@@ -93,6 +102,11 @@ int run_sequence_eval(const ArgParser& args) {
   bool first = true;
   for (const auto& [k, v] : by_source)
     j << (first ? "" : ", ") << "\"" << k << "\": " << v, first = false;
+  j << "},\n  \"tp_fp_by_source\": {";
+  first = true;
+  for (const auto& [k, v] : source_tp_fp)
+    j << (first ? "" : ", ") << "\"" << k << "\": [" << v.first << ", " << v.second << "]",
+        first = false;
   j << "}";
   const double orb = rep.orb_extraction.median();
   j << ",\n  \"orb_extraction_median_ms\": " << format_number(orb);

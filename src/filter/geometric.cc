@@ -2,6 +2,7 @@
 // The geometric tests (rigid flow, epipolar) and the object vote.
 #include <algorithm>
 #include <cmath>
+#include <map>
 
 #include <Eigen/Dense>
 #include <opencv2/calib3d.hpp>
@@ -189,14 +190,17 @@ void object_vote(const FilterInput& in, const GeometricResult& g, const FilterOp
     }
   }
   if (!seen.segmentation.empty()) {
+    // Connected foreground segments, split by class: a person touching (or in front of) a
+    // chair in the image is two regions, so the person's motion never votes the chair dynamic.
     cv::Mat fg = seen.segmentation != 0, labels;
     const int count = cv::connectedComponents(fg, labels, 8, CV_32S);
-    std::vector<std::vector<int>> seg(static_cast<size_t>(count));
+    std::map<std::pair<int, int>, std::vector<int>> seg;  // (component, class) -> keypoints
     for (size_t i = 0; i < n; ++i) {
-      const int l = labels.at<int>(pixel_of((*in.keypoints)[i], labels.size()));
-      if (l > 0) seg[l].push_back(static_cast<int>(i));
+      const cv::Point p = pixel_of((*in.keypoints)[i], labels.size());
+      const int l = labels.at<int>(p);
+      if (l > 0 && l < count) seg[{l, seen.segmentation.at<uint8_t>(p)}].push_back(static_cast<int>(i));
     }
-    for (int l = 1; l < count; ++l) regions.push_back(std::move(seg[l]));
+    for (auto& [key, r] : seg) regions.push_back(std::move(r));
   }
   for (const auto& r : regions) {
     int moving = 0, known = 0;

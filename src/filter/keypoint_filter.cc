@@ -376,21 +376,24 @@ std::unique_ptr<KeypointFilter> make_keypoint_filter(const Settings& s) {
 }
 
 void KeypointScore::add(const std::vector<cv::KeyPoint>& kps, const std::vector<uint8_t>& is_static,
-                        const cv::Mat& gt, int band_px) {
+                        const cv::Mat& gt, int band_px, std::vector<int8_t>* truth) {
   if (kps.size() != is_static.size()) throw Error("KeypointScore: one verdict per keypoint needed");
   if (gt.empty() || gt.type() != CV_8UC1)
     throw Error("KeypointScore: ground truth must be CV_8UC1");
   cv::Mat not_moving = gt == 0, dist;
   cv::distanceTransform(not_moving, dist, cv::DIST_L1, 3, CV_32F);
+  if (truth) truth->assign(kps.size(), -1);
   for (size_t i = 0; i < kps.size(); ++i) {
     const cv::Point p = pixel_of(kps[i], gt.size());
     const bool dyn = !is_static[i];
     if (gt.at<uint8_t>(p)) {
       dyn ? ++tp : ++fn;
+      if (truth) (*truth)[i] = 1;
     } else if (dist.at<float>(p) <= static_cast<float>(band_px) + 1e-3f) {
       ++ambiguous;
     } else {
       dyn ? ++fp : ++tn;
+      if (truth) (*truth)[i] = 0;
     }
   }
 }

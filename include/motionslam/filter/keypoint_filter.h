@@ -124,8 +124,9 @@ struct KeypointScore {
   double precision() const { return tp + fp ? static_cast<double>(tp) / (tp + fp) : 1.0; }
   double recall() const { return tp + fn ? static_cast<double>(tp) / (tp + fn) : 1.0; }
   /// Adds one frame: is_static per keypoint (1 static), gt_moving CV_8UC1 (non-zero moving).
+  /// truth (optional) gets per keypoint 1 truly dynamic, 0 truly static, -1 ambiguous.
   void add(const std::vector<cv::KeyPoint>& keypoints, const std::vector<uint8_t>& is_static,
-           const cv::Mat& gt_moving, int band_px = 2);
+           const cv::Mat& gt_moving, int band_px = 2, std::vector<int8_t>* truth = nullptr);
 };
 
 }  // namespace motionslam
