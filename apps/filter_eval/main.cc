@@ -48,7 +48,8 @@ Settings load_settings(const ArgParser& args) {
 int run_sequence_eval(const ArgParser& args) {
   Settings s = load_settings(args);
   const std::string dir = args.require("sequence");
-  if (!s.has("Perception.DataDir")) s.set("Perception.DataDir", dir);
+  if (!s.has("Perception.DataDir") || s.get_string("Perception.DataDir").empty())
+    s.set("Perception.DataDir", dir);
   TumSequenceOptions so;
   so.depth_factor = s.get_real("DepthMapFactor");
   const TumSequence seq = TumSequence::open(dir, so);
@@ -63,7 +64,7 @@ int run_sequence_eval(const ArgParser& args) {
   std::vector<int8_t> truth;
   SequenceRunOptions ro;
   ro.max_frames = static_cast<size_t>(args.get_int("max-frames", 0, 1LL << 40));
-  ro.on_frame = [&](size_t i, size_t, const TrackResult& r) {
+  ro.on_frame = [&](size_t, size_t, const TrackResult& r) {
     std::vector<uint8_t> st(r.verdicts.size());
     for (size_t k = 0; k < st.size(); ++k) st[k] = r.verdicts[k] != KeypointVerdict::Dynamic;
     score.add(r.keypoints, st, gt.moving_mask(r.timestamp), 2, &truth);

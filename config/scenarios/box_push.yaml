@@ -1,7 +1,9 @@
 %YAML:1.0
-# box_push: a static chair-sized box stands in front of the camera; a person walks up to it and
-# pushes it 1.5 m across the view, then walks away. The box is static for the first ~2 s: a
-# class-based filter ("not a person, so static") fails on it once it moves.
+# box_push: a large static box (class chair, 0.9 m wide, 1.1 m high) stands 1.9 m in front of the
+# camera, covering a fifth of the view; a person walks up to it and pushes it 2.2 m across the
+# view to its right edge, then walks off into the room. The box is static for the first ~1.7 s: a
+# class-based filter ("not a person, so static") fails on it once it moves. As hard for an
+# unfiltered tracker as TUM's walking sequences (README, "Keypoint filters").
 # Keys and ranges: include/motionslam/sim/scenario.h (make_sequence --help).
 name: box_push
 description: "a person walks to a static box (class chair) and pushes it across the view"
@@ -22,20 +24,21 @@ sensor:
   depth_noise: 1.0           # scale of the Kinect sigma(z); 0 = exact depth
   edge_dropout: 0.3          # probability of no reading at a depth discontinuity
 objects:
-  # id 1: walks towards -y, reaches the box after ~2 s, pushes it to the corner, walks off
+  # id 1: walks towards -y, reaches the box after ~1.7 s, pushes it across the view (until
+  # ~5.3 s), then walks off into the room until the end
   - kind: person             # person | box | pushed_box
     height_m: 1.75           # person height (m)
     motion: waypoints        # static | linear | waypoints | crossing
-    waypoints: [[0.9, 2.1], [0.9, -0.6], [2.3, -0.9]]  # [x, y] on the floor (m)
+    waypoints: [[0.3, 2.4], [0.3, -0.8], [2.5, 1.1]]  # [x, y] on the floor (m)
     speed_mps: 0.6           # walking speed (m/s)
     repeat: none             # none | loop | pingpong
   # id 2: the box
   - kind: pushed_box
     class: chair             # semantic class (one word)
-    size: [0.5, 0.5, 0.9]    # extent along its own x, y, z (m)
+    size: [0.7, 0.9, 1.1]    # extent along its own x, y, z (m)
     motion: static           # a pushed box stands until it is pushed
-    position: [0.9, 0.3, 0.0]  # centre of its bottom face (m)
+    position: [0.3, 0.5, 0.0]  # centre of its bottom face (m)
     yaw_deg: 0.0             # heading (deg)
     pushed_by: 1             # id of the person who pushes it
-    push_distance_m: 1.5     # how far it moves with the person (m)
+    push_distance_m: 2.2     # how far it moves with the person (m)
     contact_m: 0.45          # the push starts when the person is this close to its footprint (m)

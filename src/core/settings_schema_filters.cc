@@ -45,10 +45,13 @@ std::vector<KeySpec> schema_part_filters() {
           "epipolar: a tracked keypoint farther than this from its epipolar line is dynamic (px)"),
       number("Filters.Epipolar.RansacPx", K::Real, "0.7", 0.01, 100,
              "epipolar: RANSAC inlier distance when fitting F (px)"),
-      number("Filters.Epipolar.LkWindow", K::Int, "15", 5, 101,
+      number("Filters.Epipolar.LkWindow", K::Int, "9", 5, 101,
              "epipolar: pyramidal Lucas-Kanade window (px)"),
-      number("Filters.Epipolar.LkLevels", K::Int, "2", 0, 8,
-             "epipolar: Lucas-Kanade pyramid levels above the image"),
+      number("Filters.Epipolar.LkLevels", K::Int, "1", 0, 8,
+             "epipolar: Lucas-Kanade pyramid levels above the image (tracks start at the motion "
+             "model's prediction; without one two levels more)"),
+      number("Filters.Epipolar.LkIterations", K::Int, "10", 1, 100,
+             "epipolar: Lucas-Kanade iterations per pyramid level (at most; 0.05 px stops)"),
       number("Filters.Epipolar.VoteFraction", K::Real, "0.3", 0, 1,
              "object vote: an object or segment with at least this fraction of its tracked "
              "keypoints dynamic is dynamic as a whole (1 = no vote)"),
@@ -61,6 +64,13 @@ std::vector<KeySpec> schema_part_filters() {
              "radius (px)"),
       number("Filters.Combined.ClusterMinPoints", K::Int, "3", 1, 1000,
              "combined: ...from at least this many geometric verdicts (itself included)"),
+      number("Filters.Combined.DepthMarginM", K::Real, "0.4", 0, 100,
+             "combined: a geometric verdict alone in a dynamic box counts within this depth of "
+             "the box's object (median depth of its bbox_reduction keypoints) (m; 0 = always)"),
+      number("Filters.Combined.OcclusionPx", K::Real, "32", 0, 1000,
+             "combined: outside dynamic boxes, a geometric verdict within this distance of a "
+             "bbox_reduction keypoint more than DepthMarginM nearer is flow bleeding across an "
+             "occlusion edge and does not count (px; 0 = no test)"),
       // ---- perception ----
       text("Perception.ModelDir", "", {},
            "folder relative model paths resolve against; $MOTIONSLAM_MODELS overrides it"),

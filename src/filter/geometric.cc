@@ -121,23 +121,45 @@ GeometricResult EpipolarTest::run(const FilterInput& in) {
   g.moves.assign(n, -1);
   std::vector<cv::Mat> pyr;
   const cv::Size win(o_.lk_window, o_.lk_window);
-  cv::buildOpticalFlowPyramid(in.gray, pyr, win, o_.lk_levels, false);
+  // Two levels more than LkLevels are built: without a motion prediction (the first frames,
+  // after a loss) the tracks start at the keypoint itself and need the wider search.
+  const int built = o_.lk_levels + 2;
+  cv::buildOpticalFlowPyramid(in.gray, pyr, win, built, false);
   // The previous frame's pyramid, built last time (rebuilt if the caller skipped a frame).
   if (!in.prev_gray.empty() && (prev_pyramid_.empty() || prev_gray_ref_.data != in.prev_gray.data))
-    cv::buildOpticalFlowPyramid(in.prev_gray, prev_pyramid_, win, o_.lk_levels, false);
+    cv::buildOpticalFlowPyramid(in.prev_gray, prev_pyramid_, win, built, false);
   const bool have_prev = !in.prev_gray.empty();
   std::vector<cv::Mat> prev = std::move(prev_pyramid_);
   prev_pyramid_ = std::move(pyr);
   prev_gray_ref_ = in.gray;
   if (!have_prev || n < 8) return g;
 
-  std::vector<cv::Point2f> cur(n), back;
+  std::vector<cv::Point2f> cur(n), back(n);
   for (size_t i = 0; i < n; ++i) cur[i] = (*in.keypoints)[i].pt;
+  // Start each track where a static point would be under the motion model's prediction (its
+  // depth, else its bearing): static points, most of them, then converge in a step or two.
+  int flags = 0;
+  if (in.has_motion && in.camera && in.undistorted && in.depth) {
+    const PinholeRgbd& cam = *in.camera;
+    const SE3 T_prev_cur = in.T_cur_prev.inverse();
+    for (size_t i = 0; i < n; ++i) {
+      const cv::Point2f& u = (*in.undistorted)[i];
+      const float z = (*in.depth)[i];
+      const Vec3 X = cam.unproject(u.x, u.y, z > 0 ? z : 1.0);
+      const Vec3 P = z > 0 ? Vec3(T_prev_cur * X) : Vec3(T_prev_cur.rotation() * X);
+      back[i] = cur[i];
+      if (P.z() <= 1e-3) continue;
+      const Eigen::Vector2d q = cam.project(P);
+      back[i] += cv::Point2f(static_cast<float>(q.x() - u.x), static_cast<float>(q.y() - u.y));
+    }
+    flags = cv::OPTFLOW_USE_INITIAL_FLOW;
+  }
   std::vector<uint8_t> status;
   std::vector<float> err;
   cv::calcOpticalFlowPyrLK(
-      prev_pyramid_, prev, cur, back, status, err, win, o_.lk_levels,
-      cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 20, 0.03));
+      prev_pyramid_, prev, cur, back, status, err, win, flags ? o_.lk_levels : built,
+      cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, o_.lk_iterations, 0.05),
+      flags);
   std::vector<int> idx;
   std::vector<cv::Point2f> a, b;  // previous, current (undistorted)
   for (size_t i = 0; i < n; ++i) {
@@ -198,7 +220,8 @@ void object_vote(const FilterInput& in, const GeometricResult& g, const FilterOp
     for (size_t i = 0; i < n; ++i) {
       const cv::Point p = pixel_of((*in.keypoints)[i], labels.size());
       const int l = labels.at<int>(p);
-      if (l > 0 && l < count) seg[{l, seen.segmentation.at<uint8_t>(p)}].push_back(static_cast<int>(i));
+      if (l > 0 && l < count)
+        seg[{l, seen.segmentation.at<uint8_t>(p)}].push_back(static_cast<int>(i));
     }
     for (auto& [key, r] : seg) regions.push_back(std::move(r));
   }

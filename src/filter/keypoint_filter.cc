@@ -51,11 +51,14 @@ FilterOptions FilterOptions::from_settings(const Settings& s) {
   o.epi_ransac_px = s.get_real("Filters.Epipolar.RansacPx");
   o.lk_window = s.get_int("Filters.Epipolar.LkWindow");
   o.lk_levels = s.get_int("Filters.Epipolar.LkLevels");
+  o.lk_iterations = s.get_int("Filters.Epipolar.LkIterations");
   o.vote_fraction = s.get_real("Filters.Epipolar.VoteFraction");
   o.vote_min_points = s.get_int("Filters.Epipolar.VoteMinPoints");
   o.combined_geometric = s.get_string("Filters.Combined.Geometric");
   o.cluster_radius_px = s.get_real("Filters.Combined.ClusterRadiusPx");
   o.cluster_min_points = s.get_int("Filters.Combined.ClusterMinPoints");
+  o.combined_depth_margin_m = s.get_real("Filters.Combined.DepthMarginM");
+  o.combined_occlusion_px = s.get_real("Filters.Combined.OcclusionPx");
   o.seed = static_cast<uint64_t>(s.get_real("System.Seed"));
   o.validate();
   return o;
@@ -274,7 +277,9 @@ class CombinedFilter : public KeypointFilter {
     return {true, true, o_.combined_geometric == "flow_rigid", false};
   }
   void apply(const FilterInput& in, FilterVerdicts& out) override {
-    const std::vector<uint8_t> hit = filter_detail::reduced_box_hits(in, o_.bbox_threshold_px);
+    std::vector<int> box_of;
+    const std::vector<uint8_t> hit =
+        filter_detail::reduced_box_hits(in, o_.bbox_threshold_px, &box_of);
     for (size_t i = 0; i < hit.size(); ++i)
       if (hit[i]) out.mark(i, FilterId::BboxReduction);
     const bool rigid = o_.combined_geometric == "flow_rigid";
@@ -282,19 +287,60 @@ class CombinedFilter : public KeypointFilter {
     const FilterId by = rigid ? FilterId::FlowRigid : FilterId::Epipolar;
     filter_detail::object_vote(in, g, o_, out);
     const auto& kps = *in.keypoints;
-    const double r2 = o_.cluster_radius_px * o_.cluster_radius_px;
+    const auto& depth = *in.depth;
+    const auto& dets = in.seen->detections;
     std::vector<size_t> moving;
     for (size_t i = 0; i < g.moves.size(); ++i)
       if (g.moves[i] == 1) moving.push_back(i);
+    // Depth of each dynamic box's object: the median depth of its bbox_reduction keypoints, or,
+    // when the segmentation missed it (fewer than 3 such keypoints), of its moving keypoints.
+    std::vector<float> object_z(dets.size(), 0.f);
+    {
+      std::vector<std::vector<float>> zs(dets.size()), zm(dets.size());
+      for (size_t i = 0; i < kps.size(); ++i)
+        if (box_of[i] >= 0 && depth[i] > 0) zs[static_cast<size_t>(box_of[i])].push_back(depth[i]);
+      for (size_t i : moving)
+        for (size_t d = 0; d < dets.size(); ++d)
+          if (dets[d].dynamic && depth[i] > 0 && dets[d].box.contains(kps[i].pt))
+            zm[d].push_back(depth[i]);
+      for (size_t d = 0; d < dets.size(); ++d) {
+        std::vector<float>& z = zs[d].size() >= 3 ? zs[d] : zm[d];
+        if (z.empty()) continue;
+        std::nth_element(z.begin(), z.begin() + z.size() / 2, z.end());
+        object_z[d] = z[z.size() / 2];
+      }
+    }
+    const double margin = o_.combined_depth_margin_m;
+    const double r2 = o_.cluster_radius_px * o_.cluster_radius_px;
+    const double b2 = o_.combined_occlusion_px * o_.combined_occlusion_px;
     for (size_t i : moving) {
       if (!out.is_static[i]) continue;
-      // Inside a dynamic box the detector already vouches for motion nearby: the geometric
-      // verdict alone counts (the contour pixels segmentation missed).
-      bool in_box = false;
-      for (const auto& d : in.seen->detections) in_box |= d.dynamic && d.box.contains(kps[i].pt);
+      const float z = depth[i];
+      // Inside a dynamic box the detector vouches for motion nearby: the geometric verdict
+      // alone counts when the keypoint is at the object's depth (the contour pixels the
+      // segmentation missed); background seen past the object inside the box, which dense
+      // flow smears with the object's motion, is farther and stays static.
+      bool in_box = false, at_object = false;
+      for (size_t d = 0; d < dets.size(); ++d) {
+        if (!dets[d].dynamic || !dets[d].box.contains(kps[i].pt)) continue;
+        in_box = true;
+        at_object |=
+            margin <= 0 || (z > 0 && object_z[d] > 0 && std::abs(z - object_z[d]) <= margin);
+      }
       if (in_box) {
-        out.mark(i, by);
+        if (at_object) out.mark(i, by);
         continue;
+      }
+      // Elsewhere: coherent support from other moving keypoints, and no nearer dynamic object
+      // right next to it (the flow of an occluder bleeds across the occlusion boundary).
+      if (b2 > 0) {
+        bool occluded_edge = false;
+        for (size_t j = 0; j < kps.size() && !occluded_edge; ++j) {
+          if (out.is_static[j] || depth[j] <= 0) continue;
+          const double dx = kps[i].pt.x - kps[j].pt.x, dy = kps[i].pt.y - kps[j].pt.y;
+          occluded_edge = dx * dx + dy * dy <= b2 && (z <= 0 || depth[j] < z - margin);
+        }
+        if (occluded_edge) continue;
       }
       int support = 0;
       for (size_t j : moving) {

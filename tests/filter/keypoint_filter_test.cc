@@ -310,6 +310,65 @@ TEST(KeypointFilter, CombinedCatchesAMovedObjectNobodySegmentedButNotIsolatedNoi
   EXPECT_EQ(v.is_static[noisy], 1);
 }
 
+TEST(KeypointFilter, CombinedLeavesBackgroundSmearedByTheFlowInsideABoxStatic) {
+  // A person at 1.5 m in front of a wall at 3 m moves 5 px right; the dense flow smears that
+  // motion 10 px over the wall around it. The segmentation misses the person's contour by 6 px.
+  const PinholeRgbd cam = test_camera();
+  const SE3 T(Eigen::Matrix3d::Identity(), Vec3(0.01, 0, 0));
+  const cv::Rect person(200, 60, 70, 100), smear(190, 50, 90, 120), box(185, 45, 100, 130);
+  PerceptionResult seen;
+  seen.flow = cv::Mat(240, 320, CV_32FC2);
+  auto depth_at = [&](int u, int v) { return person.contains(cv::Point(u, v)) ? 1.5f : 3.0f; };
+  for (int v = 0; v < 240; ++v)
+    for (int u = 0; u < 320; ++u) {
+      const Eigen::Vector2d q = cam.project(T.inverse() * cam.unproject(u, v, depth_at(u, v)));
+      cv::Vec2f f(static_cast<float>(q.x() - u), static_cast<float>(q.y() - v));
+      if (smear.contains(cv::Point(u, v))) f += cv::Vec2f(5.0f, 0.0f);
+      seen.flow.at<cv::Vec2f>(v, u) = f;
+    }
+  seen.segmentation = cv::Mat::zeros(240, 320, CV_8UC1);
+  seen.segmentation(cv::Rect(206, 66, 58, 88)).setTo(1);
+  seen.segment_classes = {"background", "person"};
+  seen.segment_dynamic.assign(256, 0);
+  seen.segment_dynamic[1] = 1;
+  Detection2D d;
+  d.class_name = "person";
+  d.box = box;
+  d.dynamic = true;
+  seen.detections.push_back(d);
+  Points p;
+  std::vector<int> kind;  // 0 wall, 1 person contour (missed by the segmentation), 2 smeared wall
+  for (int v = 6; v < 240; v += 7)
+    for (int u = 6; u < 320; u += 7) {
+      const cv::Point q(u, v);
+      p.add(static_cast<float>(u), static_cast<float>(v), depth_at(u, v));
+      kind.push_back(person.contains(q) ? 1 : smear.contains(q) ? 2 : 0);
+    }
+  FilterInput in = input_of(p, seen, cam);
+  in.has_motion = true;
+  in.T_cur_prev = T;
+  const FilterVerdicts v = run_filter("combined", in);
+  int person_missed = 0, smeared = 0, smeared_marked = 0;
+  for (size_t i = 0; i < kind.size(); ++i) {
+    if (kind[i] == 0) {
+      EXPECT_EQ(v.is_static[i], 1) << p.kps[i].pt;
+    }
+    person_missed += kind[i] == 1 && v.is_static[i];
+    smeared += kind[i] == 2;
+    smeared_marked += kind[i] == 2 && !v.is_static[i];
+  }
+  EXPECT_EQ(person_missed, 0);  // the contour the segmentation missed: by depth and flow
+  EXPECT_GT(smeared, 20);
+  EXPECT_EQ(smeared_marked, 0);
+  // Without the depth gate the smeared wall in the box is dynamic.
+  FilterOptions o;
+  o.combined_depth_margin_m = 0;
+  const FilterVerdicts w = run_filter("combined", in, o);
+  int marked = 0;
+  for (size_t i = 0; i < kind.size(); ++i) marked += kind[i] == 2 && !w.is_static[i];
+  EXPECT_GT(marked, 20);
+}
+
 TEST(KeypointFilter, OracleChainAndFactory) {
   const PinholeRgbd cam = test_camera();
   PerceptionResult seen = person_scene();

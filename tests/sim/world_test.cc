@@ -77,7 +77,7 @@ TEST(World, PushedBoxWaitsForThePushThenMovesAndStops) {
   EXPECT_LT(t_start, 3.0);
   EXPECT_GT(t_stop, t_start + 2.0);
   const Vec3 p_end = w.object_state(2, w.frame_time(w.scenario().frames - 1)).T_wo.translation();
-  EXPECT_NEAR((p_end - p0).norm(), 1.5, 0.01);  // push_distance_m
+  EXPECT_NEAR((p_end - p0).norm(), w.scenario().objects[1].push_distance_m, 0.01);
   // When it moves, it moves with the person.
   const double t_mid = 0.5 * (t_start + t_stop);
   EXPECT_NEAR((w.object_state(2, t_mid).velocity_w - w.object_state(1, t_mid).velocity_w).norm(), 0,

@@ -83,13 +83,15 @@ struct FilterOptions {
   double rigid_threshold_px = 1.5, rigid_depth_sigmas = 3, rigid_depth_noise = 1;
   bool rigid_refine = false;
   double epi_threshold_px = 1, epi_ransac_px = 0.7;
-  int lk_window = 15, lk_levels = 2;
+  int lk_window = 9, lk_levels = 1, lk_iterations = 10;
   double vote_fraction = 0.3;
   int vote_min_points = 3;
   std::string combined_geometric = "flow_rigid";
   double cluster_radius_px = 30;
   int cluster_min_points = 3;
-  uint64_t seed = 0;  ///< System.Seed (RANSAC)
+  double combined_depth_margin_m = 0.4;  ///< 0: geometric verdicts in dynamic boxes count alone
+  double combined_occlusion_px = 32;     ///< 0: no occlusion-edge test outside boxes
+  uint64_t seed = 0;                     ///< System.Seed (RANSAC)
 
   static FilterOptions from_settings(const Settings& s);
   void validate() const;
