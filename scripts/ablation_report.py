@@ -78,14 +78,36 @@ for sc in a.scenarios:
         k = ms[0]["keypoints"]
         row.append(f"{k['precision']:.3f} / {k['recall']:.3f}")
     lines.append("| " + " | ".join(row) + " |")
-lines += ["", "## Cost per frame (median filter time / median ORB extraction time, same run)", ""]
+lines += ["", "## Cost per frame (median filter time / median ORB extraction time, same run; "
+          "median over the runs)", ""]
 lines += ["| sequence | " + " | ".join(a.filters) + " |", "|---|" + "---:|" * len(a.filters)]
 for sc in a.scenarios:
     row = [sc]
     for f in a.filters:
-        ms = [m for m in cells[(sc, f)] if "filter_over_orb" in m]
-        row.append(f"{ms[0]['filter_over_orb']:.3f}" if ms else "—")
+        v = sorted(m["filter_over_orb"] for m in cells[(sc, f)] if "filter_over_orb" in m)
+        row.append(f"{v[len(v) // 2]:.3f}" if v else "—")
     lines.append("| " + " | ".join(row) + " |")
+# The checks on mean ATE: the best filter (oracle and none aside) against the oracle, and
+# the unfiltered tracker against the best filter.
+if "oracle" in a.filters and "none" in a.filters:
+    lines += ["", "## Best filter against the oracle and the unfiltered tracker (mean ATE)", "",
+              "| sequence | best filter | its ATE (m) | oracle (m) | best / oracle | none (m) | none / best |",
+              "|---|---|---:|---:|---:|---:|---:|"]
+    for sc in a.scenarios:
+        cand = []
+        for f in a.filters:
+            if f in ("oracle", "none"):
+                continue
+            _, mean = stat(cells[(sc, f)], "ate_rmse_m")
+            if mean is not None:
+                cand.append((mean, f))
+        _, orc = stat(cells[(sc, "oracle")], "ate_rmse_m")
+        _, non = stat(cells[(sc, "none")], "ate_rmse_m")
+        if not cand or orc is None or non is None:
+            continue
+        best, bf = min(cand)
+        lines.append(f"| {sc} | {bf} | {best:.4f} | {orc:.4f} | {best / orc:.2f} | {non:.4f} | "
+                     f"{non / best:.0f} |")
 lines += ["", "## Frames tracked (first run)", ""]
 lines += ["| sequence | " + " | ".join(a.filters) + " |", "|---|" + "---:|" * len(a.filters)]
 for sc in a.scenarios:
