@@ -276,7 +276,9 @@ TEST(KeypointFilter, EpipolarFindsMotionOffTheEpipolarLinesAndVotesObjects) {
   v.reset(p.kps.size());
   f->apply(in, v);
   for (size_t i = 0; i < p.kps.size(); ++i)
-    if (d.box.contains(p.kps[i].pt)) EXPECT_EQ(v.is_static[i], 0) << p.kps[i].pt;
+    if (d.box.contains(p.kps[i].pt)) {
+      EXPECT_EQ(v.is_static[i], 0) << p.kps[i].pt;
+    }
   bool voted = false;
   for (FilterId s : v.source) voted |= s == FilterId::ObjectVote;
   EXPECT_TRUE(voted);
@@ -299,7 +301,9 @@ TEST(KeypointFilter, CombinedCatchesAMovedObjectNobodySegmentedButNotIsolatedNoi
   const FilterVerdicts v = run_filter("combined", in);
   for (size_t i = 0; i < s.moving.size(); ++i) {
     EXPECT_EQ(v.is_static[i], s.moving[i] ? 0 : 1) << i << " at " << s.p.kps[i].pt;
-    if (s.moving[i]) EXPECT_EQ(v.source[i], FilterId::FlowRigid);
+    if (s.moving[i]) {
+      EXPECT_EQ(v.source[i], FilterId::FlowRigid);
+    }
   }
   // flow_rigid alone does mark the isolated one.
   const FilterVerdicts r = run_filter("flow_rigid", in);
