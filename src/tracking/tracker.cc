@@ -112,6 +112,13 @@ struct Tracker::Impl {
   std::vector<MapPointPtr> local_points;
   int inliers = 0;
   std::function<std::vector<KeyFramePtr>(const Frame&)> reloc_candidates;
+  // The last tracked frame (relocalisation's motion guess once lost): its pose relative to its
+  // reference keyframe (follows corrections), the velocity then, its id.
+  bool have_good = false;
+  uint64_t good_frame_id = 0;
+  KeyFramePtr good_reference;
+  SE3 good_T_c_ref, good_velocity;
+  bool good_has_velocity = false;
 
   // Rejections collected over the stages of one frame (keypoint -> record).
   std::map<int, OutlierMatch> rot_out, pos_out;
@@ -126,6 +133,8 @@ struct Tracker::Impl {
   bool track_motion_model(Frame& f);
   bool track_reference(Frame& f);
   bool relocalize(Frame& f);
+  bool relocalize_from_motion(Frame& f);
+  bool accept_relocalization(Frame& f, int good, const KeyFramePtr& ref);
   bool track_local_map(Frame& f);
   int optimize(Frame& f, bool drop_outliers);
   bool need_keyframe(const Frame& f, const MapperStatus& m) const;
@@ -161,6 +170,8 @@ void Tracker::reset() {
   d.last_reference.reset();
   d.reference.reset();
   d.has_velocity = false;
+  d.have_good = false;
+  d.good_reference.reset();
   d.local_kfs.clear();
   d.local_points.clear();
   state_ = TrackingState::NotInitialized;
@@ -375,7 +386,71 @@ bool Tracker::Impl::track_reference(Frame& f) {
 // Relocalisation: keyframes ranked by descriptor matches; PnP RANSAC on each candidate, pose
 // optimisation, and a projection search of the candidate's points when a few inliers are missing.
 
+bool Tracker::Impl::accept_relocalization(Frame& f, int good, const KeyFramePtr& ref) {
+  if (good < opt.min_inliers_after_reloc) return false;
+  last_reloc_frame_id = f.id();
+  ever_relocalized = true;
+  reference = ref;
+  return true;
+}
+
+// The camera kept moving while it saw nothing (lens covered, dropped frames): the last tracked
+// pose moved on by the velocity it had then (and, second, held where it was) is a guess that a
+// wide-window projection search of the last reference keyframe's neighbourhood verifies. It
+// works where the place-recognition candidates cannot: the camera has turned on into a part of
+// the scene that only the edges of the last keyframes show.
+bool Tracker::Impl::relocalize_from_motion(Frame& f) {
+  if (!have_good || !good_reference || good_reference->is_bad() || f.id() <= good_frame_id)
+    return false;
+  const uint64_t n = f.id() - good_frame_id;
+  if (n > static_cast<uint64_t>(4 * opt.max_frames)) return false;  // too long to extrapolate
+  const SE3 T_last = good_T_c_ref * good_reference->T_cw();
+  std::vector<SE3> guesses;
+  if (good_has_velocity) {
+    SE3 T = T_last;
+    for (uint64_t k = 0; k < n; ++k) T = good_velocity * T;
+    if (T.is_finite()) guesses.push_back(T);
+  }
+  guesses.push_back(T_last);
+  std::vector<KeyFrame*> kfs = good_reference->best_covisibles(20);
+  kfs.insert(kfs.begin(), good_reference.get());
+  std::vector<MapPointPtr> pts;
+  std::set<const MapPoint*> seen;
+  for (KeyFrame* kf : kfs)
+    if (!kf->is_bad())
+      for (const auto& p : kf->map_points())
+        if (is_real(p) && seen.insert(p.get()).second) pts.push_back(p);
+  const std::vector<float> angles(pts.size(), -1.0f);
+  const std::vector<int> levels(pts.size(), -1);
+  ProjectionMatchOptions po;
+  po.ratio = 0.9f;
+  auto search = [&](float radius_scale) {
+    const std::vector<uint8_t> usable = usable_mask(f);
+    const auto q = project(f, f.T_cw(), pts, angles, levels, radius_scale, 0);
+    const auto r =
+        match_by_projection(q, f.grid(), f.keypoints(), f.descriptors(), scales, po, &usable);
+    for (size_t j = 0; j < pts.size(); ++j)
+      if (r.keypoint[j] >= 0) f.map_points()[r.keypoint[j]] = pts[j];
+    return r.matches;
+  };
+  for (const SE3& G : guesses) {
+    std::fill(f.map_points().begin(), f.map_points().end(), nullptr);
+    std::fill(f.outlier().begin(), f.outlier().end(), 0);
+    f.set_pose(G);
+    if (search(4.0f) < 2 * kMinMapMatches) continue;  // 28 px windows at level 0
+    int good = optimize(f, true);
+    if (good < kMinMapMatches) continue;
+    search(1.5f);  // from the refined pose, the rest
+    good = optimize(f, true);
+    if (accept_relocalization(f, good, good_reference)) return true;
+  }
+  std::fill(f.map_points().begin(), f.map_points().end(), nullptr);
+  std::fill(f.outlier().begin(), f.outlier().end(), 0);
+  return false;
+}
+
 bool Tracker::Impl::relocalize(Frame& f) {
+  if (relocalize_from_motion(f)) return true;
   struct Candidate {
     int matches;
     KeyFrame* kf;
@@ -387,6 +462,16 @@ bool Tracker::Impl::relocalize(Frame& f) {
   std::vector<KeyFramePtr> pool;
   if (reloc_candidates) {
     pool = reloc_candidates(f);
+    // Plus the last reference keyframe's neighbourhood: where the camera most likely still is.
+    if (have_good && good_reference && !good_reference->is_bad()) {
+      std::vector<KeyFrame*> near = good_reference->best_covisibles(10);
+      near.insert(near.begin(), good_reference.get());
+      for (KeyFrame* k : near) {
+        const bool have = std::any_of(pool.begin(), pool.end(),
+                                      [&](const KeyFramePtr& c) { return c.get() == k; });
+        if (!have && !k->is_bad()) pool.push_back(k->shared_from_this());
+      }
+    }
   } else {
     for (const auto& [id, kf] : map.keyframes()) pool.push_back(kf);
   }
@@ -456,12 +541,7 @@ bool Tracker::Impl::relocalize(Frame& f) {
         if (r.keypoint[j] >= 0) f.map_points()[r.keypoint[j]] = pts[j];
       good = optimize(f, true);
     }
-    if (good >= opt.min_inliers_after_reloc) {
-      last_reloc_frame_id = f.id();
-      ever_relocalized = true;
-      reference = c.kf->shared_from_this();
-      return true;
-    }
+    if (accept_relocalization(f, good, c.kf->shared_from_this())) return true;
   }
   std::fill(f.map_points().begin(), f.map_points().end(), nullptr);
   std::fill(f.outlier().begin(), f.outlier().end(), 0);
@@ -696,6 +776,12 @@ TrackOutput Tracker::track(const std::shared_ptr<Frame>& frame, const MapperStat
       if (p && p->n_observations() == 0 && !p->is_bad() && p->id() == UINT64_MAX) p.reset();
     out.T_cw = f.T_cw();
     out.reference = d.reference;
+    d.have_good = true;
+    d.good_frame_id = f.id();
+    d.good_reference = d.reference;
+    d.good_T_c_ref = f.T_cw() * d.reference->T_wc();
+    d.good_velocity = d.velocity;
+    d.good_has_velocity = d.has_velocity;
     d.last = frame;
     d.last_is_keyframe = static_cast<bool>(out.new_keyframe);
     d.last_reference = d.reference;
