@@ -84,6 +84,9 @@ Loop.RansacIterations: 300   # 3D-3D RANSAC of the loop verification
 Loop.MinInliers: 20          # RANSAC inliers a candidate needs
 Loop.MinMatches: 40          # pose inliers after the projection search
 Loop.CovisibilityEdges: 100  # essential-graph covisibility weight
+Loop.Database: "bow"         # "bow" (vocabulary) or "lsh" (FLANN LSH voting; not deterministic)
+Loop.GlobalBA: 0             # 1: global bundle adjustment after each loop's pose graph (own thread)
+Loop.GlobalBAIterations: 10  # iterations of each of its two passes
 
 # ---- Planes of the map (docs/planes/README.md; every key: src/core/settings_schema_planes.cc) ----
 Planes.Enabled: 1                  # segment the map after map updates (own thread; in order if deterministic)

@@ -6,6 +6,7 @@
   loop_bench.py false SEQ RUN_DIR              every closed loop checked against ground truth
   loop_bench.py gap SEQ RUN_DIR BEGIN END      first tracked frame after a blacked-out gap
   loop_bench.py same RUN_A RUN_B               largest pose difference between two runs (m, deg)
+  loop_bench.py retrieval SEQ CSV DB_RANGE     place_eval's rankings against ground-truth overlap
 
 A view overlap is the fraction of one frame's depth pixels (a 16-px grid) that, moved by the
 ground-truth poses, project inside the other frame in front of it. A loop is true when the two
@@ -169,6 +170,49 @@ def same(a, b):
     return 0 if common and len(common) == len(A) and worst_t < 0.01 else 1
 
 
+def retrieval(seq_dir, csv, db_range):
+    """Per index of place_eval's CSV: a query is positive when some database frame sees at least
+    half of its depth points (overlap >= 0.5); its true revisit is the database frame with the
+    largest overlap. Precision at 1: the best-scored frame has overlap >= 0.5; recall at 5: one
+    of the five best does; the true revisit's rank (a frame beyond the CSV's top-N, or not
+    scored at all, counts as rank N + 1)."""
+    seq = Sequence(seq_dir)
+    first, last, step = (int(x) for x in db_range.split(':'))
+    db = list(range(first, last + 1, step))
+    rows = {}
+    top_n = 0
+    for line in open(csv):
+        if line.startswith('index'):
+            continue
+        kind, q, r, f, sc = line.strip().split(',')
+        rows.setdefault(kind, {}).setdefault(int(q), []).append((int(r), int(f), float(sc)))
+        top_n = max(top_n, int(r))
+    queries = sorted({q for k in rows.values() for q in k})
+    over = {}
+    for q in queries:
+        P = seq.points(q)
+        over[q] = {f: seq.overlap(q, f, P) for f in db}
+    pos = [q for q in queries if max(over[q].values()) >= 0.5]
+    print(f"{seq_dir.rstrip('/').split('/')[-1]}: database frames {first}..{last} step {step} "
+          f"({len(db)}), queries {len(queries)}, positive {len(pos)} (a database frame sees >= 0.5 "
+          f"of the query)")
+    for kind in sorted(rows):
+        p1 = r5 = 0
+        ranks = []
+        for q in pos:
+            ranked = [f for _, f, _ in sorted(rows[kind].get(q, []))]
+            truth = max(over[q], key=lambda f: over[q][f])
+            p1 += bool(ranked) and over[q][ranked[0]] >= 0.5
+            r5 += any(over[q][f] >= 0.5 for f in ranked[:5])
+            ranks.append(ranked.index(truth) + 1 if truth in ranked else top_n + 1)
+        n = max(1, len(pos))
+        print(f"  {kind}: precision at 1 {p1 / n:.3f}, recall at 5 {r5 / n:.3f}, rank of the true "
+              f"revisit: median {float(np.median(ranks)) if ranks else float('nan'):.1f}, mean "
+              f"{float(np.mean(ranks)) if ranks else float('nan'):.2f} (>{top_n} counted as "
+              f"{top_n + 1}), first {sum(r == 1 for r in ranks)} of {len(ranks)}")
+    return 0
+
+
 if __name__ == '__main__':
     cmd = sys.argv[1]
     if cmd == 'closing':
@@ -179,4 +223,6 @@ if __name__ == '__main__':
         sys.exit(gap(sys.argv[2], sys.argv[3], int(sys.argv[4]), int(sys.argv[5])))
     if cmd == 'same':
         sys.exit(same(sys.argv[2], sys.argv[3]))
+    if cmd == 'retrieval':
+        sys.exit(retrieval(sys.argv[2], sys.argv[3], sys.argv[4]))
     sys.exit(__doc__)

@@ -49,7 +49,8 @@ Range parse_range(const std::string& s, const char* what) {
 
 int run(int argc, char** argv) {
   ArgParser args("place_eval", "place_eval [options] --sequence DIR --out FILE", kDescription);
-  args.option("settings", "FILE", "settings (camera, ORB, Loop.Vocabulary); default DIR/settings.yaml");
+  args.option("settings", "FILE",
+              "settings (camera, ORB, Loop.Vocabulary); default DIR/settings.yaml");
   args.option("sequence", "DIR", "TUM-format sequence folder (required)");
   args.option("vocabulary", "FILE", "vocabulary file", "config/orb_vocabulary.msv");
   args.option("db", "FIRST:LAST:STEP", "database frames", "0:299:10");
@@ -59,9 +60,11 @@ int run(int argc, char** argv) {
   if (!args.parse(argc, argv)) return 0;
   const std::string dir = args.require("sequence");
   const std::string out_path = args.require("out");
-  const Settings s = Settings::load(args.has("settings") ? args.get("settings") : dir + "/settings.yaml");
+  const Settings s =
+      Settings::load(args.has("settings") ? args.get("settings") : dir + "/settings.yaml");
   const std::string voc_path = args.get("vocabulary");
-  const Range db_r = parse_range(args.get("db"), "db"), q_r = parse_range(args.get("queries"), "queries");
+  const Range db_r = parse_range(args.get("db"), "db"),
+              q_r = parse_range(args.get("queries"), "queries");
   const long long top = args.get_int("top", 1);
 
   TumSequenceOptions so;
@@ -69,7 +72,8 @@ int run(int argc, char** argv) {
   so.expected_width = s.get_int("Camera.width");
   so.expected_height = s.get_int("Camera.height");
   const TumSequence seq = TumSequence::open(dir, so);
-  if (db_r.last >= static_cast<long long>(seq.size()) || q_r.last >= static_cast<long long>(seq.size()))
+  if (db_r.last >= static_cast<long long>(seq.size()) ||
+      q_r.last >= static_cast<long long>(seq.size()))
     throw UsageError(cat("the sequence has ", seq.size(), " frames"));
   const Vocabulary voc = Vocabulary::load(voc_path);
   const PinholeRgbd cam = PinholeRgbd::from_settings(s);
@@ -116,5 +120,6 @@ int run(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  return motionslam::run_main("place_eval", [&] { return run(argc, argv); }, 2);
+  return motionslam::run_main(
+      "place_eval", [&] { return run(argc, argv); }, 2);
 }

@@ -188,10 +188,17 @@ int main(int argc, char** argv) {
                   rep.tracking.median() / rep.reference_orb.median());
     std::printf("; peak RSS %.0f MB\n", rep.peak_rss_mb);
     std::printf("loops closed %zu", loops.loops.size());
-    for (const LoopEvent& e : loops.loops)
-      std::printf(" [frame %llu with frame %llu, moved %.3f m]",
+    for (const LoopEvent& e : loops.loops) {
+      std::printf(" [frame %llu with frame %llu, moved %.3f m",
                   static_cast<unsigned long long>(e.kf_frame_id),
                   static_cast<unsigned long long>(e.loop_frame_id), e.correction_m);
+      if (e.global_ba)
+        std::printf("; global BA %zu keyframes, %zu points, %.2f -> %.2f px", e.global_ba_keyframes,
+                    e.global_ba_points, e.global_ba_rmse_px[0], e.global_ba_rmse_px[1]);
+      else if (e.global_ba_aborted)
+        std::printf("; global BA aborted");
+      std::printf("]");
+    }
     std::printf("\n");
 
     if (seq.has_groundtruth() && rep.tracked >= 3) {

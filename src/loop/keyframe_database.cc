@@ -1,10 +1,32 @@
 // Copyright (c) 2026, the motionslam developers. BSD-3-Clause.
 #include "motionslam/loop/keyframe_database.h"
 
+#include <flann/flann.hpp>
+
 #include <algorithm>
+#include <cmath>
 #include <set>
 
+#include "motionslam/core/error.h"
+#include "motionslam/core/text.h"
+
 namespace motionslam {
+
+namespace {
+constexpr int kLshTables = 12, kLshKeyBits = 20, kLshProbeLevel = 2;
+constexpr size_t kLshNeighbours = 8;      // per query descriptor
+constexpr unsigned kLshMaxDistance = 50;  // Hamming (kOrbThLow)
+}  // namespace
+
+const char* to_string(PlaceIndex k) {
+  return k == PlaceIndex::Lsh ? "lsh" : "bow";
+}
+
+PlaceIndex parse_place_index(const std::string& s) {
+  if (s == "bow") return PlaceIndex::Bow;
+  if (s == "lsh") return PlaceIndex::Lsh;
+  throw Error(cat("Loop.Database: '", s, "' is not an index (bow or lsh)"));
+}
 
 BowVector keyframe_bow(const Vocabulary& voc, const KeyFrame& kf) {
   std::vector<uint8_t> mask(kf.size());
@@ -12,43 +34,121 @@ BowVector keyframe_bow(const Vocabulary& voc, const KeyFrame& kf) {
   return voc.transform(kf.descriptors(), &mask);
 }
 
+// The FLANN LSH index over every stored descriptor. FLANN keeps pointers to the rows, so each
+// keyframe's rows stay in `blocks` until clear(); removed rows are only marked.
+struct KeyFrameDatabase::Lsh {
+  using Index = flann::Index<flann::Hamming<unsigned char>>;
+  std::unique_ptr<Index> index;
+  std::vector<std::unique_ptr<uint8_t[]>> blocks;
+  std::vector<uint64_t> owner;                        // FLANN point id -> keyframe id
+  std::map<uint64_t, std::vector<size_t>> points_of;  // keyframe id -> FLANN point ids
+
+  void add(uint64_t kf_id, const cv::Mat& desc, const std::vector<uint8_t>* mask) {
+    std::vector<int> rows;
+    for (int r = 0; r < desc.rows; ++r)
+      if (!mask || (*mask)[r]) rows.push_back(r);
+    if (rows.empty()) return;
+    std::unique_ptr<uint8_t[]> block(new uint8_t[rows.size() * 32]);
+    for (size_t k = 0; k < rows.size(); ++k)
+      std::copy_n(desc.ptr<uint8_t>(rows[k]), 32, block.get() + 32 * k);
+    flann::Matrix<unsigned char> m(block.get(), rows.size(), 32);
+    if (!index) {
+      index = std::make_unique<Index>(
+          m, flann::LshIndexParams(kLshTables, kLshKeyBits, kLshProbeLevel));
+      index->buildIndex();
+    } else {
+      index->addPoints(m);
+    }
+    auto& ids = points_of[kf_id];
+    for (size_t k = 0; k < rows.size(); ++k) {
+      ids.push_back(owner.size());
+      owner.push_back(kf_id);
+    }
+    blocks.push_back(std::move(block));
+  }
+
+  void erase(uint64_t kf_id) {
+    auto it = points_of.find(kf_id);
+    if (it == points_of.end()) return;
+    for (size_t id : it->second) index->removePoint(id);
+    points_of.erase(it);
+  }
+
+  // Votes per keyframe: each query row votes once for every keyframe among its neighbours.
+  std::map<uint64_t, int> votes(const cv::Mat& desc, const std::vector<uint8_t>* mask) const {
+    std::map<uint64_t, int> v;
+    if (!index || points_of.empty()) return v;
+    std::vector<unsigned char> q;
+    for (int r = 0; r < desc.rows; ++r)
+      if (!mask || (*mask)[r]) q.insert(q.end(), desc.ptr<uint8_t>(r), desc.ptr<uint8_t>(r) + 32);
+    if (q.empty()) return v;
+    flann::Matrix<unsigned char> qm(q.data(), q.size() / 32, 32);
+    std::vector<std::vector<size_t>> idx;
+    std::vector<std::vector<unsigned int>> dist;
+    index->knnSearch(qm, idx, dist, kLshNeighbours, flann::SearchParams(-1));
+    std::vector<uint64_t> kfs;
+    for (size_t i = 0; i < idx.size(); ++i) {
+      kfs.clear();
+      for (size_t j = 0; j < idx[i].size(); ++j)
+        if (dist[i][j] <= kLshMaxDistance && idx[i][j] < owner.size())
+          kfs.push_back(owner[idx[i][j]]);
+      std::sort(kfs.begin(), kfs.end());
+      kfs.erase(std::unique(kfs.begin(), kfs.end()), kfs.end());
+      for (uint64_t k : kfs) ++v[k];
+    }
+    return v;
+  }
+};
+
+KeyFrameDatabase::KeyFrameDatabase(const Vocabulary& voc, PlaceIndex kind)
+    : voc_(voc), kind_(kind) {
+  if (kind_ == PlaceIndex::Lsh) lsh_ = std::make_unique<Lsh>();
+}
+
+KeyFrameDatabase::~KeyFrameDatabase() = default;
+
 void KeyFrameDatabase::add(const KeyFramePtr& kf, const BowVector& bow) {
   std::lock_guard<std::mutex> lk(mutex_);
   const uint64_t id = kf->id();
-  if (entries_.count(id)) {
-    for (const auto& [w, v] : entries_[id].bow) {
-      auto& ids = inverted_[w];
-      ids.erase(std::remove(ids.begin(), ids.end(), id), ids.end());
-    }
-  }
+  if (entries_.count(id)) erase_locked(id);
   if (inverted_.size() < voc_.n_words()) inverted_.resize(voc_.n_words());
-  entries_[id] = {kf, bow};
+  std::vector<uint8_t> mask(kf->size());
+  int n = 0;
+  for (size_t i = 0; i < kf->size(); ++i) {
+    mask[i] = kf->is_static(i);
+    n += mask[i];
+  }
+  entries_[id] = {kf, bow, n};
   for (const auto& [w, v] : bow) {
     if (w >= inverted_.size()) inverted_.resize(w + 1);
     auto& ids = inverted_[w];
     ids.insert(std::upper_bound(ids.begin(), ids.end(), id), id);
   }
+  if (lsh_) lsh_->add(id, kf->descriptors(), &mask);
 }
 
-void KeyFrameDatabase::erase(uint64_t kf_id) {
-  std::lock_guard<std::mutex> lk(mutex_);
+void KeyFrameDatabase::erase_locked(uint64_t kf_id) {
   auto it = entries_.find(kf_id);
   if (it == entries_.end()) return;
   for (const auto& [w, v] : it->second.bow) {
     auto& ids = inverted_[w];
     ids.erase(std::remove(ids.begin(), ids.end(), kf_id), ids.end());
   }
+  if (lsh_) lsh_->erase(kf_id);
   entries_.erase(it);
 }
 
+void KeyFrameDatabase::erase(uint64_t kf_id) {
+  std::lock_guard<std::mutex> lk(mutex_);
+  erase_locked(kf_id);
+}
+
 size_t KeyFrameDatabase::purge_bad() {
+  std::lock_guard<std::mutex> lk(mutex_);
   std::vector<uint64_t> bad;
-  {
-    std::lock_guard<std::mutex> lk(mutex_);
-    for (const auto& [id, e] : entries_)
-      if (e.kf->is_bad()) bad.push_back(id);
-  }
-  for (uint64_t id : bad) erase(id);
+  for (const auto& [id, e] : entries_)
+    if (e.kf->is_bad()) bad.push_back(id);
+  for (uint64_t id : bad) erase_locked(id);
   return bad.size();
 }
 
@@ -56,6 +156,7 @@ void KeyFrameDatabase::clear() {
   std::lock_guard<std::mutex> lk(mutex_);
   entries_.clear();
   inverted_.clear();
+  if (lsh_) lsh_ = std::make_unique<Lsh>();
 }
 
 size_t KeyFrameDatabase::size() const {
@@ -70,20 +171,42 @@ BowVector KeyFrameDatabase::bow(uint64_t kf_id) const {
 }
 
 template <typename Skip>
-std::map<uint64_t, int> KeyFrameDatabase::common_words(const BowVector& bow, Skip skip) const {
-  std::map<uint64_t, int> common;
-  for (const auto& [w, v] : bow) {
+std::map<uint64_t, int> KeyFrameDatabase::common(const PlaceQuery& q, Skip skip) const {
+  std::map<uint64_t, int> c;
+  if (lsh_) {
+    if (!q.descriptors) throw Error("keyframe database: an lsh query needs descriptors");
+    for (const auto& [id, n] : lsh_->votes(*q.descriptors, q.mask)) {
+      auto it = entries_.find(id);
+      if (it == entries_.end() || it->second.kf->is_bad() || skip(*it->second.kf)) continue;
+      c[id] = n;
+    }
+    return c;
+  }
+  if (!q.bow) throw Error("keyframe database: a bow query needs its vector");
+  for (const auto& [w, v] : *q.bow) {
     if (w >= inverted_.size()) continue;
     for (uint64_t id : inverted_[w]) {
       const Entry& e = entries_.at(id);
       if (e.kf->is_bad() || skip(*e.kf)) continue;
-      ++common[id];
+      ++c[id];
     }
   }
-  return common;
+  return c;
 }
 
-std::vector<KeyFramePtr> KeyFrameDatabase::rank(const BowVector& bow,
+double KeyFrameDatabase::score_of(const PlaceQuery& q, uint64_t id, int common) const {
+  const Entry& e = entries_.at(id);
+  if (!lsh_) return Vocabulary::score(*q.bow, e.bow);
+  int nq = 0;
+  if (q.mask)
+    for (uint8_t m : *q.mask) nq += m != 0;
+  else
+    nq = q.descriptors->rows;
+  if (nq <= 0 || e.n_descriptors <= 0) return 0;
+  return std::min(1.0, common / std::sqrt(static_cast<double>(nq) * e.n_descriptors));
+}
+
+std::vector<KeyFramePtr> KeyFrameDatabase::rank(const PlaceQuery& q,
                                                 const std::map<uint64_t, int>& common,
                                                 double min_score, size_t max_out,
                                                 double common_ratio, double group_ratio) const {
@@ -93,7 +216,7 @@ std::vector<KeyFramePtr> KeyFrameDatabase::rank(const BowVector& bow,
   std::map<uint64_t, double> score;
   for (const auto& [id, n] : common) {
     if (n <= min_common) continue;
-    const double s = Vocabulary::score(bow, entries_.at(id).bow);
+    const double s = score_of(q, id, n);
     if (s >= min_score) score[id] = s;
   }
   if (score.empty()) return {};
@@ -134,19 +257,75 @@ std::vector<KeyFramePtr> KeyFrameDatabase::loop_candidates(const KeyFrame& kf, c
                                                            double min_score) const {
   std::set<uint64_t> excluded = {kf.id()};
   for (KeyFrame* n : kf.best_covisibles(-1)) excluded.insert(n->id());
+  std::vector<uint8_t> mask(kf.size());
+  for (size_t i = 0; i < kf.size(); ++i) mask[i] = kf.is_static(i);
+  const PlaceQuery q{&kf.descriptors(), &mask, &bow};
   std::lock_guard<std::mutex> lk(mutex_);
-  const auto common =
-      common_words(bow, [&](const KeyFrame& k) { return excluded.count(k.id()) != 0; });
-  return rank(bow, common, min_score, SIZE_MAX, 0.8, 0.75);
+  const auto c = common(q, [&](const KeyFrame& k) { return excluded.count(k.id()) != 0; });
+  return rank(q, c, min_score, SIZE_MAX, 0.8, 0.75);
+}
+
+std::vector<KeyFramePtr> KeyFrameDatabase::loop_candidates(const KeyFrame& kf,
+                                                           const BowVector& bow) const {
+  const std::vector<KeyFrame*> covisible = kf.best_covisibles(-1);
+  std::set<uint64_t> excluded = {kf.id()};
+  for (KeyFrame* n : covisible) excluded.insert(n->id());
+  std::vector<uint8_t> mask(kf.size());
+  for (size_t i = 0; i < kf.size(); ++i) mask[i] = kf.is_static(i);
+  const PlaceQuery q{&kf.descriptors(), &mask, &bow};
+  std::lock_guard<std::mutex> lk(mutex_);
+  // The weakest covisible neighbour's score is the bar a place must clear.
+  double min_score = 1.0;
+  bool any = false;
+  std::map<uint64_t, int> all;
+  if (lsh_) all = common(q, [](const KeyFrame&) { return false; });
+  for (KeyFrame* n : covisible) {
+    if (n->is_bad()) continue;
+    auto e = entries_.find(n->id());
+    if (e == entries_.end() || (!lsh_ && e->second.bow.empty())) continue;
+    double s;
+    if (lsh_) {
+      auto it = all.find(n->id());
+      s = it == all.end() ? 0.0 : score_of(q, n->id(), it->second);
+    } else {
+      s = Vocabulary::score(bow, e->second.bow);
+    }
+    min_score = std::min(min_score, s);
+    any = true;
+  }
+  if (!any) min_score = 0;
+  std::map<uint64_t, int> c;
+  if (lsh_) {
+    for (const auto& [id, n] : all)
+      if (!excluded.count(id)) c[id] = n;
+  } else {
+    c = common(q, [&](const KeyFrame& k) { return excluded.count(k.id()) != 0; });
+  }
+  return rank(q, c, min_score, SIZE_MAX, 0.8, 0.75);
 }
 
 std::vector<KeyFramePtr> KeyFrameDatabase::relocalization_candidates(const BowVector& bow,
                                                                      size_t max_candidates) const {
+  return relocalization_candidates(PlaceQuery{nullptr, nullptr, &bow}, max_candidates);
+}
+
+std::vector<KeyFramePtr> KeyFrameDatabase::relocalization_candidates(const PlaceQuery& q,
+                                                                     size_t max_candidates) const {
   std::lock_guard<std::mutex> lk(mutex_);
-  const auto common = common_words(bow, [](const KeyFrame&) { return false; });
+  const auto c = common(q, [](const KeyFrame&) { return false; });
   // Wider than for loops: the tracker checks every candidate geometrically, and a lost camera
   // may see a place that only part of one keyframe shows.
-  return rank(bow, common, 0.0, max_candidates, 0.5, 0.0);
+  return rank(q, c, 0.0, max_candidates, 0.5, 0.0);
+}
+
+std::vector<std::pair<KeyFramePtr, double>> KeyFrameDatabase::scores(const PlaceQuery& q) const {
+  std::lock_guard<std::mutex> lk(mutex_);
+  const auto c = common(q, [](const KeyFrame&) { return false; });
+  std::vector<std::pair<KeyFramePtr, double>> out;
+  for (const auto& [id, n] : c) out.push_back({entries_.at(id).kf, score_of(q, id, n)});
+  std::stable_sort(out.begin(), out.end(),
+                   [](const auto& a, const auto& b) { return a.second > b.second; });
+  return out;
 }
 
 }  // namespace motionslam

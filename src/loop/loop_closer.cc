@@ -16,6 +16,7 @@
 #include "motionslam/core/settings.h"
 #include "motionslam/core/text.h"
 #include "motionslam/feature/matcher.h"
+#include "motionslam/optim/bundle_adjuster.h"
 #include "motionslam/optim/pose_graph.h"
 #include "motionslam/optim/pose_optimizer.h"
 
@@ -26,14 +27,18 @@ std::string loops_json(const LoopStats& s) {
                       ",\n  \"rejected\": ", s.rejected, ",\n  \"loops\": [");
   for (size_t i = 0; i < s.loops.size(); ++i) {
     const LoopEvent& e = s.loops[i];
-    o += cat(i ? "," : "", "\n    {\"frame\": ", e.kf_frame_id, ", \"keyframe\": ", e.kf_id,
-             ", \"loop_frame\": ", e.loop_frame_id, ", \"loop_keyframe\": ", e.loop_kf_id,
-             ", \"timestamp\": ", format_number(e.timestamp),
-             ", \"ransac_inliers\": ", e.ransac_inliers, ", \"matches\": ", e.matches,
-             ", \"correction_m\": ", format_number(e.correction_m),
-             ", \"correction_deg\": ", format_number(e.correction_deg), ", \"pose_graph_cost\": [",
-             format_number(e.pose_graph_initial_cost), ", ", format_number(e.pose_graph_final_cost),
-             "]}");
+    o += cat(
+        i ? "," : "", "\n    {\"frame\": ", e.kf_frame_id, ", \"keyframe\": ", e.kf_id,
+        ", \"loop_frame\": ", e.loop_frame_id, ", \"loop_keyframe\": ", e.loop_kf_id,
+        ", \"timestamp\": ", format_number(e.timestamp), ", \"ransac_inliers\": ", e.ransac_inliers,
+        ", \"matches\": ", e.matches, ", \"correction_m\": ", format_number(e.correction_m),
+        ", \"correction_deg\": ", format_number(e.correction_deg), ", \"pose_graph_cost\": [",
+        format_number(e.pose_graph_initial_cost), ", ", format_number(e.pose_graph_final_cost),
+        "], \"global_ba\": ", e.global_ba ? "true" : "false",
+        ", \"global_ba_aborted\": ", e.global_ba_aborted ? "true" : "false",
+        ", \"global_ba_keyframes\": ", e.global_ba_keyframes,
+        ", \"global_ba_points\": ", e.global_ba_points, ", \"global_ba_rmse_px\": [",
+        format_number(e.global_ba_rmse_px[0]), ", ", format_number(e.global_ba_rmse_px[1]), "]}");
   }
   return o + (s.loops.empty() ? "]\n}\n" : "\n  ]\n}\n");
 }
@@ -47,6 +52,13 @@ LoopOptions LoopOptions::from_settings(const Settings& s) {
   o.min_inliers = s.get_int("Loop.MinInliers");
   o.min_matches = s.get_int("Loop.MinMatches");
   o.covisibility_edges = s.get_int("Loop.CovisibilityEdges");
+  o.database = parse_place_index(s.get_string("Loop.Database"));
+  if (o.database == PlaceIndex::Lsh && s.get_bool("System.Deterministic"))
+    throw Error(
+        "Loop.Database: lsh cannot run with System.Deterministic: 1 (FLANN 1.9.2 seeds its LSH "
+        "hash tables from std::random_device); use bow");
+  o.global_ba = s.get_bool("Loop.GlobalBA");
+  o.global_ba_iterations = s.get_int("Loop.GlobalBAIterations");
   o.seed = static_cast<uint64_t>(s.get_int("System.Seed"));
   o.validate();
   return o;
@@ -60,6 +72,7 @@ void LoopOptions::validate() const {
   if (min_matches < min_inliers) throw Error("Loop.MinMatches must be >= Loop.MinInliers");
   if (covisibility_edges < 1) throw Error("Loop.CovisibilityEdges must be >= 1");
   if (pose_graph_iterations < 1) throw Error("loop: pose_graph_iterations must be >= 1");
+  if (global_ba_iterations < 1) throw Error("Loop.GlobalBAIterations must be >= 1");
 }
 
 namespace {
@@ -98,7 +111,7 @@ double angle_deg(const SE3& T) {
 }  // namespace
 
 LoopCloser::LoopCloser(Map& map, const Vocabulary& voc, const LoopOptions& opt)
-    : map_(map), voc_(voc), opt_(opt), db_(voc) {
+    : map_(map), voc_(voc), opt_(opt), db_(voc, opt.database) {
   opt_.validate();
   if (voc_.empty()) throw Error("loop closing: the vocabulary is empty");
 }
@@ -136,6 +149,7 @@ void LoopCloser::process_all() {
 void LoopCloser::start() {
   if (worker_.joinable()) return;
   stop_ = false;
+  threaded_ = true;
   worker_ = std::thread([this] {
     pthread_setname_np(pthread_self(), "ms-loop");
     run();
@@ -149,6 +163,18 @@ void LoopCloser::stop() {
   }
   queue_cv_.notify_all();
   if (worker_.joinable()) worker_.join();
+  stop_global_ba(false);  // a running adjustment finishes and is merged
+}
+
+void LoopCloser::stop_global_ba(bool abort) {
+  if (!gba_thread_.joinable()) return;
+  if (abort) abort_gba_ = true;
+  gba_thread_.join();
+  abort_gba_ = false;
+}
+
+void LoopCloser::wait_mapper_idle() const {
+  while (mapper_idle_ && !mapper_idle_()) std::this_thread::sleep_for(std::chrono::milliseconds(1));
 }
 
 void LoopCloser::run() {
@@ -187,8 +213,9 @@ void LoopCloser::set_loop_edges(const std::vector<std::pair<uint64_t, uint64_t>>
 }
 
 std::vector<KeyFramePtr> LoopCloser::relocalization_candidates(const Frame& f, size_t max) const {
-  const BowVector bow = voc_.transform(f.descriptors(), &f.is_static());
-  return db_.relocalization_candidates(bow, max);
+  BowVector bow;
+  if (db_.kind() == PlaceIndex::Bow) bow = voc_.transform(f.descriptors(), &f.is_static());
+  return db_.relocalization_candidates(PlaceQuery{&f.descriptors(), &f.is_static(), &bow}, max);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -234,18 +261,8 @@ std::vector<KeyFramePtr> LoopCloser::detect(const KeyFramePtr& kf, const BowVect
     groups_.clear();
     return {};
   }
-  // The weakest covisible neighbour's score is the bar a place must clear.
-  double min_score = 1.0;
-  bool any = false;
-  for (KeyFrame* n : kf->best_covisibles(-1)) {
-    if (n->is_bad()) continue;
-    const BowVector b = db_.bow(n->id());
-    if (b.empty()) continue;
-    min_score = std::min(min_score, Vocabulary::score(bow, b));
-    any = true;
-  }
-  if (!any) min_score = 0;
-  const std::vector<KeyFramePtr> cands = db_.loop_candidates(*kf, bow, min_score);
+  // Places scoring at least as well as the weakest covisible neighbour.
+  const std::vector<KeyFramePtr> cands = db_.loop_candidates(*kf, bow);
   std::vector<Group> next;
   std::vector<KeyFramePtr> accepted;
   std::vector<uint8_t> prev_used(groups_.size(), 0);
@@ -419,12 +436,13 @@ bool LoopCloser::verify(const KeyFramePtr& kf, const KeyFramePtr& cand, Match& m
 // ---------------------------------------------------------------------------------------------
 
 void LoopCloser::correct(const KeyFramePtr& kf, Match& m) {
+  stop_global_ba(true);  // the last loop's adjustment is outdated by this one
   {
     std::lock_guard<std::mutex> lk(map_.mutex());
     correcting_ = true;  // under the lock: no keyframe is created after this
   }
   // Local mapping finishes what it has (nothing new arrives) and stays idle.
-  while (mapper_idle_ && !mapper_idle_()) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  wait_mapper_idle();
 
   PoseGraph graph;
   std::vector<KeyFramePtr> nodes;
@@ -628,8 +646,121 @@ void LoopCloser::correct(const KeyFramePtr& kf, Match& m) {
     any_loop_ = true;
     correcting_ = false;
   }
+  size_t loop_index;
+  {
+    std::lock_guard<std::mutex> slk(stats_mutex_);
+    loop_index = stats_.loops.size();
+    stats_.loops.push_back(ev);
+  }
+  if (!opt_.global_ba || !gr.usable) return;
+  if (threaded_) {
+    gba_thread_ = std::thread([this, loop_index] {
+      pthread_setname_np(pthread_self(), "ms-gba");
+      global_bundle_adjustment(loop_index);
+    });
+  } else {
+    global_bundle_adjustment(loop_index);
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+
+void LoopCloser::global_bundle_adjustment(size_t loop_index) {
+  BundleProblem prob;
+  std::vector<KeyFramePtr> kfs;
+  std::vector<MapPointPtr> pts;
+  {
+    std::lock_guard<std::mutex> lk(map_.mutex());
+    std::map<uint64_t, int> pose_index;
+    for (const auto& [id, k] : map_.keyframes()) {
+      if (k->is_bad()) continue;
+      if (kfs.empty()) prob.camera = k->camera();
+      pose_index[id] = static_cast<int>(kfs.size());
+      // The first keyframe holds the gauge (the map's origin), as the root does.
+      prob.poses.push_back({k->T_cw(), kfs.empty() || k->is_root()});
+      kfs.push_back(k);
+    }
+    for (const auto& [id, p] : map_.points()) {
+      if (!good_point(p)) continue;
+      const int j = static_cast<int>(pts.size());
+      bool any = false;
+      for (const auto& [kid, o] : p->observations()) {
+        auto it = pose_index.find(kid);
+        if (it == pose_index.end()) continue;
+        const KeyFrame* k = o.first;
+        BundleProblem::Observation ob;
+        ob.pose = it->second;
+        ob.point = j;
+        ob.uv = Eigen::Vector2d(k->undistorted()[o.second].x, k->undistorted()[o.second].y);
+        ob.u_right = k->u_right(o.second);
+        ob.inv_sigma2 = k->inv_sigma2(o.second);
+        prob.observations.push_back(ob);
+        any = true;
+      }
+      if (!any) continue;
+      pts.push_back(p);
+      prob.points.push_back(p->position());
+    }
+  }
+  if (std::none_of(prob.poses.begin(), prob.poses.end(), [](const auto& p) { return !p.fixed; }))
+    return;
+  BundleOptions bo;
+  bo.robust_iterations = opt_.global_ba_iterations;
+  bo.refine_iterations = opt_.global_ba_iterations;
+  bo.abort = &abort_gba_;
+  // Solved without the map's lock: tracking and local mapping go on.
+  const BundleResult r = bundle_adjust(prob, bo);
+  if (!r.aborted) {
+    // Merged with keyframe insertion stopped and local mapping idle, so that no local
+    // adjustment started from the old state writes over it.
+    {
+      std::lock_guard<std::mutex> lk(map_.mutex());
+      correcting_ = true;
+    }
+    wait_mapper_idle();
+    std::lock_guard<std::mutex> lk(map_.mutex());
+    // Keyframe -> (pose now, adjusted pose); keyframes created meanwhile follow their parent.
+    std::map<KeyFrame*, std::pair<SE3, SE3>> moved;
+    for (size_t k = 0; k < kfs.size(); ++k)
+      if (!kfs[k]->is_bad()) moved[kfs[k].get()] = {kfs[k]->T_cw(), prob.poses[k].T_cw};
+    for (bool progress = true; progress;) {
+      progress = false;
+      for (const auto& [id, k] : map_.keyframes()) {
+        if (k->is_bad() || moved.count(k.get())) continue;
+        KeyFrame* parent = k->parent();
+        auto it = parent ? moved.find(parent) : moved.end();
+        if (it == moved.end()) continue;
+        const SE3 T_c_p = k->T_cw() * it->second.first.inverse();
+        moved[k.get()] = {k->T_cw(), T_c_p * it->second.second};
+        progress = true;
+      }
+    }
+    std::set<const MapPoint*> adjusted;
+    for (size_t j = 0; j < pts.size(); ++j)
+      if (!pts[j]->is_bad()) {
+        pts[j]->set_position(prob.points[j]);
+        adjusted.insert(pts[j].get());
+      }
+    for (const auto& [id, p] : map_.points()) {
+      if (!good_point(p) || adjusted.count(p.get())) continue;
+      auto it = moved.find(p->reference());
+      if (it == moved.end()) continue;
+      p->set_position(it->second.second.inverse() * (it->second.first * p->position()));
+    }
+    for (const auto& [k, poses] : moved) k->set_pose(poses.second);
+    for (const auto& [id, p] : map_.points())
+      if (good_point(p)) p->update_normal_and_depth();
+    correcting_ = false;
+  }
   std::lock_guard<std::mutex> slk(stats_mutex_);
-  stats_.loops.push_back(ev);
+  if (loop_index >= stats_.loops.size()) return;
+  LoopEvent& e = stats_.loops[loop_index];
+  e.global_ba = !r.aborted;
+  e.global_ba_aborted = r.aborted;
+  e.global_ba_keyframes = kfs.size();
+  e.global_ba_points = pts.size();
+  e.global_ba_rmse_px[0] = r.initial_rmse_px;
+  e.global_ba_rmse_px[1] = r.final_rmse_px;
 }
 
 }  // namespace motionslam

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "motionslam/core/camera.h"
+#include "motionslam/core/error.h"
 #include "motionslam/core/settings.h"
 #include "motionslam/feature/orb_extractor.h"
 #include "motionslam/sim/renderer.h"
@@ -103,12 +104,37 @@ TEST_F(LoopScene, DatabaseRanksTheSamePlaceFirst) {
   const auto reloc = closer.relocalization_candidates(*f);
   ASSERT_FALSE(reloc.empty());
   EXPECT_TRUE(reloc.front() == start[0] || reloc.front() == start[1]);
-  // A culled keyframe leaves the database.
+  // The LSH index with descriptor voting ranks the same place first too.
+  KeyFrameDatabase lsh(*voc_, PlaceIndex::Lsh);
+  for (const auto& kf : start) lsh.add(kf, {});
+  for (const auto& kf : middle) lsh.add(kf, {});
+  const auto lsh_loop = lsh.loop_candidates(*end, q);
+  ASSERT_FALSE(lsh_loop.empty());
+  EXPECT_TRUE(lsh_loop.front() == start[0] || lsh_loop.front() == start[1])
+      << lsh_loop.front()->frame_id();
+  const auto lsh_reloc =
+      lsh.relocalization_candidates(PlaceQuery{&f->descriptors(), &f->is_static(), nullptr});
+  ASSERT_FALSE(lsh_reloc.empty());
+  EXPECT_TRUE(lsh_reloc.front() == start[0] || lsh_reloc.front() == start[1]);
+  EXPECT_THROW(lsh.relocalization_candidates(q), Error);  // a vector alone is no lsh query
+  // A culled keyframe leaves the databases.
   ASSERT_TRUE(middle[1]->parent() == nullptr);
   middle[1]->change_parent(start[0]);
   ASSERT_TRUE(middle[1]->set_bad());
   EXPECT_EQ(db.purge_bad(), 1u);
   EXPECT_EQ(db.size(), 4u);
+  EXPECT_EQ(lsh.purge_bad(), 1u);
+  for (const auto& [kf, score] :
+       lsh.scores(PlaceQuery{&f->descriptors(), &f->is_static(), nullptr}))
+    EXPECT_NE(kf, middle[1]);
+  // Not reproducible, so refused in deterministic runs; an unknown index is an error.
+  Settings s = *settings_;
+  s.set("Loop.Database", "lsh");
+  s.set("System.Deterministic", "1");
+  EXPECT_THROW(LoopOptions::from_settings(s), Error);
+  s.set("System.Deterministic", "0");
+  EXPECT_EQ(LoopOptions::from_settings(s).database, PlaceIndex::Lsh);
+  EXPECT_THROW(parse_place_index("flann"), Error);
 }
 
 TEST_F(LoopScene, VerificationRecoversTheDriftFreePoseAndRejectsOtherPlaces) {

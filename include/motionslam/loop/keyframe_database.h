@@ -7,13 +7,25 @@
 /// count of common words are scored, and each candidate's score is accumulated over its 10 best
 /// covisible keyframes so that a place seen by several keyframes wins over one lucky match.
 ///
+/// Two indexes (Loop.Database), both ranked the same way:
+///  - **bow** (default): the vocabulary's words in an inverted index; a keyframe's score is the
+///    L1 score of the two bag-of-words vectors, and the count of common words is the filter.
+///  - **lsh**: every keyframe's static descriptors in one FLANN LSH index (Hamming, 12 tables,
+///    20-bit keys, multi-probe level 2); each query descriptor votes once for every keyframe
+///    with a descriptor among its 8 nearest neighbours within Hamming distance 50; the votes
+///    are the filter and votes / sqrt(query descriptors x keyframe descriptors) the score.
+///    FLANN 1.9.2 seeds its hash tables from std::random_device, so this index is not
+///    reproducible (System.Deterministic refuses it).
+///
 /// Thread safety: the index has its own mutex; the queries read the keyframes' covisibility,
 /// so their caller holds the map's mutex. Culled (bad) keyframes are skipped; purge_bad() drops
 /// them.
 
 #include <cstdint>
 #include <map>
+#include <memory>
 #include <mutex>
+#include <string>
 #include <vector>
 
 #include "motionslam/loop/vocabulary.h"
@@ -24,11 +36,29 @@ namespace motionslam {
 /// A keyframe's bag-of-words vector from its static keypoints.
 BowVector keyframe_bow(const Vocabulary& voc, const KeyFrame& kf);
 
+/// Which index retrieves places (Loop.Database).
+enum class PlaceIndex { Bow, Lsh };
+/// "bow" / "lsh"; parse throws Error for anything else.
+const char* to_string(PlaceIndex k);
+PlaceIndex parse_place_index(const std::string& s);
+
+/// A query: the descriptors (32-byte rows) with their mask of rows that take part (may be
+/// null: all), and their bag-of-words vector (used by the bow index).
+struct PlaceQuery {
+  const cv::Mat* descriptors = nullptr;
+  const std::vector<uint8_t>* mask = nullptr;
+  const BowVector* bow = nullptr;
+};
+
 class KeyFrameDatabase {
  public:
-  explicit KeyFrameDatabase(const Vocabulary& voc) : voc_(voc) {}
+  explicit KeyFrameDatabase(const Vocabulary& voc, PlaceIndex kind = PlaceIndex::Bow);
+  ~KeyFrameDatabase();
+  KeyFrameDatabase(const KeyFrameDatabase&) = delete;
+  KeyFrameDatabase& operator=(const KeyFrameDatabase&) = delete;
 
   const Vocabulary& vocabulary() const { return voc_; }
+  PlaceIndex kind() const { return kind_; }
   /// Adds (or replaces) a keyframe with its vector.
   void add(const KeyFramePtr& kf, const BowVector& bow);
   void erase(uint64_t kf_id);
@@ -44,28 +74,44 @@ class KeyFrameDatabase {
   /// covisibility group, by decreasing accumulated score.
   std::vector<KeyFramePtr> loop_candidates(const KeyFrame& kf, const BowVector& bow,
                                            double min_score) const;
+  /// The same with the bar a place must clear set by the index itself: the score of `kf`'s
+  /// weakest covisible neighbour in the database (0 when it has none there).
+  std::vector<KeyFramePtr> loop_candidates(const KeyFrame& kf, const BowVector& bow) const;
   /// Relocalisation candidates for a frame's vector (no exclusion, no minimum score; keyframes
   /// sharing at least half the best count of common words, every group kept); at most
   /// `max_candidates`, by decreasing accumulated score.
   std::vector<KeyFramePtr> relocalization_candidates(const BowVector& bow,
                                                      size_t max_candidates = 20) const;
+  /// The same for a full query (the lsh index needs the descriptors).
+  std::vector<KeyFramePtr> relocalization_candidates(const PlaceQuery& q,
+                                                     size_t max_candidates = 20) const;
+  /// Every stored keyframe's raw score for a query (no filter, no covisibility groups), by
+  /// decreasing score: what the retrieval comparison measures.
+  std::vector<std::pair<KeyFramePtr, double>> scores(const PlaceQuery& q) const;
 
  private:
   struct Entry {
     KeyFramePtr kf;
     BowVector bow;
+    int n_descriptors = 0;  // static descriptors (lsh score normalisation)
   };
-  /// Keyframes sharing words with `bow` (not excluded by `skip`), with their common-word count.
+  struct Lsh;
+  /// Keyframes that share something with the query (not excluded by `skip`), with their count
+  /// of common words (bow) or votes (lsh), the filter's measure.
   template <typename Skip>
-  std::map<uint64_t, int> common_words(const BowVector& bow, Skip skip) const;
-  std::vector<KeyFramePtr> rank(const BowVector& bow, const std::map<uint64_t, int>& common,
+  std::map<uint64_t, int> common(const PlaceQuery& q, Skip skip) const;
+  double score_of(const PlaceQuery& q, uint64_t id, int common) const;
+  std::vector<KeyFramePtr> rank(const PlaceQuery& q, const std::map<uint64_t, int>& common,
                                 double min_score, size_t max_out, double common_ratio,
                                 double group_ratio) const;
+  void erase_locked(uint64_t kf_id);
 
   const Vocabulary& voc_;
+  PlaceIndex kind_;
   mutable std::mutex mutex_;
   std::map<uint64_t, Entry> entries_;
   std::vector<std::vector<uint64_t>> inverted_;  // word -> keyframe ids (sorted, unique)
+  std::unique_ptr<Lsh> lsh_;                     // the lsh index
 };
 
 }  // namespace motionslam

@@ -16,6 +16,12 @@
 ///     covisibility edges of weight >= covisibility_edges, loop edges) spreads the correction
 ///     over the map; every other point follows its reference keyframe. The graph is solved
 ///     without the map's lock, so tracking keeps running meanwhile.
+///  4. **Global bundle adjustment** (optional, global_ba): every keyframe and point of the map
+///     after the pose graph, on its own thread ("ms-gba"; in order in deterministic runs)
+///     while tracking and local mapping go on; a new loop aborts it. Its result is merged with
+///     keyframe insertion stopped and local mapping idle: the adjusted keyframes and points
+///     take their new values, keyframes created meanwhile follow their spanning-tree parent,
+///     and points created meanwhile their reference keyframe.
 ///
 /// Runs on its own thread ("ms-loop", start()) or in order on the caller's thread
 /// (process_all()) in deterministic runs. The database also serves relocalisation.
@@ -45,7 +51,10 @@ struct LoopOptions {
   int min_matches = 40;          ///< Loop.MinMatches: inliers after the projection search
   int covisibility_edges = 100;  ///< Loop.CovisibilityEdges: essential-graph weight threshold
   int pose_graph_iterations = 20;
-  uint64_t seed = 0;  ///< System.Seed
+  PlaceIndex database = PlaceIndex::Bow;  ///< Loop.Database
+  bool global_ba = false;                 ///< Loop.GlobalBA
+  int global_ba_iterations = 10;          ///< Loop.GlobalBAIterations (each of the two passes)
+  uint64_t seed = 0;                      ///< System.Seed
   static LoopOptions from_settings(const Settings& s);
   void validate() const;
 };
@@ -59,6 +68,11 @@ struct LoopEvent {
   double correction_m = 0;    ///< how far the closing keyframe moved (m)
   double correction_deg = 0;  ///< and turned (deg)
   double pose_graph_initial_cost = 0, pose_graph_final_cost = 0;
+  /// The global bundle adjustment after it (Loop.GlobalBA): whether it finished and was
+  /// merged, its size and the reprojection RMSE (px) of its observations before and after.
+  bool global_ba = false, global_ba_aborted = false;
+  size_t global_ba_keyframes = 0, global_ba_points = 0;
+  double global_ba_rmse_px[2] = {0, 0};
 };
 
 struct LoopStats {
@@ -123,6 +137,9 @@ class LoopCloser {
   void process(const KeyFramePtr& kf);
   std::vector<KeyFramePtr> detect(const KeyFramePtr& kf, const BowVector& bow);
   void correct(const KeyFramePtr& kf, Match& m);
+  void global_bundle_adjustment(size_t loop_index);
+  void stop_global_ba(bool abort);
+  void wait_mapper_idle() const;
   void run();
 
   struct Group {
@@ -147,6 +164,9 @@ class LoopCloser {
   bool busy_ = false;
   bool stop_ = false;
   std::thread worker_;
+  std::thread gba_thread_;  // the global bundle adjustment (threaded mode)
+  std::atomic<bool> abort_gba_{false};
+  bool threaded_ = false;  // start() was called
   mutable std::mutex stats_mutex_;
   LoopStats stats_;
 };
