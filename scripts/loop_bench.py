@@ -127,6 +127,23 @@ def closing(seq_dir, on, off):
     return 0 if ok else 1
 
 
+def pair_error(seq, run, a, b):
+    """Error of the final trajectory's relative pose between frames a and b against the ground
+    truth (m, deg); None when one of them has no pose."""
+    est = read_tum(run + '/CameraTrajectory.txt')
+    keys = sorted(est)
+    stamps = [s for s, _ in seq.frames]
+    def pose(i):
+        k = min(keys, key=lambda t: abs(t - stamps[i]))
+        return T_of(est[k]) if abs(k - stamps[i]) < 1e-4 else None
+    Ea, Eb = pose(a), pose(b)
+    if Ea is None or Eb is None:
+        return None
+    D = np.linalg.inv(np.linalg.inv(seq.gt[a]) @ seq.gt[b]) @ (np.linalg.inv(Ea) @ Eb)
+    ang = math.degrees(math.acos(max(-1.0, min(1.0, (np.trace(D[:3, :3]) - 1) / 2))))
+    return float(np.linalg.norm(D[:3, 3])), ang
+
+
 def false_loops(seq_dir, run):
     seq = Sequence(seq_dir)
     loops = json.load(open(run + '/loops.json'))['loops']
@@ -135,8 +152,11 @@ def false_loops(seq_dir, run):
         o = max(seq.overlap(l['frame'], l['loop_frame']), seq.overlap(l['loop_frame'], l['frame']))
         true = o >= 0.2
         bad += not true
+        e = pair_error(seq, run, l['frame'], l['loop_frame'])
+        err = f"; the two frames' relative pose in the final trajectory is off by {e[0]:.3f} m, " \
+              f"{e[1]:.2f} deg" if e else ""
         print(f"  loop frame {l['frame']} with {l['loop_frame']}: ground-truth overlap {o:.2f} -> "
-              f"{'true' if true else 'FALSE'}")
+              f"{'true' if true else 'FALSE'} (moved {l['correction_m']:.3f} m){err}")
     print(f"{seq_dir.rstrip('/').split('/')[-1]}: loops closed {len(loops)}, false {bad}")
     return 1 if bad else 0
 
@@ -206,10 +226,20 @@ def retrieval(seq_dir, csv, db_range):
             r5 += any(over[q][f] >= 0.5 for f in ranked[:5])
             ranks.append(ranked.index(truth) + 1 if truth in ranked else top_n + 1)
         n = max(1, len(pos))
+        # Separation: how often a positive query's best score beats a negative one's (no
+        # database frame sees >= 0.2 of it), 1 = a threshold separates them.
+        def best(q):
+            r = rows[kind].get(q, [])
+            return max((sc for _, _, sc in r), default=0.0)
+        neg = [q for q in queries if max(over[q].values()) < 0.2]
+        pairs = [(best(a), best(b)) for a in pos for b in neg]
+        auc = (sum(1.0 if a > b else 0.5 if a == b else 0.0 for a, b in pairs) / len(pairs)
+               if pairs else float('nan'))
         print(f"  {kind}: precision at 1 {p1 / n:.3f}, recall at 5 {r5 / n:.3f}, rank of the true "
               f"revisit: median {float(np.median(ranks)) if ranks else float('nan'):.1f}, mean "
               f"{float(np.mean(ranks)) if ranks else float('nan'):.2f} (>{top_n} counted as "
-              f"{top_n + 1}), first {sum(r == 1 for r in ranks)} of {len(ranks)}")
+              f"{top_n + 1}), first {sum(r == 1 for r in ranks)} of {len(ranks)}; best-score "
+              f"separation of {len(pos)} positive from {len(neg)} negative queries {auc:.3f}")
     return 0
 
 

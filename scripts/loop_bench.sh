@@ -14,7 +14,10 @@
 #     blacked out (black colour, no depth): frames until tracking is back;
 #  4. map files: static_room mapped and saved (--save-map), then tracked again with --load-map
 #     --localize-only: largest pose difference between the two runs; the same lap twice with
-#     loop closing, byte-compared (determinism).
+#     loop closing, byte-compared (determinism);
+#  5. retrieval: apps/place_eval, the vocabulary (Loop.Database bow) against FLANN LSH (lsh) on
+#     loop_drift (database frames 0..899, queries 1040..1200) and 7-Scenes (first half against
+#     the second), scored by loop_bench.py retrieval against the ground-truth view overlap.
 # The runs of one section go in parallel. --no-build: use the programs already in BUILD/bin.
 # Results in DIR (default BUILD/loop-bench); sequences are generated once into DIR/seq.
 set -euo pipefail
@@ -32,7 +35,7 @@ while (($#)); do
     --skip-drift) skip_drift=1 ;;
     --threaded) det=() ;;
     --no-build) rebuild=0 ;;
-    -h | --help) sed -n '4,22p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h | --help) sed -n '4,25p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "loop_bench.sh: unknown argument $1 (see --help)" >&2; exit 2 ;;
   esac
   shift
@@ -42,7 +45,7 @@ py=$root/build/venv/bin/python
 [[ -x $py ]] || py=python3
 if ((rebuild)); then
   [[ -f $build/build.ninja ]] || cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
-  cmake --build "$build" --target rgbd_slam make_sequence -j "$(nproc 2>/dev/null || echo 2)" >/dev/null
+  cmake --build "$build" --target rgbd_slam make_sequence place_eval -j "$(nproc 2>/dev/null || echo 2)" >/dev/null
 fi
 bin=$build/bin
 seq=$out/seq
@@ -138,5 +141,18 @@ if cmp -s "$out/runs/lap_a/CameraTrajectory.txt" "$out/runs/lap_b/CameraTrajecto
 else
   echo "determinism: the two runs differ"
   ((${#det[@]})) && status=1
+fi
+
+echo
+echo "== 5. retrieval: vocabulary (bow) against FLANN LSH (lsh) =="
+if [[ -f $seq/loop_drift/summary.json ]]; then
+  "$bin/place_eval" --vocabulary "$root/config/orb_vocabulary.msv" --sequence "$seq/loop_drift" --db 0:899:10 --queries 1040:1200:8 --top 20 \
+    --lsh-probes 0,1 --out "$out/runs/place_drift.csv"
+  check retrieval "$seq/loop_drift" "$out/runs/place_drift.csv" 0:899:10
+fi
+if [[ -d $seq/sevenscenes ]]; then
+  "$bin/place_eval" --vocabulary "$root/config/orb_vocabulary.msv" --sequence "$seq/sevenscenes" --db 0:149:5 --queries 150:299:5 --top 20 \
+    --lsh-probes 0,1 --out "$out/runs/place_k7.csv"
+  check retrieval "$seq/sevenscenes" "$out/runs/place_k7.csv" 0:149:5
 fi
 exit $status

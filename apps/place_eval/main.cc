@@ -56,6 +56,8 @@ int run(int argc, char** argv) {
   args.option("db", "FIRST:LAST:STEP", "database frames", "0:299:10");
   args.option("queries", "FIRST:LAST:STEP", "query frames", "0:299:10");
   args.option("top", "N", "best database frames written per query", "10");
+  args.option("lsh-probes", "LIST", "multi-probe levels of the lsh indexes compared (e.g. 0,2)",
+              "0");
   args.option("out", "FILE", "CSV to write (required)");
   if (!args.parse(argc, argv)) return 0;
   const std::string dir = args.require("sequence");
@@ -82,7 +84,8 @@ int run(int argc, char** argv) {
 
   std::vector<KeyFramePtr> kfs;
   for (long long i = db_r.first; i <= db_r.last; i += db_r.step) {
-    const Frame f(seq.load(static_cast<size_t>(i)), cam, orb, static_cast<uint64_t>(i));
+    Frame f(seq.load(static_cast<size_t>(i)), cam, orb, static_cast<uint64_t>(i));
+    f.set_pose(SE3());  // retrieval uses no pose
     kfs.push_back(std::make_shared<KeyFrame>(f, map.new_keyframe_id()));
   }
   std::vector<std::unique_ptr<Frame>> queries;
@@ -93,8 +96,21 @@ int run(int argc, char** argv) {
   std::ofstream out(out_path);
   if (!out) throw Error(cat(out_path, ": cannot write"));
   out << "index,query,rank,frame,score\n";
-  for (PlaceIndex kind : {PlaceIndex::Bow, PlaceIndex::Lsh}) {
-    KeyFrameDatabase db(voc, kind);
+  std::vector<std::pair<PlaceIndex, int>> indexes = {{PlaceIndex::Bow, 0}};
+  {
+    std::istringstream probes(args.get("lsh-probes"));
+    for (std::string p; std::getline(probes, p, ',');) {
+      double v = 0;
+      if (!parse_number(p, v) || v < 0 || v > 3 || v != static_cast<int>(v))
+        throw UsageError("--lsh-probes: a comma-separated list of levels 0..3");
+      indexes.push_back({PlaceIndex::Lsh, static_cast<int>(v)});
+    }
+  }
+  for (const auto& [kind, probe] : indexes) {
+    LshParams lp;
+    lp.probe_level = probe;
+    KeyFrameDatabase db(voc, kind, lp);
+    const std::string name = kind == PlaceIndex::Bow ? std::string("bow") : cat("lsh-p", probe);
     Stopwatch add;
     for (const auto& kf : kfs)
       db.add(kf, kind == PlaceIndex::Bow ? keyframe_bow(voc, *kf) : BowVector{});
@@ -105,11 +121,11 @@ int run(int argc, char** argv) {
       if (kind == PlaceIndex::Bow) bow = voc.transform(f->descriptors(), &f->is_static());
       const auto sc = db.scores(PlaceQuery{&f->descriptors(), &f->is_static(), &bow});
       for (size_t r = 0; r < sc.size() && static_cast<long long>(r) < top; ++r)
-        out << to_string(kind) << ',' << f->id() << ',' << r + 1 << ',' << sc[r].first->frame_id()
-            << ',' << format_number(sc[r].second) << '\n';
+        out << name << ',' << f->id() << ',' << r + 1 << ',' << sc[r].first->frame_id() << ','
+            << format_number(sc[r].second) << '\n';
     }
     const double query_ms = query.elapsed_ms();
-    std::cout << "place_eval: " << to_string(kind) << ": " << kfs.size() << " keyframes added in "
+    std::cout << "place_eval: " << name << ": " << kfs.size() << " keyframes added in "
               << format_number(add_ms) << " ms, " << queries.size() << " queries in "
               << format_number(query_ms) << " ms (vectors included)\n";
   }

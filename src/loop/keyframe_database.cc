@@ -13,7 +13,6 @@
 namespace motionslam {
 
 namespace {
-constexpr int kLshTables = 12, kLshKeyBits = 20, kLshProbeLevel = 2;
 constexpr size_t kLshNeighbours = 8;      // per query descriptor
 constexpr unsigned kLshMaxDistance = 50;  // Hamming (kOrbThLow)
 }  // namespace
@@ -38,6 +37,8 @@ BowVector keyframe_bow(const Vocabulary& voc, const KeyFrame& kf) {
 // keyframe's rows stay in `blocks` until clear(); removed rows are only marked.
 struct KeyFrameDatabase::Lsh {
   using Index = flann::Index<flann::Hamming<unsigned char>>;
+  explicit Lsh(const LshParams& p) : params(p) {}
+  LshParams params;
   std::unique_ptr<Index> index;
   std::vector<std::unique_ptr<uint8_t[]>> blocks;
   std::vector<uint64_t> owner;                        // FLANN point id -> keyframe id
@@ -54,7 +55,9 @@ struct KeyFrameDatabase::Lsh {
     flann::Matrix<unsigned char> m(block.get(), rows.size(), 32);
     if (!index) {
       index = std::make_unique<Index>(
-          m, flann::LshIndexParams(kLshTables, kLshKeyBits, kLshProbeLevel));
+          m, flann::LshIndexParams(static_cast<unsigned>(params.tables),
+                                   static_cast<unsigned>(params.key_bits),
+                                   static_cast<unsigned>(params.probe_level)));
       index->buildIndex();
     } else {
       index->addPoints(m);
@@ -100,9 +103,14 @@ struct KeyFrameDatabase::Lsh {
   }
 };
 
-KeyFrameDatabase::KeyFrameDatabase(const Vocabulary& voc, PlaceIndex kind)
+KeyFrameDatabase::KeyFrameDatabase(const Vocabulary& voc, PlaceIndex kind, const LshParams& lsh)
     : voc_(voc), kind_(kind) {
-  if (kind_ == PlaceIndex::Lsh) lsh_ = std::make_unique<Lsh>();
+  if (lsh.tables < 1 || lsh.tables > 64 || lsh.key_bits < 1 || lsh.key_bits > 32 ||
+      lsh.probe_level < 0 || lsh.probe_level > 3)
+    throw Error(cat("keyframe database: LSH parameters out of range (tables ", lsh.tables,
+                    " in [1, 64], key bits ", lsh.key_bits, " in [1, 32], probe level ",
+                    lsh.probe_level, " in [0, 3])"));
+  if (kind_ == PlaceIndex::Lsh) lsh_ = std::make_unique<Lsh>(lsh);
 }
 
 KeyFrameDatabase::~KeyFrameDatabase() = default;
@@ -156,7 +164,7 @@ void KeyFrameDatabase::clear() {
   std::lock_guard<std::mutex> lk(mutex_);
   entries_.clear();
   inverted_.clear();
-  if (lsh_) lsh_ = std::make_unique<Lsh>();
+  if (lsh_) lsh_ = std::make_unique<Lsh>(lsh_->params);
 }
 
 size_t KeyFrameDatabase::size() const {

@@ -10,11 +10,11 @@
 /// Two indexes (Loop.Database), both ranked the same way:
 ///  - **bow** (default): the vocabulary's words in an inverted index; a keyframe's score is the
 ///    L1 score of the two bag-of-words vectors, and the count of common words is the filter.
-///  - **lsh**: every keyframe's static descriptors in one FLANN LSH index (Hamming, 12 tables,
-///    20-bit keys, multi-probe level 2); each query descriptor votes once for every keyframe
-///    with a descriptor among its 8 nearest neighbours within Hamming distance 50; the votes
-///    are the filter and votes / sqrt(query descriptors x keyframe descriptors) the score.
-///    FLANN 1.9.2 seeds its hash tables from std::random_device, so this index is not
+///  - **lsh**: every keyframe's static descriptors in one FLANN LSH index (Hamming, LshParams:
+///    12 tables, 20-bit keys, no multi-probe by default); each query descriptor votes once for
+///    every keyframe with a descriptor among its 8 nearest neighbours within Hamming distance 50;
+///    the votes are the filter and votes / sqrt(query descriptors x keyframe descriptors) the
+///    score. FLANN 1.9.2 seeds its hash tables from std::random_device, so this index is not
 ///    reproducible (System.Deterministic refuses it).
 ///
 /// Thread safety: the index has its own mutex; the queries read the keyframes' covisibility,
@@ -50,9 +50,20 @@ struct PlaceQuery {
   const BowVector* bow = nullptr;
 };
 
+/// FLANN LSH parameters of the lsh index.
+struct LshParams {
+  int tables = 12;    ///< hash tables
+  int key_bits = 20;  ///< bits per key
+  /// Multi-probe level (buckets within this Hamming distance of the key are searched too). 0:
+  /// levels 1 and 2 cost about 10x and 50x as much per query for no better retrieval
+  /// (docs/loop/README.md).
+  int probe_level = 0;
+};
+
 class KeyFrameDatabase {
  public:
-  explicit KeyFrameDatabase(const Vocabulary& voc, PlaceIndex kind = PlaceIndex::Bow);
+  explicit KeyFrameDatabase(const Vocabulary& voc, PlaceIndex kind = PlaceIndex::Bow,
+                            const LshParams& lsh = {});
   ~KeyFrameDatabase();
   KeyFrameDatabase(const KeyFrameDatabase&) = delete;
   KeyFrameDatabase& operator=(const KeyFrameDatabase&) = delete;
