@@ -8,7 +8,8 @@
 #                       [--filters "none bbox ..."] [--out DIR] [--build DIR] [--no-build]
 #
 # --frames N tracks the first N frames of each 300-frame sequence (0: all). Sequences are
-# written once into OUT/sequences (make_sequence), runs into OUT/runs (a finished cell is kept).
+# written once into OUT/sequences (make_sequence; again when the scenario file or make_sequence
+# is newer), runs into OUT/runs (a finished cell is kept).
 #
 # Threaded mode (default, N = 10 runs per cell): local mapping on its own thread, so runs differ
 # (as ORB-SLAM2's do; the report took the best and the mean of 100). --deterministic runs each
@@ -54,8 +55,13 @@ py="$build/venv/bin/python3"
 
 for sc in $scenarios; do
   seq="$out/sequences/$sc"
-  if [[ ! -f "$seq/summary.json" ]]; then
+  # A sequence older than its scenario file or than make_sequence (whose defaults its
+  # settings.yaml records) is made again, and its runs are dropped.
+  scen="$here/config/scenarios/$sc.yaml"
+  if [[ ! -f "$seq/summary.json" || "$scen" -nt "$seq/summary.json" ||
+        "$build/bin/make_sequence" -nt "$seq/summary.json" ]]; then
     echo "== generating $sc"
+    rm -rf "$seq" "$out/runs/$sc"
     "$build/bin/make_sequence" --scenario "$sc" --out "$seq" >/dev/null
   fi
 done
