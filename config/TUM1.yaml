@@ -42,6 +42,10 @@ Filters.BboxReduction.ThresholdPx: 2   # L1 distance to the object's segmented p
 Filters.FlowMedian.DeltaPx: 2.0        # allowed deviation from the median flow (px)
 Filters.FlowRigid.ThresholdPx: 1.5     # |measured - rigid flow| above this + 3 sigma(depth) (px)
 Filters.Epipolar.ThresholdPx: 1.0      # distance to the epipolar line (px)
+Filters.Combined.DepthMarginM: 0.4     # combined: a geometric verdict alone in a person box counts
+                                       # within this depth of the person (m)
+Filters.Combined.OcclusionPx: 32       # combined: outside boxes, not within this of a nearer dynamic
+                                       # keypoint (flow bleeding over an occlusion edge; px)
 # Models: relative paths resolve against Perception.ModelDir; the environment variable
 # MOTIONSLAM_MODELS overrides it (e.g. MOTIONSLAM_MODELS=../shared/models).
 Perception.ModelDir: "models"
