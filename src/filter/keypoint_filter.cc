@@ -265,10 +265,12 @@ class EpipolarFilter : public KeypointFilter {
 // combined: (1) bbox_reduction marks the segmented people (the report's method); (2) the
 // geometric test (flow_rigid or epipolar) runs on every keypoint; its evidence counts (a) through
 // the object vote: a dynamic box's reduced region or a segment of any class (e.g. a chair) whose
-// keypoints move becomes dynamic as a whole; (b) alone inside a dynamic box (what the
-// segmentation's contour misses); (c) alone elsewhere where at least ClusterMinPoints moving
-// keypoints lie within ClusterRadiusPx (coherent motion of something neither detected nor
-// segmented, or a missed detection). Isolated geometric outliers outside boxes stay static.
+// keypoints move becomes dynamic as a whole; (b) alone inside a dynamic box at the depth of the
+// box's object (DepthMarginM; what the segmentation's contour misses, not the background the
+// flow smears); (c) alone elsewhere where at least ClusterMinPoints moving keypoints lie within
+// ClusterRadiusPx (coherent motion of something neither detected nor segmented, or a missed
+// detection), unless a nearer dynamic keypoint lies within OcclusionPx (the occluder's flow
+// bleeding over the occlusion edge). Isolated geometric outliers outside boxes stay static.
 class CombinedFilter : public KeypointFilter {
  public:
   explicit CombinedFilter(const FilterOptions& o) : o_(o), rigid_(o), epi_(o) {}
