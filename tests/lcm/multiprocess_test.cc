@@ -15,26 +15,18 @@
 namespace {
 
 using motionslam::testing::binary_dir;
+using motionslam::testing::last_number_after;
 using motionslam::testing::read_file;
 using motionslam::testing::scratch_dir;
+using motionslam::testing::unshare_net_cmd;
 using motionslam::testing::write_file;
 
-std::string unshare_cmd() {
-  return getuid() == 0 ? "unshare -n" : "unshare -rn";
-}
-
 double number_after(const std::string& text, const std::string& label) {
-  std::smatch m;
-  const std::regex re(label + " (-?[0-9.]+)");
-  std::string last;
-  for (auto it = std::sregex_iterator(text.begin(), text.end(), re); it != std::sregex_iterator();
-       ++it)
-    last = (*it)[1];
-  return last.empty() ? -1e9 : std::atof(last.c_str());
+  return last_number_after(text, label + " ", -1e9);
 }
 
 TEST(LcmMultiprocess, SimAndFollowerInAPrivateNetworkNamespace) {
-  if (std::system((unshare_cmd() + " true >/dev/null 2>&1").c_str()) != 0)
+  if (std::system((unshare_net_cmd() + " true >/dev/null 2>&1").c_str()) != 0)
     GTEST_SKIP() << "unshare -n is not permitted here";
   const std::string dir = scratch_dir("lcm_multiprocess");
   const std::string bin = binary_dir() + "/bin";
@@ -52,7 +44,7 @@ kill -TERM $FOL; wait $FOL
 echo "follower_rc $?"
 )SH");
   const std::string cmd =
-      "cd '" + dir + "' && timeout 60 " + unshare_cmd() + " sh run.sh > result.txt 2>&1";
+      "cd '" + dir + "' && timeout 60 " + unshare_net_cmd() + " sh run.sh > result.txt 2>&1";
   const int rc = std::system(cmd.c_str());
   const std::string result = read_file(dir + "/result.txt");
   const std::string sim = read_file(dir + "/sim.log");

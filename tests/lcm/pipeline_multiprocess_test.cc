@@ -20,27 +20,19 @@
 namespace {
 
 using motionslam::testing::binary_dir;
+using motionslam::testing::last_number_after;
 using motionslam::testing::read_file;
 using motionslam::testing::scratch_dir;
 using motionslam::testing::source_dir;
-
-std::string unshare_cmd() {
-  return getuid() == 0 ? "unshare -n" : "unshare -rn";
-}
+using motionslam::testing::unshare_net_cmd;
 
 /// The number after "label " on the last line that has it; -1e9 when none.
 double value(const std::string& text, const std::string& label) {
-  std::smatch m;
-  const std::regex re("(^|\\n)" + label + " (-?[0-9.]+)");
-  std::string last;
-  for (auto it = std::sregex_iterator(text.begin(), text.end(), re); it != std::sregex_iterator();
-       ++it)
-    last = (*it)[2];
-  return last.empty() ? -1e9 : std::atof(last.c_str());
+  return last_number_after(text, "(^|\\n)" + label + " ", -1e9);
 }
 
 TEST(LcmPipeline, CameraToMotorsInAPrivateNetworkNamespace) {
-  if (std::system((unshare_cmd() + " true >/dev/null 2>&1").c_str()) != 0)
+  if (std::system((unshare_net_cmd() + " true >/dev/null 2>&1").c_str()) != 0)
     GTEST_SKIP() << "unshare -n is not permitted here";
   if (std::system("command -v lcm-logger >/dev/null 2>&1") != 0)
     GTEST_SKIP() << "lcm-logger (liblcm-bin) is not installed";

@@ -17,27 +17,19 @@
 namespace {
 
 using motionslam::testing::binary_dir;
+using motionslam::testing::last_number_after;
 using motionslam::testing::read_file;
 using motionslam::testing::scratch_dir;
+using motionslam::testing::unshare_net_cmd;
 using motionslam::testing::write_file;
-
-std::string unshare_cmd() {
-  return getuid() == 0 ? "unshare -n" : "unshare -rn";
-}
 
 /// The number after `label` (then spaces or a colon) on its last occurrence; -1e9 when none.
 double value(const std::string& text, const std::string& label) {
-  std::smatch m;
-  const std::regex re(label + "[: \\t]+(-?[0-9.]+)");
-  std::string last;
-  for (auto it = std::sregex_iterator(text.begin(), text.end(), re); it != std::sregex_iterator();
-       ++it)
-    last = (*it)[1];
-  return last.empty() ? -1e9 : std::atof(last.c_str());
+  return last_number_after(text, label + "[: \\t]+", -1e9);
 }
 
 TEST(LcmPlaneNodeBurst, ThousandRequestsOverUdpInAPrivateNamespace) {
-  if (std::system((unshare_cmd() + " true >/dev/null 2>&1").c_str()) != 0)
+  if (std::system((unshare_net_cmd() + " true >/dev/null 2>&1").c_str()) != 0)
     GTEST_SKIP() << "unshare -n is not permitted here";
   const std::string dir = scratch_dir("lcm_plane_burst");
   write_file(
@@ -58,7 +50,7 @@ kill -TERM $PN; wait $PN
 echo "rc $?"
 )SH");
   const std::string cmd =
-      "cd '" + dir + "' && timeout 60 " + unshare_cmd() + " sh run.sh > result.txt 2>&1";
+      "cd '" + dir + "' && timeout 60 " + unshare_net_cmd() + " sh run.sh > result.txt 2>&1";
   const int rc = std::system(cmd.c_str());
   const std::string result = read_file(dir + "/result.txt");
   const std::string probe = read_file(dir + "/probe.txt");

@@ -1,9 +1,12 @@
 // Copyright (c) 2026, the motionslam developers. BSD-3-Clause.
 #include "test_support.h"
 
+#include <unistd.h>
+
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <regex>
 #include <sstream>
 #include <stdexcept>
 
@@ -60,6 +63,19 @@ std::string error_of(const std::function<void()>& f) {
     return e.what();
   }
   return "";
+}
+
+std::string unshare_net_cmd() {
+  return getuid() == 0 ? "unshare -n" : "unshare -rn";
+}
+
+double last_number_after(const std::string& text, const std::string& before, double none) {
+  const std::regex re(before + "(-?[0-9.]+)");
+  std::string last;
+  for (auto it = std::sregex_iterator(text.begin(), text.end(), re); it != std::sregex_iterator();
+       ++it)
+    last = (*it)[it->size() - 1];
+  return last.empty() ? none : std::atof(last.c_str());
 }
 
 }  // namespace motionslam::testing

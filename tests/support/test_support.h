@@ -18,6 +18,12 @@ std::string shared_dir();
 std::string scratch_dir(const std::string& name);
 /// Whole file as bytes ("" when unreadable).
 std::string read_file(const std::string& path);
+/// The command prefix that runs a command in a fresh private network namespace ("unshare -n" as
+/// root, else "unshare -rn"); the multi-process LCM tests use it.
+std::string unshare_net_cmd();
+/// The number (-?[0-9.]+) right after the last match of the regular expression `before` in
+/// `text`; `none` when there is none.
+double last_number_after(const std::string& text, const std::string& before, double none);
 /// Writes bytes to a file (creating parent folders); throws on failure.
 void write_file(const std::string& path, const std::string& content);
 /// The message of the motionslam::Error that `f` throws, or "" when it throws none.
