@@ -48,8 +48,7 @@ Settings load_settings(const ArgParser& args) {
 int run_sequence_eval(const ArgParser& args) {
   Settings s = load_settings(args);
   const std::string dir = args.require("sequence");
-  if (!s.has("Perception.DataDir") || s.get_string("Perception.DataDir").empty())
-    s.set("Perception.DataDir", dir);
+  PerceptionOptions::default_data_dir(s, dir);
   TumSequenceOptions so;
   so.depth_factor = s.get_real("DepthMapFactor");
   const TumSequence seq = TumSequence::open(dir, so);

@@ -17,6 +17,7 @@
 #include "motionslam/eval/trajectory_eval.h"
 #include "motionslam/eval/trajectory_plot.h"
 #include "motionslam/motion/mobile_output.h"
+#include "motionslam/perception/perception.h"
 #include "motionslam/plane/map_planes.h"
 #include "motionslam/system/sequence_run.h"
 #include "motionslam/system/system.h"
@@ -86,10 +87,7 @@ int main(int argc, char** argv) {
 
     Settings settings = Settings::load(args.require("settings"));
     for (const auto& kv : args.get_all("set")) settings.set_assignment(kv);
-    // File-backed and simulated perception and the oracle filter read the sequence folder (an
-    // empty value, as make_sequence writes it, means "the sequence").
-    if (!settings.has("Perception.DataDir") || settings.get_string("Perception.DataDir").empty())
-      settings.set("Perception.DataDir", args.require("sequence"));
+    PerceptionOptions::default_data_dir(settings, args.require("sequence"));
     if (args.has("deterministic")) settings.set("System.Deterministic", "1");
     const size_t max_frames = static_cast<size_t>(args.get_int("max-frames", 0, 1LL << 40));
 

@@ -20,6 +20,11 @@
 namespace motionslam {
 namespace fs = std::filesystem;
 
+void PerceptionOptions::default_data_dir(Settings& s, const std::string& sequence_dir) {
+  if (!s.has("Perception.DataDir") || s.get_string("Perception.DataDir").empty())
+    s.set("Perception.DataDir", sequence_dir);
+}
+
 PerceptionOptions PerceptionOptions::from_settings(const Settings& s) {
   PerceptionOptions o;
   o.model_dir = s.get_string("Perception.ModelDir");

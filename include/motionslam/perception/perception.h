@@ -93,6 +93,9 @@ struct PerceptionOptions {
   std::string flow_dir;
 
   static PerceptionOptions from_settings(const Settings& s);
+  /// Sets Perception.DataDir to `sequence_dir` when it is absent or empty (make_sequence writes
+  /// it empty): file-backed and simulated perception and the oracle read the sequence folder.
+  static void default_data_dir(Settings& s, const std::string& sequence_dir);
   /// Throws Error naming the key.
   void validate() const;
 };
