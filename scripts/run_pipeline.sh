@@ -24,6 +24,8 @@
 #   --rate X          camera_driver replay speed (default 1)
 #   --raw-depth       camera_driver sends JPEG colour and raw depth (no PNG on the latency path)
 #   --loop            camera_driver starts the sequence over (needs --duration or Ctrl-C)
+#   --preload         camera_driver reads and decodes the sequence before the first frame (on
+#                     one machine, replaying the files otherwise takes about a core at 30 Hz)
 #   --netns           run everything inside a private network namespace (unshare -n; loopback
 #                     only, multicast routed to it): nothing leaves the namespace
 #   --url URL         LCM provider (default udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304)
@@ -40,7 +42,7 @@ set -u
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 bin=$root/build/bin
 url='udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304'
-raw_depth=0 sequence="" sim_camera=0 sim_duration="" sim_speed=1 settings="" duration="" rate=1 loop=0 netns=0 out="" log=1
+raw_depth=0 preload=0 sequence="" sim_camera=0 sim_duration="" sim_speed=1 settings="" duration="" rate=1 loop=0 netns=0 out="" log=1
 sets=() also=()
 orig_args=("$@")
 
@@ -59,6 +61,7 @@ while (($#)); do
     --rate) rate=${2:?--rate needs a factor}; shift ;;
     --loop) loop=1 ;;
     --raw-depth) raw_depth=1 ;;
+    --preload) preload=1 ;;
     --netns) netns=1 ;;
     --in-netns) netns=2 ;;  # internal: already inside the namespace
     --url) url=${2:?--url needs a URL}; shift ;;
@@ -147,6 +150,7 @@ if ((!sim_camera)); then
   cam=("$bin/camera_driver" "${common[@]}" --rate "$rate" "$sequence")
   ((loop)) && cam+=(--loop)
   ((raw_depth)) && cam+=(--raw-depth)
+  ((preload)) && cam+=(--preload)
   start camera_driver "${cam[@]}"
   camera_pid=${pids[-1]}
 fi

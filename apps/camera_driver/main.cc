@@ -29,6 +29,9 @@ int main(int argc, char** argv) {
         args.flag("device", "live OpenNI2 RGB-D camera instead of a sequence");
         args.option("rate", "X", "replay speed factor of a sequence (2: twice as fast)", "1");
         args.flag("loop", "start the sequence over at its end (until SIGINT/SIGTERM)");
+        args.flag("preload",
+                  "read and decode the whole sequence before publishing (at most 4 GiB of\n"
+                  "images), so that replaying costs per frame only what a live camera does");
         args.flag("raw", "raw BGR8 colour and u16 depth (Lcm.Camera.Compress=0)");
         args.flag("raw-depth", "JPEG colour but raw u16 depth (Lcm.Camera.RawDepth=1)");
         args.flag("reencode-depth",
@@ -52,9 +55,14 @@ int main(int argc, char** argv) {
 
         std::unique_ptr<lcmio::FrameSource> source;
         if (device) {
-          if (args.has("loop") || args.has("rate"))
-            throw UsageError("--loop and --rate apply to a sequence, not to --device");
+          if (args.has("loop") || args.has("rate") || args.has("preload"))
+            throw UsageError("--loop, --rate and --preload apply to a sequence, not to --device");
           source = lcmio::open_openni2_source();
+        } else if (args.has("preload")) {
+          source = lcmio::preload_source(
+              lcmio::open_tum_source(args.positional()[0], PinholeRgbd::from_settings(c.settings),
+                                     false),
+              args.has("loop"), size_t(4) << 30);
         } else {
           source = lcmio::open_tum_source(args.positional()[0],
                                           PinholeRgbd::from_settings(c.settings), args.has("loop"));

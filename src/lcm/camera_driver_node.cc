@@ -114,6 +114,67 @@ std::unique_ptr<FrameSource> open_tum_source(const std::string& dir, const Pinho
   return std::make_unique<TumSource>(dir, camera, loop);
 }
 
+namespace {
+class PreloadedSource : public FrameSource {
+ public:
+  PreloadedSource(std::unique_ptr<FrameSource> src, bool loop, size_t max_bytes)
+      : cam_(src->camera()), loop_(loop), desc_(src->describe()) {
+    if (src->live()) throw Error("preloading needs a recorded sequence, not a live camera");
+    size_t bytes = 0;
+    CameraFrame f;
+    while (src->next(f)) {
+      bytes += f.color.total() * f.color.elemSize() + f.depth.total() * f.depth.elemSize() +
+               f.depth_png.size();
+      if (bytes > max_bytes)
+        throw Error(cat("preloading ", desc_, ": more than ", max_bytes >> 20, " MiB after ",
+                        frames_.size() + 1, " frames (leave out --preload)"));
+      frames_.push_back(std::move(f));
+      f = CameraFrame();
+    }
+    if (frames_.empty()) throw Error(cat("preloading ", desc_, ": no frames"));
+    const double first = frames_.front().t_color_s, last = frames_.back().t_color_s;
+    const double period =
+        frames_.size() > 1 ? (last - first) / double(frames_.size() - 1) : 1.0 / 30;
+    pass_length_s_ = last - first + period;
+  }
+  bool next(CameraFrame& out) override {
+    if (i_ >= frames_.size()) {
+      if (!loop_) return false;
+      i_ = 0;
+      ++pass_;
+    }
+    const CameraFrame& f = frames_[i_++];
+    out.color = f.color.clone();  // the caller owns what it gets
+    out.depth = f.depth.clone();
+    out.depth_png = f.depth_png;
+    out.t_color_s = f.t_color_s + double(pass_) * pass_length_s_;
+    out.t_depth_s = f.t_depth_s + double(pass_) * pass_length_s_;
+    out.depth_index = f.depth_index;
+    return true;
+  }
+  const PinholeRgbd& camera() const override { return cam_; }
+  bool live() const override { return false; }
+  std::string describe() const override {
+    return cat(desc_, ", preloaded", loop_ ? ", looped" : "");
+  }
+
+ private:
+  PinholeRgbd cam_;
+  bool loop_;
+  std::string desc_;
+  std::vector<CameraFrame> frames_;
+  size_t i_ = 0;
+  int64_t pass_ = 0;
+  double pass_length_s_ = 0;
+};
+}  // namespace
+
+std::unique_ptr<FrameSource> preload_source(std::unique_ptr<FrameSource> source, bool loop,
+                                            size_t max_bytes) {
+  if (!source) throw Error("preload_source: no source");
+  return std::make_unique<PreloadedSource>(std::move(source), loop, max_bytes);
+}
+
 // ---- OpenNI2 ----
 
 #ifdef MOTIONSLAM_HAVE_OPENNI2

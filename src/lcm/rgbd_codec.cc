@@ -100,7 +100,7 @@ cv::Mat decode_or_empty(const std::vector<uint8_t>& bytes, int flags) {
 }
 }  // namespace
 
-bool decode_images(const rgbd_frame_t& f, DecodedRgbd& out, std::string* why) {
+bool check_images(const rgbd_frame_t& f, std::string* why) {
   if (f.width < 1 || f.height < 1 || f.width > 16384 || f.height > 16384)
     return fail(why, cat("image size ", f.width, "x", f.height, " out of range"));
   if (f.color_size != static_cast<int32_t>(f.color.size()) ||
@@ -119,19 +119,28 @@ bool decode_images(const rgbd_frame_t& f, DecodedRgbd& out, std::string* why) {
     return fail(why, cat("raw depth has ", f.depth.size(), " bytes, ", pixels * 2, " expected"));
   if (jpeg && f.color.empty()) return fail(why, "empty JPEG colour");
   if (png && f.depth.empty()) return fail(why, "empty PNG depth");
+  return true;
+}
 
-  // Both compressed: the JPEG decodes on a second thread while this one inflates the PNG.
-  std::future<cv::Mat> color_job;
-  cv::Mat color, depth;
-  if (jpeg && png)
-    color_job =
-        std::async(std::launch::async, decode_or_empty, std::cref(f.color), cv::IMREAD_COLOR);
-  else if (jpeg)
+bool decode_color(const rgbd_frame_t& f, cv::Mat& out, std::string* why) {
+  cv::Mat color;
+  if (f.color_encoding == rgbd_frame_t::COLOR_JPEG)
     color = decode_or_empty(f.color, cv::IMREAD_COLOR);
   else
     color = cv::Mat(f.height, f.width, CV_8UC3, const_cast<uint8_t*>(f.color.data())).clone();
-  if (png) {
+  if (color.empty()) return fail(why, "undecodable JPEG colour");
+  if (color.cols != f.width || color.rows != f.height)
+    return fail(why, cat("decoded images differ from the declared size ", f.width, "x", f.height));
+  out = color;
+  return true;
+}
+
+bool decode_depth(const rgbd_frame_t& f, cv::Mat& out, std::string* why) {
+  cv::Mat depth;
+  if (f.depth_encoding == rgbd_frame_t::DEPTH_PNG16) {
     depth = decode_or_empty(f.depth, cv::IMREAD_UNCHANGED);
+    if (depth.empty()) return fail(why, "undecodable PNG depth");
+    if (depth.type() != CV_16UC1) return fail(why, "PNG depth is not 16-bit, 1 channel");
   } else {
     depth.create(f.height, f.width, CV_16UC1);
     size_t k = 0;
@@ -141,13 +150,27 @@ bool decode_images(const rgbd_frame_t& f, DecodedRgbd& out, std::string* why) {
         p[x] = static_cast<uint16_t>(f.depth[k] | (uint16_t(f.depth[k + 1]) << 8));
     }
   }
-  if (color_job.valid()) color = color_job.get();
-  if (color.empty()) return fail(why, "undecodable JPEG colour");
-  if (depth.empty()) return fail(why, "undecodable PNG depth");
-  if (depth.type() != CV_16UC1) return fail(why, "PNG depth is not 16-bit, 1 channel");
-  if (color.cols != f.width || color.rows != f.height || depth.cols != f.width ||
-      depth.rows != f.height)
+  if (depth.cols != f.width || depth.rows != f.height)
     return fail(why, cat("decoded images differ from the declared size ", f.width, "x", f.height));
+  out = depth;
+  return true;
+}
+
+bool decode_images(const rgbd_frame_t& f, DecodedRgbd& out, std::string* why) {
+  if (!check_images(f, why)) return false;
+  // Both compressed: the JPEG decodes on a second thread while this one inflates the PNG.
+  cv::Mat color, depth;
+  std::string color_why;
+  std::future<bool> color_job;
+  const bool both =
+      f.color_encoding == rgbd_frame_t::COLOR_JPEG && f.depth_encoding == rgbd_frame_t::DEPTH_PNG16;
+  if (both)
+    color_job = std::async(std::launch::async, [&] { return decode_color(f, color, &color_why); });
+  else if (!decode_color(f, color, why))
+    return false;
+  const bool depth_ok = decode_depth(f, depth, why);
+  if (both && !color_job.get()) return fail(why, color_why);
+  if (!depth_ok) return false;
   out.color = color;
   out.depth = depth;
   return true;

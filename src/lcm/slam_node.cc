@@ -42,25 +42,13 @@ class SystemBackend : public SlamBackend {
   ~SystemBackend() override { shutdown(); }
 
   SlamFrame track(const DecodedRgbd& im, const PinholeRgbd& cam, double t_s) override {
-    if (!system_) start(cam);
-    const PinholeRgbd& c = system_->camera();
-    if (cam.width != c.width || cam.height != c.height || std::fabs(cam.fx - c.fx) > 1e-6 ||
-        std::fabs(cam.fy - c.fy) > 1e-6 || std::fabs(cam.cx - c.cx) > 1e-6 ||
-        std::fabs(cam.cy - c.cy) > 1e-6 || std::fabs(cam.depth_factor - c.depth_factor) > 1e-9)
-      throw Error(cat("frame of ", cam.width, "x", cam.height, " fx ", cam.fx,
-                      " differs from the camera SLAM started with (", c.width, "x", c.height,
-                      " fx ", c.fx, ")"));
-    const TrackResult r = system_->track_rgbd(im.color, im.depth, t_s);
-    SlamFrame f;
-    f.has_pose = r.has_pose;
-    f.T_wc = r.T_wc;
-    f.state = state_code(r.state);
-    f.inliers = r.matches;
-    f.map_changed = r.new_keyframe;
-    f.tracking_ms = r.timings.tracking_ms;
-    last_ = r;
-    f.full = &last_;
-    return f;
+    check_camera(cam);
+    return result(system_->track_rgbd(im.color, im.depth, t_s));
+  }
+  SlamFrame track_deferred(const cv::Mat& color, const std::function<cv::Mat()>& depth,
+                           const PinholeRgbd& cam, double t_s) override {
+    check_camera(cam);
+    return result(system_->track_rgbd_deferred(color, depth, t_s));
   }
   std::vector<Eigen::Vector3f> map_points() override {
     std::vector<Eigen::Vector3f> out;
@@ -75,6 +63,28 @@ class SystemBackend : public SlamBackend {
   }
 
  private:
+  void check_camera(const PinholeRgbd& cam) {
+    if (!system_) start(cam);
+    const PinholeRgbd& c = system_->camera();
+    if (cam.width != c.width || cam.height != c.height || std::fabs(cam.fx - c.fx) > 1e-6 ||
+        std::fabs(cam.fy - c.fy) > 1e-6 || std::fabs(cam.cx - c.cx) > 1e-6 ||
+        std::fabs(cam.cy - c.cy) > 1e-6 || std::fabs(cam.depth_factor - c.depth_factor) > 1e-9)
+      throw Error(cat("frame of ", cam.width, "x", cam.height, " fx ", cam.fx,
+                      " differs from the camera SLAM started with (", c.width, "x", c.height,
+                      " fx ", c.fx, ")"));
+  }
+  SlamFrame result(const TrackResult& r) {
+    SlamFrame f;
+    f.has_pose = r.has_pose;
+    f.T_wc = r.T_wc;
+    f.state = state_code(r.state);
+    f.inliers = r.matches;
+    f.map_changed = r.new_keyframe;
+    f.tracking_ms = r.timings.tracking_ms;
+    last_ = r;
+    f.full = &last_;
+    return f;
+  }
   void start(const PinholeRgbd& cam) {
     Settings s = settings_;
     const double fx0 = s.has("Camera.fx") ? s.get_real("Camera.fx") : 0;
@@ -315,7 +325,7 @@ void SlamNode::maybe_request_map(int64_t t) {
 
 bool SlamNode::obstacle_ahead(const SlamFrame& f, int64_t t,
                               const std::vector<motionslam_lcm::mobile_object_t>& mobile,
-                              const PendingFrame& frame) {
+                              const PendingFrame& frame, const cv::Mat& depth) {
   std::shared_ptr<const PlanesAnswer> a;
   {
     std::lock_guard<std::mutex> lock(map_mutex_);
@@ -337,7 +347,6 @@ bool SlamNode::obstacle_ahead(const SlamFrame& f, int64_t t,
   }
   const float r2 = float(o_.mobile_clearance_m * o_.mobile_clearance_m);
   // Seen through: the current depth image has nothing at or in front of the point.
-  const cv::Mat& depth = frame.images.depth;
   const PinholeRgbd& cam = frame.camera;
   const SE3 T_cw = f.T_wc.inverse();
   const auto seen_through = [&](const Eigen::Vector3f& pw) {
@@ -368,13 +377,28 @@ bool SlamNode::obstacle_ahead(const SlamFrame& f, int64_t t,
   return false;
 }
 
+namespace {
+struct UndecodableDepth {};  // thrown through the backend by the depth callback
+}  // namespace
+
 void SlamNode::process(const PendingFrame& m) {
   using Ms = std::chrono::duration<double, std::milli>;
   const int64_t t_start = now();
   const auto c1 = std::chrono::steady_clock::now();
+  double depth_wait_ms = 0;
+  const auto depth = [&]() -> cv::Mat {
+    const auto w0 = std::chrono::steady_clock::now();
+    const DecodedDepth& d = m.depth.get();
+    depth_wait_ms = Ms(std::chrono::steady_clock::now() - w0).count();
+    if (d.depth.empty()) throw UndecodableDepth{};
+    return d.depth;
+  };
   SlamFrame f;
   try {
-    f = backend_->track(m.images, m.camera, m.utime * 1e-6);
+    f = backend_->track_deferred(m.color, depth, m.camera, m.utime * 1e-6);
+  } catch (const UndecodableDepth&) {
+    ++undecodable_;
+    return;
   } catch (const std::exception& e) {
     ++refused_;
     std::lock_guard<std::mutex> lock(timing_mutex_);
@@ -382,11 +406,13 @@ void SlamNode::process(const PendingFrame& m) {
     return;
   }
   const auto c2 = std::chrono::steady_clock::now();
+  const DecodedDepth& decoded = m.depth.get();  // ready: the backend took it
   {
     std::lock_guard<std::mutex> lock(timing_mutex_);
-    wait_ms_sum_ += std::max(0.0, (t_start - m.recv_utime) * 1e-3 - m.decode_ms);
-    decode_ms_sum_ += m.decode_ms;
+    wait_ms_sum_ += std::max(0.0, (t_start - m.recv_utime) * 1e-3 - m.color_ms);
+    decode_ms_sum_ += std::max(m.color_ms, decoded.ms);
     track_ms_sum_ += Ms(c2 - c1).count();
+    depth_wait_ms_sum_ += depth_wait_ms;
   }
   ++processed_;
   slam_pose_t p{};
@@ -437,7 +463,7 @@ void SlamNode::process(const PendingFrame& m) {
         ++target_frames_;
       }
     }
-    ft.obstacle_ahead = obstacle_ahead(f, t, mo.objects, m);
+    ft.obstacle_ahead = obstacle_ahead(f, t, mo.objects, m, decoded.depth);
     if (ft.obstacle_ahead) ++obstacle_frames_;
     publish_locked(channels::kFollowTarget, ft);
   }
@@ -451,18 +477,39 @@ void SlamNode::process(const PendingFrame& m) {
 bool SlamNode::decode_next(int timeout_ms) {
   std::optional<RawFrame> r = raw_.wait_take(std::chrono::milliseconds(std::max(0, timeout_ms)));
   if (!r) return false;
-  const motionslam_lcm::rgbd_frame_t& m = r->msg;
-  PendingFrame f;
-  const auto c0 = std::chrono::steady_clock::now();
-  if (!decode_images(m, f.images, nullptr)) {
+  auto raw = std::make_shared<const RawFrame>(std::move(*r));
+  const motionslam_lcm::rgbd_frame_t& m = raw->msg;
+  if (!check_images(m, nullptr)) {
     ++undecodable_;
     return true;
   }
-  f.decode_ms =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - c0).count();
+  using Ms = std::chrono::duration<double, std::milli>;
+  const auto c0 = std::chrono::steady_clock::now();
+  const auto decode_depth_job = [raw, c0] {
+    DecodedDepth d;
+    if (!decode_depth(raw->msg, d.depth, &d.why)) d.depth = cv::Mat();
+    d.ms = Ms(std::chrono::steady_clock::now() - c0).count();
+    return d;
+  };
+  PendingFrame f;
+  // A PNG inflates on a thread of its own while the colour decodes here and the worker extracts
+  // features from it; raw depth is only a copy.
+  if (m.depth_encoding == motionslam_lcm::rgbd_frame_t::DEPTH_PNG16) {
+    f.depth = std::async(std::launch::async, decode_depth_job).share();
+  } else {
+    std::promise<DecodedDepth> p;
+    p.set_value(decode_depth_job());
+    f.depth = p.get_future().share();
+  }
+  if (!decode_color(m, f.color, nullptr)) {
+    ++undecodable_;
+    f.depth.wait();
+    return true;
+  }
+  f.color_ms = Ms(std::chrono::steady_clock::now() - c0).count();
   f.utime = m.utime;
   f.seq = m.seq;
-  f.recv_utime = r->recv_utime;
+  f.recv_utime = raw->recv_utime;
   f.camera.fx = m.fx;
   f.camera.fy = m.fy;
   f.camera.cx = m.cx;
@@ -470,7 +517,9 @@ bool SlamNode::decode_next(int timeout_ms) {
   f.camera.width = m.width;
   f.camera.height = m.height;
   f.camera.depth_factor = m.depth_factor;
+  std::shared_future<DecodedDepth> depth = f.depth;
   frames_.put(std::move(f));
+  depth.wait();  // one depth decode at a time: the next frame's starts after this one's
   return true;
 }
 
@@ -543,6 +592,7 @@ SlamNodeStats SlamNode::stats() const {
   s.wait_ms_mean = wait_ms_sum_ / n;
   s.decode_ms_mean = decode_ms_sum_ / n;
   s.track_ms_mean = track_ms_sum_ / n;
+  s.depth_wait_ms_mean = depth_wait_ms_sum_ / n;
   s.last_refusal = last_refusal_;
   return s;
 }
@@ -572,7 +622,9 @@ std::string SlamNode::summary() const {
              ", with a target ", s.target_frames, "; per frame: wait ",
              format_number(std::round(s.wait_ms_mean * 100) / 100), " ms, decode ",
              format_number(std::round(s.decode_ms_mean * 100) / 100), " ms, track ",
-             format_number(std::round(s.track_ms_mean * 100) / 100), " ms; ", line,
+             format_number(std::round(s.track_ms_mean * 100) / 100),
+             " ms (of which waiting for the depth ",
+             format_number(std::round(s.depth_wait_ms_mean * 100) / 100), " ms); ", line,
              s.last_refusal.empty() ? "" : "; last refusal: " + s.last_refusal);
 }
 

@@ -31,31 +31,35 @@ void image_bounds(const PinholeRgbd& cam, float& x0, float& x1, float& y0, float
 }  // namespace
 
 Frame::Frame(const RgbdImage& img, const PinholeRgbd& cam, const OrbExtractor& orb, uint64_t id)
+    : Frame(
+          img.color, img.timestamp, [&img] { return img.depth_m; }, cam, orb, id) {}
+
+Frame::Frame(const cv::Mat& color, double timestamp, const DepthSource& depth_m,
+             const PinholeRgbd& cam, const OrbExtractor& orb, uint64_t id)
     : id_(id),
-      timestamp_(img.timestamp),
+      timestamp_(timestamp),
       cam_(cam),
       th_depth_m_(static_cast<float>(cam.th_depth_m)),
       scales_(orb.scales()) {
-  if (img.color.empty() || img.color.depth() != CV_8U ||
-      (img.color.channels() != 3 && img.color.channels() != 1))
+  if (color.empty() || color.depth() != CV_8U || (color.channels() != 3 && color.channels() != 1))
     throw Error(cat("frame ", id, ": colour image must be 8-bit grey or BGR"));
-  if (img.depth_m.type() != CV_32FC1)
-    throw Error(cat("frame ", id, ": depth must be CV_32FC1 metres"));
-  if (img.depth_m.size() != img.color.size())
-    throw Error(cat("frame ", id, ": depth is ", img.depth_m.cols, "x", img.depth_m.rows,
-                    " but colour is ", img.color.cols, "x", img.color.rows));
-  if (img.color.channels() == 3) {
+  if (color.channels() == 3) {
     // RgbdImage colour is BGR by contract; Camera.RGB concerns only images handed over through
     // the API, which are reordered where they enter (System), never here.
-    cv::cvtColor(img.color, gray_, cv::COLOR_BGR2GRAY);
+    cv::cvtColor(color, gray_, cv::COLOR_BGR2GRAY);
   } else {
-    gray_ = img.color.clone();
+    gray_ = color.clone();
   }
   OrbFeatures f = orb.extract(gray_);
   keypoints_ = std::move(f.keypoints);
   descriptors_ = std::move(f.descriptors);
   undistorted_ = undistort_keypoints(keypoints_, cam.K(), cam.dist_coeffs());
 
+  const cv::Mat depth = depth_m();
+  if (depth.type() != CV_32FC1) throw Error(cat("frame ", id, ": depth must be CV_32FC1 metres"));
+  if (depth.size() != color.size())
+    throw Error(cat("frame ", id, ": depth is ", depth.cols, "x", depth.rows, " but colour is ",
+                    color.cols, "x", color.rows));
   const size_t n = keypoints_.size();
   depth_.assign(n, 0.0f);
   u_right_.assign(n, -1.0f);
@@ -67,9 +71,9 @@ Frame::Frame(const RgbdImage& img, const PinholeRgbd& cam, const OrbExtractor& o
     levels[i] = keypoints_[i].octave;
     // Depth is registered to the colour image as recorded, so it is read at the detected
     // (distorted) position; u_r uses the undistorted one.
-    const int x = std::clamp(cvRound(keypoints_[i].pt.x), 0, img.depth_m.cols - 1);
-    const int y = std::clamp(cvRound(keypoints_[i].pt.y), 0, img.depth_m.rows - 1);
-    const float d = img.depth_m.at<float>(y, x);
+    const int x = std::clamp(cvRound(keypoints_[i].pt.x), 0, depth.cols - 1);
+    const int y = std::clamp(cvRound(keypoints_[i].pt.y), 0, depth.rows - 1);
+    const float d = depth.at<float>(y, x);
     if (std::isfinite(d) && d > 0) {
       depth_[i] = d;
       u_right_[i] = undistorted_[i].x - static_cast<float>(cam.bf) / d;

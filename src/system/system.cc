@@ -188,67 +188,104 @@ const Settings& System::settings() const {
   return impl_->settings;
 }
 
-TrackResult System::track_rgbd(const cv::Mat& color, const cv::Mat& depth, double timestamp) {
-  const PinholeRgbd& cam = impl_->cam;
+namespace {
+// Checks the colour of a frame handed over through the API and reorders it to BGR (Camera.RGB).
+cv::Mat api_color_to_bgr(const cv::Mat& color, const PinholeRgbd& cam, double timestamp) {
   if (color.empty())
     throw Error(cat("frame at t=", format_number(timestamp), ": empty colour image"));
-  if (depth.empty())
-    throw Error(cat("frame at t=", format_number(timestamp), ": empty depth image"));
   if (color.depth() != CV_8U || (color.channels() != 3 && color.channels() != 1))
     throw Error(cat("frame at t=", format_number(timestamp),
                     ": colour must be 8-bit with 1 or 3 channels"));
+  if (color.channels() != 3 || !cam.rgb) return color;
+  cv::Mat bgr;
+  cv::cvtColor(color, bgr, cv::COLOR_RGB2BGR);
+  return bgr;
+}
+
+// Checks the depth of a frame handed over through the API and converts it to float metres.
+cv::Mat api_depth_to_metres(const cv::Mat& depth, const PinholeRgbd& cam, double timestamp) {
+  if (depth.empty())
+    throw Error(cat("frame at t=", format_number(timestamp), ": empty depth image"));
   if (depth.channels() != 1 || (depth.depth() != CV_16U && depth.depth() != CV_32F))
     throw Error(cat("frame at t=", format_number(timestamp),
                     ": depth must be 16-bit raw or 32-bit float metres (got ",
                     depth.depth() == CV_8U ? "8-bit" : "another type", ", ", depth.channels(),
                     " channel(s))"));
+  if (depth.depth() != CV_16U) return depth;
+  cv::Mat m;
+  depth.convertTo(m, CV_32F, 1.0 / cam.depth_factor);
+  return m;
+}
+}  // namespace
+
+TrackResult System::track_rgbd(const cv::Mat& color, const cv::Mat& depth, double timestamp) {
+  const PinholeRgbd& cam = impl_->cam;
+  // Both checked before anything is done (the depth's errors first when both are bad).
+  if (color.empty())
+    throw Error(cat("frame at t=", format_number(timestamp), ": empty colour image"));
   RgbdImage img;
   img.timestamp = timestamp;
-  if (color.channels() == 3 && cam.rgb)
-    cv::cvtColor(color, img.color, cv::COLOR_RGB2BGR);
-  else
-    img.color = color;
-  if (depth.depth() == CV_16U)
-    depth.convertTo(img.depth_m, CV_32F, 1.0 / cam.depth_factor);
-  else
-    img.depth_m = depth;
+  img.depth_m = api_depth_to_metres(depth, cam, timestamp);
+  img.color = api_color_to_bgr(color, cam, timestamp);
   return track(img);
 }
 
+TrackResult System::track_rgbd_deferred(const cv::Mat& color, const DepthSource& depth,
+                                        double timestamp) {
+  const PinholeRgbd& cam = impl_->cam;
+  const cv::Mat bgr = api_color_to_bgr(color, cam, timestamp);
+  if (!depth) throw Error(cat("frame at t=", format_number(timestamp), ": no depth source"));
+  double wait_ms = 0;
+  TrackResult r = track_frame(bgr, timestamp, [&] {
+    Stopwatch w;
+    cv::Mat m = api_depth_to_metres(depth(), cam, timestamp);
+    wait_ms = w.elapsed_ms();
+    return m;
+  });
+  r.timings.depth_wait_ms = wait_ms;
+  r.timings.orb_extraction_ms -= wait_ms;
+  r.timings.tracking_ms -= wait_ms;
+  return r;
+}
+
 TrackResult System::track(const RgbdImage& image) {
+  return track_frame(image.color, image.timestamp, [&image] { return image.depth_m; });
+}
+
+TrackResult System::track_frame(const cv::Mat& bgr, double timestamp, const DepthSource& depth_m) {
   Impl& d = *impl_;
   const PinholeRgbd& cam = d.cam;
   if (d.shut_down) throw Error("track: the system was shut down");
-  if (!std::isfinite(image.timestamp)) throw Error("track: the timestamp is not a finite number");
-  if (image.timestamp <= d.last_stamp)
-    throw Error(cat("track: timestamp ", format_number(image.timestamp),
+  if (!std::isfinite(timestamp)) throw Error("track: the timestamp is not a finite number");
+  if (timestamp <= d.last_stamp)
+    throw Error(cat("track: timestamp ", format_number(timestamp),
                     " does not follow the previous frame's ", format_number(d.last_stamp),
                     " (timestamps must increase)"));
-  if (image.color.cols != cam.width || image.color.rows != cam.height)
-    throw Error(cat("frame at t=", format_number(image.timestamp), ": colour is ", image.color.cols,
-                    "x", image.color.rows, " but the settings say ", cam.width, "x", cam.height,
+  if (bgr.cols != cam.width || bgr.rows != cam.height)
+    throw Error(cat("frame at t=", format_number(timestamp), ": colour is ", bgr.cols, "x",
+                    bgr.rows, " but the settings say ", cam.width, "x", cam.height,
                     " (Camera.width, Camera.height)"));
 
   Stopwatch total;
   TrackResult res;
   res.frame_id = d.next_frame_id;
-  res.timestamp = image.timestamp;
+  res.timestamp = timestamp;
   Stopwatch sw;
-  auto frame = std::make_shared<Frame>(image, cam, d.orb, d.next_frame_id);
+  auto frame = std::make_shared<Frame>(bgr, timestamp, depth_m, cam, d.orb, d.next_frame_id);
   res.timings.orb_extraction_ms = sw.elapsed_ms();
   // Keypoint filters between extraction and tracking: they mark, the tracker skips.
   FilterStageResult filtered;
   if (d.filters.enabled()) {
     std::vector<float> depth(frame->size());
     for (size_t i = 0; i < frame->size(); ++i) depth[i] = frame->depth(i);
-    filtered = d.filters.run(image.color, frame->gray(), frame->keypoints(), frame->undistorted(),
-                             depth, cam, image.timestamp);
+    filtered = d.filters.run(bgr, frame->gray(), frame->keypoints(), frame->undistorted(), depth,
+                             cam, timestamp);
     frame->is_static() = filtered.verdicts.is_static;
     res.timings.filter_ms = filtered.filter_ms;
     res.timings.inference_ms = filtered.inference_ms;
     res.timings.flow_ms = filtered.flow_ms;
   }
-  d.last_stamp = image.timestamp;
+  d.last_stamp = timestamp;
   ++d.next_frame_id;
 
   // Keypoints of the mobile objects (predicted from the last poses) take no part in the pose:
@@ -261,7 +298,7 @@ TrackResult System::track(const RgbdImage& image) {
     std::vector<uint8_t> has_map_point;
     const std::vector<OutlierMatch> none;
     MobileFrameInput in = mobile_input_from_frame(*frame, none, none, depth, has_map_point);
-    in.timestamp = image.timestamp;
+    in.timestamp = timestamp;
     in.T_wc = T_pred;
     d.mobile.mark_dynamic(in, frame->is_static());
   }
@@ -274,7 +311,7 @@ TrackResult System::track(const RgbdImage& image) {
     ms.accepting = !d.loop.correcting() && !d.localize_only;  // correcting: set under this lock
     out = d.tracker.track(frame, ms);
     if (out.has_pose)
-      d.records.push_back({image.timestamp, out.reference, out.T_cw * out.reference->T_wc()});
+      d.records.push_back({timestamp, out.reference, out.T_cw * out.reference->T_wc()});
     // Queued under the lock, so that a loop correction that starts later sees it.
     if (out.new_keyframe) d.mapper.insert(out.new_keyframe);
   }
@@ -293,7 +330,7 @@ TrackResult System::track(const RgbdImage& image) {
   // posted to the planes thread, which snapshots the map itself (newest map wins).
   if (d.planes.options().enabled && !d.localize_only) {
     Stopwatch pw;
-    if (d.planes.map_updated(d.mapper.stats().keyframes, image.timestamp) && d.deterministic)
+    if (d.planes.map_updated(d.mapper.stats().keyframes, timestamp) && d.deterministic)
       res.timings.plane_ms = pw.elapsed_ms();
   }
 
@@ -330,7 +367,7 @@ TrackResult System::track(const RgbdImage& image) {
       d.mobile_last_T_wc = res.T_wc;
       ++d.mobile_poses;
     } else {
-      d.mobile.skip_frame(image.timestamp);
+      d.mobile.skip_frame(timestamp);
       d.mobile_poses = 0;
     }
     res.timings.mobile_ms = mw.elapsed_ms();

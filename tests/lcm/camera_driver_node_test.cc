@@ -189,6 +189,35 @@ TEST(LcmCameraDriver, RawEncodingLoopAndFrameLimit) {
   EXPECT_GT(r.utime, rec.got[0].utime);
 }
 
+TEST(LcmCameraDriver, PreloadedSourceServesTheSameFramesAndLoops) {
+  const std::string dir = write_sequence("lcm_camera_driver_preload");
+  auto direct = open_tum_source(dir, small_camera(), true);
+  auto pre = preload_source(open_tum_source(dir, small_camera(), false), true, size_t(1) << 30);
+  EXPECT_FALSE(pre->live());
+  EXPECT_NE(pre->describe().find("preloaded"), std::string::npos) << pre->describe();
+  CameraFrame a, b;
+  for (int i = 0; i < 12; ++i) {  // over two passes and the seam
+    ASSERT_TRUE(direct->next(a));
+    ASSERT_TRUE(pre->next(b)) << i;
+    EXPECT_DOUBLE_EQ(a.t_color_s, b.t_color_s) << i;
+    EXPECT_DOUBLE_EQ(a.t_depth_s, b.t_depth_s) << i;
+    EXPECT_EQ(cv::norm(a.color, b.color, cv::NORM_INF), 0) << i;
+    EXPECT_EQ(cv::norm(a.depth, b.depth, cv::NORM_INF), 0) << i;
+    EXPECT_EQ(a.depth_png, b.depth_png) << i;
+  }
+  auto once = preload_source(open_tum_source(dir, small_camera(), false), false, size_t(1) << 30);
+  int n = 0;
+  while (once->next(b)) ++n;
+  EXPECT_EQ(n, 5);
+  // Over the memory limit: a clear error, not a partial replay.
+  try {
+    preload_source(open_tum_source(dir, small_camera(), false), false, 1000);
+    ADD_FAILURE() << "no error for a sequence over the limit";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("--preload"), std::string::npos) << e.what();
+  }
+}
+
 TEST(LcmCameraDriver, CodecRefusesBadFrames) {
   rgbd_frame_t f{};
   RgbdEncoding raw;

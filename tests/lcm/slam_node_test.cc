@@ -199,6 +199,15 @@ TEST(LcmSlamNode, MalformedFramesAreCountedAndSkipped) {
   fx.send(f);
   deliver(*fx.lc);
   EXPECT_TRUE(fx.node->process_next(0));
+  // Undecodable PNG depth: the colour goes to the worker first, the depth fails there; counted
+  // as undecodable, not as refused, and no pose.
+  f = good;
+  f.depth_encoding = rgbd_frame_t::DEPTH_PNG16;
+  f.depth.assign(80, 0x22);
+  f.depth_size = 80;
+  fx.send(f);
+  deliver(*fx.lc);
+  EXPECT_TRUE(fx.node->process_next(0));
   f = good;
   f.fx = 77;  // the backend refuses it
   fx.send(f);
@@ -208,7 +217,7 @@ TEST(LcmSlamNode, MalformedFramesAreCountedAndSkipped) {
   deliver(*fx.lc);
   EXPECT_TRUE(fx.node->process_next(0));
   deliver(*fx.lc);
-  EXPECT_EQ(fx.node->stats().frames_undecodable, 1u);
+  EXPECT_EQ(fx.node->stats().frames_undecodable, 2u);
   EXPECT_EQ(fx.node->stats().frames_refused, 1u);
   EXPECT_EQ(fx.node->stats().last_refusal, "refused");
   EXPECT_NE(fx.node->summary().find("last refusal: refused"), std::string::npos);

@@ -143,6 +143,48 @@ TEST(System, RgbInputIsReorderedAndRawDepthScaled) {
   }
 }
 
+TEST(System, DeferredDepthGivesTheSameResult) {
+  // track_rgbd_deferred() fetches the depth after the ORB extraction: same poses, bit for bit.
+  Scene scene("static_room", 6);
+  System a(synthetic_settings(true)), b(synthetic_settings(true));
+  for (int i = 0; i < 6; ++i) {
+    const RgbdImage img = scene.frame(i);
+    cv::Mat raw;
+    img.depth_m.convertTo(raw, CV_16U, 5000.0);
+    const TrackResult ra = a.track_rgbd(img.color, raw, img.timestamp);
+    int calls = 0;
+    if (i == 2) {
+      // A depth that cannot come (a decoder failed): its exception goes through, nothing changes.
+      EXPECT_THROW(
+          b.track_rgbd_deferred(
+              img.color, [&]() -> cv::Mat { throw std::runtime_error("no depth"); }, img.timestamp),
+          std::runtime_error);
+      // A bad one: an Error naming it, nothing changes.
+      EXPECT_NE(error_of([&] {
+                  b.track_rgbd_deferred(
+                      img.color, [] { return cv::Mat(); }, img.timestamp);
+                }).find("empty depth"),
+                std::string::npos);
+    }
+    const TrackResult rb = b.track_rgbd_deferred(
+        img.color,
+        [&] {
+          ++calls;
+          return raw;
+        },
+        img.timestamp);
+    EXPECT_EQ(calls, 1);
+    EXPECT_EQ(rb.frame_id, ra.frame_id);
+    ASSERT_EQ(ra.has_pose, rb.has_pose) << i;
+    EXPECT_EQ(ra.keypoints.size(), rb.keypoints.size());
+    EXPECT_EQ(ra.matches, rb.matches);
+    EXPECT_TRUE(ra.T_wc.translation() == rb.T_wc.translation()) << i;
+    EXPECT_TRUE(ra.T_wc.rotation().coeffs() == rb.T_wc.rotation().coeffs()) << i;
+    EXPECT_GE(rb.timings.depth_wait_ms, 0.0);
+    EXPECT_EQ(ra.timings.depth_wait_ms, 0.0);
+  }
+}
+
 std::string run_trajectory(int frames) {
   Scene scene("walking_xyz", frames);
   System slam(synthetic_settings(true));

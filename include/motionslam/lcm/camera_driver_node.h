@@ -59,6 +59,14 @@ class FrameSource {
 /// by the sequence's duration plus one frame period).
 std::unique_ptr<FrameSource> open_tum_source(const std::string& dir, const PinholeRgbd& camera,
                                              bool loop);
+/// All frames of a recorded (not looping) `source` read into memory now, then served from there;
+/// with `loop`, over and over, timestamps going on increasing as open_tum_source()'s do. For
+/// replaying on the machine that runs SLAM: reading and decoding the files (about a core at
+/// 30 Hz for 640x480 PNG colour and depth) is then done before the first frame goes out, and
+/// per frame only what a live camera's driver does remains (checking, encoding). Throws Error
+/// for a live source, an empty one, or when the images exceed `max_bytes`.
+std::unique_ptr<FrameSource> preload_source(std::unique_ptr<FrameSource> source, bool loop,
+                                            size_t max_bytes);
 /// The first OpenNI2 device (colour registered to depth, mirroring off). Throws Error "no OpenNI2
 /// device attached" when there is none, or, in a build without libopenni2, an Error saying so.
 std::unique_ptr<FrameSource> open_openni2_source();

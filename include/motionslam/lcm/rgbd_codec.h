@@ -51,6 +51,13 @@ struct DecodedRgbd {
 /// encoding, size out of range, byte count of a raw image not width x height x bytes per pixel,
 /// undecodable JPEG/PNG, or an image of another size or type than the header says.
 bool decode_images(const motionslam_lcm::rgbd_frame_t& f, DecodedRgbd& out, std::string* why);
+/// decode_images() in parts, so that the colour and the depth can be decoded apart (slam_node
+/// tracks the colour while the depth decodes): check_images() checks the header (size,
+/// encodings, byte counts), decode_color() / decode_depth() decode one image of a checked frame
+/// (false with `why`: undecodable, or another size or type than the header says).
+bool check_images(const motionslam_lcm::rgbd_frame_t& f, std::string* why);
+bool decode_color(const motionslam_lcm::rgbd_frame_t& f, cv::Mat& color, std::string* why);
+bool decode_depth(const motionslam_lcm::rgbd_frame_t& f, cv::Mat& depth, std::string* why);
 
 /// A 64-bit FNV-1a-style hash of the pixels of `m` (row by row, eight bytes at a step): equal
 /// images hash equal.

@@ -7,7 +7,10 @@
 ///    by seq; it never waits for decoding or tracking, so nothing queues up inside LCM;
 ///  - a decoder thread decodes the newest frame's JPEG/PNG (while the worker tracks the previous
 ///    frame) into a second newest-only mailbox; a frame replaced in either before it was taken is
-///    counted as dropped;
+///    counted as dropped. The frame goes to the worker as soon as its colour is decoded: the
+///    depth decodes on a thread of its own meanwhile, and the worker waits for it only after the
+///    ORB extraction (SlamBackend::track_deferred), so that decoding the depth (a PNG of noisy
+///    depth takes about as long as the extraction) is off the latency path when a core is free;
 ///  - the worker thread takes the newest frame, tracks it (SlamBackend: System in the program)
 ///    and publishes SLAM_POSE for every processed frame, FOLLOW_TARGET, MOBILE_OBJECTS (only with
 ///    a mobile-object hook) and, after map updates, SLAM_MAP_POINTS with a sequence number.
@@ -21,6 +24,7 @@
 #include <atomic>
 #include <cstdint>
 #include <functional>
+#include <future>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -52,7 +56,9 @@ struct SlamFrame {
   int8_t state = 0;          ///< slam_pose_t::STATE_*
   int inliers = 0;           ///< map points used for the pose
   bool map_changed = false;  ///< the map got a keyframe (time to send SLAM_MAP_POINTS)
-  double tracking_ms = 0;    ///< time spent tracking this frame
+  /// Time spent tracking this frame (System: TrackTimings::tracking_ms, i.e. ORB extraction,
+  /// keypoint filters and pose tracking; not the wait for the depth, nor mobile objects).
+  double tracking_ms = 0;
   /// The full result when the backend is System (keypoints, verdicts, outliers), else null;
   /// valid during the hook call only.
   const TrackResult* full = nullptr;
@@ -65,6 +71,13 @@ class SlamBackend {
   /// Tracks one frame (colour BGR8, depth u16 in `camera.depth_factor` units per metre, at
   /// t_s seconds, increasing). Throws Error for a frame it cannot use (nothing changes).
   virtual SlamFrame track(const DecodedRgbd& images, const PinholeRgbd& camera, double t_s) = 0;
+  /// The same with the depth fetched late: `depth()` returns it (it may wait for a decoder) and
+  /// is called once, when the backend needs it; its exceptions propagate. The default fetches
+  /// it first and calls track().
+  virtual SlamFrame track_deferred(const cv::Mat& color, const std::function<cv::Mat()>& depth,
+                                   const PinholeRgbd& camera, double t_s) {
+    return track(DecodedRgbd{color, depth()}, camera, t_s);
+  }
   /// The map's points (SLAM world, metres).
   virtual std::vector<Eigen::Vector3f> map_points() = 0;
   /// Finishes background work; idempotent.
@@ -140,8 +153,9 @@ struct SlamNodeStats {
   uint64_t mobile_frames = 0;       ///< MOBILE_OBJECTS with at least one object
   uint64_t target_frames = 0;       ///< FOLLOW_TARGET with has_target
   double wait_ms_mean = 0;          ///< processed frames: receive -> worker start (mailbox), ms
-  double decode_ms_mean = 0;        ///< processed frames: JPEG/PNG decoding, ms
+  double decode_ms_mean = 0;        ///< processed frames: JPEG/PNG decoding (both images), ms
   double track_ms_mean = 0;         ///< processed frames: the backend's track() call, ms
+  double depth_wait_ms_mean = 0;    ///< processed frames: of that, waiting for the depth, ms
   std::string last_refusal;         ///< why the backend refused the last refused frame
 };
 
@@ -184,11 +198,17 @@ class SlamNode : public Node {
     motionslam_lcm::rgbd_frame_t msg;
     int64_t recv_utime = 0;
   };
-  struct PendingFrame {  // a decoded frame, waiting for the worker
+  struct DecodedDepth {  // the result of a depth decode (empty depth: undecodable, see why)
+    cv::Mat depth;
+    std::string why;
+    double ms = 0;  // time from the start of the frame's decoding
+  };
+  struct PendingFrame {  // a frame with its colour decoded, waiting for the worker
     int64_t utime = 0, seq = 0, recv_utime = 0;
     PinholeRgbd camera;
-    DecodedRgbd images;
-    double decode_ms = 0;
+    cv::Mat color;
+    std::shared_future<DecodedDepth> depth;  // decoding, or done
+    double color_ms = 0;                     // colour decoding
   };
   bool on_frame(const motionslam_lcm::rgbd_frame_t& m, int64_t t);
   bool on_planes(const motionslam_lcm::planes_t& m, int64_t t);
@@ -198,7 +218,7 @@ class SlamNode : public Node {
   void maybe_request_map(int64_t now);
   bool obstacle_ahead(const SlamFrame& f, int64_t now,
                       const std::vector<motionslam_lcm::mobile_object_t>& mobile,
-                      const PendingFrame& frame);
+                      const PendingFrame& frame, const cv::Mat& depth);
   template <class Msg>
   void publish_locked(const std::string& channel, const Msg& m);
 
@@ -222,7 +242,7 @@ class SlamNode : public Node {
   std::atomic<uint64_t> map_requests_{0}, map_answers_{0}, map_timeouts_{0}, stale_answers_{0};
   std::atomic<uint64_t> obstacle_frames_{0}, mobile_frames_{0}, target_frames_{0};
   mutable std::mutex timing_mutex_;
-  double wait_ms_sum_ = 0, decode_ms_sum_ = 0, track_ms_sum_ = 0;
+  double wait_ms_sum_ = 0, decode_ms_sum_ = 0, track_ms_sum_ = 0, depth_wait_ms_sum_ = 0;
   std::string last_refusal_;
 };
 

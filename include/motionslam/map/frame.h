@@ -7,6 +7,7 @@
 /// keypoint filters write (1 = static; filters mark, they never erase).
 
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "motionslam/core/camera.h"
@@ -23,6 +24,14 @@ class Frame {
   /// Extracts features from `img` and reads each keypoint's depth. Throws Error when the colour
   /// or depth image is missing, of the wrong type, or the two sizes differ.
   Frame(const RgbdImage& img, const PinholeRgbd& cam, const OrbExtractor& orb, uint64_t id);
+  /// Returns the depth image (CV_32FC1 metres, the colour's size) when the frame needs it.
+  using DepthSource = std::function<cv::Mat()>;
+  /// The same with the depth fetched late: `depth_m` is called once, after the ORB extraction of
+  /// `color` (8-bit grey or BGR), so that a caller can still be decoding it meanwhile. The
+  /// result is identical to the first constructor's with that depth. Exceptions from `depth_m`
+  /// propagate.
+  Frame(const cv::Mat& color, double timestamp, const DepthSource& depth_m, const PinholeRgbd& cam,
+        const OrbExtractor& orb, uint64_t id);
 
   uint64_t id() const { return id_; }
   double timestamp() const { return timestamp_; }  ///< seconds

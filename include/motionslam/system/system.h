@@ -14,6 +14,7 @@
 /// step runs in order on the calling thread and the same input gives the same bytes out.
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -55,6 +56,9 @@ struct TrackTimings {
   /// Plane segmentation of the map on the calling thread (Planes.*, deterministic mode, after a
   /// map update), after tracking_ms; with a thread it runs there (System::plane_timings).
   double plane_ms = 0;
+  /// track_rgbd_deferred(): time spent in the depth callback (waiting for the image, converting
+  /// it to metres), not part of tracking_ms; 0 for the other calls.
+  double depth_wait_ms = 0;
 };
 
 struct TrackResult {
@@ -99,6 +103,14 @@ class System {
   TrackResult track_rgbd(const cv::Mat& color, const cv::Mat& depth, double timestamp);
   /// The same for an RgbdImage (colour BGR, depth metres).
   TrackResult track(const RgbdImage& image);
+  /// Returns a frame's depth image, of the kinds track_rgbd() takes.
+  using DepthSource = std::function<cv::Mat()>;
+  /// Tracks one frame whose depth may still be on its way (e.g. being decoded on another
+  /// thread): `depth` is called once, after the ORB extraction of `color`. The result is that of
+  /// track_rgbd(color, depth(), timestamp); the time inside `depth` is timings.depth_wait_ms and
+  /// not part of tracking_ms. Throws Error for bad input; exceptions from `depth` propagate.
+  /// Either way nothing changes.
+  TrackResult track_rgbd_deferred(const cv::Mat& color, const DepthSource& depth, double timestamp);
 
   /// Finishes local mapping (the queue is processed) and stops its thread. Idempotent.
   void shutdown();
@@ -150,6 +162,8 @@ class System {
   const Settings& settings() const;
 
  private:
+  /// track() and track_rgbd_deferred(): `bgr` BGR or grey, `depth_m` returns CV_32FC1 metres.
+  TrackResult track_frame(const cv::Mat& bgr, double timestamp, const DepthSource& depth_m);
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
