@@ -12,8 +12,12 @@
 # Options:
 #   --sequence DIR    TUM-layout folder for camera_driver (e.g. from make_sequence)
 #   --sim-camera      no camera_driver: mbot_sim --perception camera (slam_node then runs the
-#                     flow_rigid keypoint filter with DIS flow, unless --set or --settings
-#                     names Filters.Type)
+#                     flow_rigid keypoint filter with DIS ultrafast flow, and mbot_follower
+#                     turns at 0.8 rad/s at most, Explore at 0.6, unless --set or --settings
+#                     names Filters.Type, Control.MaxAngularSpeed, Control.ExploreTurnRate)
+#   --sim-compressed  --sim-camera frames JPEG/PNG-16 encoded (default raw: everything runs on this
+#                     machine over loopback, where encoding and decoding a noisy rendered depth
+#                     PNG took about a fifth of the two cores' time, next to rendering and SLAM)
 #   --sim-duration S  mbot_sim stops after S simulated seconds and the pipeline with it; prints
 #                     mbot_sim's final "target_distance D" and "target_distance_mean10 D" (m)
 #   --sim-speed X     mbot_sim's simulated seconds per real second (default 1)
@@ -42,7 +46,7 @@ set -u
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 bin=$root/build/bin
 url='udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304'
-raw_depth=0 preload=0 sequence="" sim_camera=0 sim_duration="" sim_speed=1 settings="" duration="" rate=1 loop=0 netns=0 out="" log=1
+raw_depth=0 preload=0 sequence="" sim_camera=0 sim_compressed=0 sim_duration="" sim_speed=1 settings="" duration="" rate=1 loop=0 netns=0 out="" log=1
 sets=() also=()
 orig_args=("$@")
 
@@ -53,6 +57,7 @@ while (($#)); do
   case $1 in
     --sequence) sequence=${2:?--sequence needs a folder}; shift ;;
     --sim-camera) sim_camera=1 ;;
+    --sim-compressed) sim_compressed=1 ;;
     --sim-duration) sim_duration=${2:?--sim-duration needs seconds}; shift ;;
     --sim-speed) sim_speed=${2:?--sim-speed needs a factor}; shift ;;
     --settings) settings=${2:?--settings needs a file}; shift ;;
@@ -125,20 +130,30 @@ if ((log)); then
 fi
 for i in "${!also[@]}"; do start "also$((i + 1))" bash -c "exec ${also[i]}"; done
 start plane_node "$bin/plane_node" "${common[@]}" --stats-interval 5
-slam=("$bin/slam_node")
-# The simulated camera rides 0.2 m above the floor behind the person it follows, who fills much of
-# the view: unfiltered, SLAM locks onto the person (offline on the robot_follow scenario: ATE 1.15 m
-# and two false loop closures; with flow_rigid 6 mm). Detector-free, so it works on rendered
-# frames. Left out when a --set or the --settings file names Filters.Type.
-if ((sim_camera)) && [[ " ${sets[*]} " != *" Filters.Type="* ]] &&
-  ! { [[ -n $settings ]] && grep -q '^Filters\.Type:' "$settings"; }; then
-  slam+=(--set Filters.Type=flow_rigid --set Perception.Flow.Type=dis_fast)
+slam=("$bin/slam_node") follower=("$bin/mbot_follower")
+named() {  # named KEY: a --set or the --settings file gives KEY
+  [[ " ${sets[*]} " == *" $1="* ]] || { [[ -n $settings ]] && grep -q "^${1//./\\.}:" "$settings"; }
+}
+if ((sim_camera)); then
+  # The simulated camera rides 0.2 m above the floor behind the person it follows, who fills much
+  # of the view: unfiltered, SLAM locks onto the person (offline on the robot_follow scenario: ATE
+  # 1.15 m and two false loop closures; with flow_rigid 6 mm). Detector-free, so it works on
+  # rendered frames; DIS ultrafast flow costs about half of dis_fast (0.6 against 1.1 times the
+  # ORB extraction, robot_follow at 15 frames/s; ATE 5.8 against 5.0 mm). Left out when a --set
+  # or the --settings file names Filters.Type.
+  named Filters.Type || slam+=(--set Filters.Type=flow_rigid --set Perception.Flow.Type=dis_ultrafast)
+  # Next to the renderer, SLAM gets 10-25 frames/s on two cores; turning at the follower's
+  # default 2 rad/s, it lost track within 15 s of a 60 s run (0.1-0.2 rad between the frames it
+  # got) and never relocalised while the stopped robot waited. Left out when given.
+  named Control.MaxAngularSpeed || follower+=(--set Control.MaxAngularSpeed=0.8)
+  named Control.ExploreTurnRate || follower+=(--set Control.ExploreTurnRate=0.6)
 fi
 start slam_node "${slam[@]}" "${common[@]}" --stats-interval 5
-start mbot_follower "$bin/mbot_follower" "${common[@]}" --stats-interval 5
+start mbot_follower "${follower[@]}" "${common[@]}" --stats-interval 5
 sim=("$bin/mbot_sim" "${common[@]}" --speed "$sim_speed" --stats-interval 5)
 [[ -n $sim_duration ]] && sim+=(--duration "$sim_duration")
 if ((sim_camera)); then
+  ((sim_compressed)) || sim+=(--raw)
   start mbot_sim "${sim[@]}" --perception camera
 else
   start mbot_sim "${sim[@]}" --perception none

@@ -51,8 +51,9 @@ std::vector<KeySpec> schema_part_control() {
       number("Control.UseTargetVelocity", K::Bool, "1", 0, 1,
              "1: predict the target between messages from its velocity and feed its speed "
              "along the line of sight forward"),
-      number("Control.TargetLostHoldS", K::Real, "0.5", 0, 60,
-             "Follow keeps the last target this long after messages without target (s)"),
+      number("Control.TargetLostHoldS", K::Real, "2.0", 0, 60,
+             "Follow keeps the last target this long after messages without target (s; "
+             "a target seen in every few frames only must not send the robot exploring)"),
       number("Control.FollowStopsAtObstacle", K::Bool, "1", 0, 1,
              "1: no forward motion in Follow while obstacle_ahead is raised"),
       // ---- MBot.*: the robot and the simulated world (control/mbot_sim.h) ----

@@ -325,7 +325,7 @@ void SlamNode::maybe_request_map(int64_t t) {
 
 bool SlamNode::obstacle_ahead(const SlamFrame& f, int64_t t,
                               const std::vector<motionslam_lcm::mobile_object_t>& mobile,
-                              const PendingFrame& frame, const cv::Mat& depth) {
+                              const PendingFrame& frame, const cv::Mat& depth, double target_x_m) {
   std::shared_ptr<const PlanesAnswer> a;
   {
     std::lock_guard<std::mutex> lock(map_mutex_);
@@ -368,6 +368,10 @@ bool SlamNode::obstacle_ahead(const SlamFrame& f, int64_t t,
   for (int i : r.points) {
     const Eigen::Vector3f& pw = (*a->points)[size_t(i)];
     const Eigen::Vector3f p = T_rw * pw;
+    // Beyond the followed target (less the clearance) is where the robot does not go: it stops
+    // at its following distance. Without this a person standing in the corridor, or a wall just
+    // behind them, would hold the robot back.
+    if (p.x() > target_x_m - o_.mobile_clearance_m) continue;
     bool near = false;
     if (o_.mobile_clearance_m > 0)
       for (const Eigen::Vector2f& q : objects) near = near || (p.head<2>() - q).squaredNorm() < r2;
@@ -463,7 +467,9 @@ void SlamNode::process(const PendingFrame& m) {
         ++target_frames_;
       }
     }
-    ft.obstacle_ahead = obstacle_ahead(f, t, mo.objects, m, decoded.depth);
+    ft.obstacle_ahead =
+        obstacle_ahead(f, t, mo.objects, m, decoded.depth,
+                       ft.has_target ? double(ft.x) : std::numeric_limits<double>::infinity());
     if (ft.obstacle_ahead) ++obstacle_frames_;
     publish_locked(channels::kFollowTarget, ft);
   }

@@ -367,9 +367,33 @@ TEST(LcmSlamNode, ObstacleAheadFromThePlanesAnswer) {
     EXPECT_EQ(fx.targets.got.back().obstacle_ahead, side) << "object beside: " << side;
   }
   EXPECT_EQ(fx.node->stats().obstacle_frames, 2u);
+  // The same object beside them, now followed: points farther ahead than the target less the
+  // clearance (0.55 - 0.4 m; they are 0.5 m ahead) do not count, the robot stops before them.
+  // Followed 1.5 m ahead, they count again.
+  double ahead_z = 0.65;
+  fx.node->set_mobile_object_hook([&ahead_z](const SlamFrame&, int64_t) {
+    MobileObjects mo;
+    motionslam_lcm::mobile_object_t o{};
+    o.id = 4;
+    o.position[0] = 0.55, o.position[1] = -0.3, o.position[2] = ahead_z;
+    o.n_points = 20;
+    mo.objects.push_back(o);
+    mo.follow = 0;
+    return mo;
+  });
+  for (const double z : {0.65, 1.6}) {
+    ahead_z = z;
+    fx.send(frame(z < 1 ? 10 : 11, 32, 24, 2000));
+    deliver(*fx.lc);
+    fx.node->process_next(0);
+    deliver(*fx.lc);
+    ASSERT_TRUE(fx.targets.got.back().has_target);
+    EXPECT_EQ(fx.targets.got.back().obstacle_ahead, z > 1) << "target at camera z " << z;
+  }
+  EXPECT_EQ(fx.node->stats().obstacle_frames, 3u);
   // Once the answer is older than Lcm.Slam.ObstacleMaxAgeS it no longer counts.
   fx.clock.advance_s(6);
-  fx.send(frame(5, 32, 24, 2000));
+  fx.send(frame(12, 32, 24, 2000));
   deliver(*fx.lc);
   fx.node->process_next(0);
   deliver(*fx.lc);

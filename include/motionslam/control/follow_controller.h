@@ -58,7 +58,9 @@ struct FollowControllerOptions {
   double heading_epsilon_rad = 0.02;             ///< heading loop rests below this error
   double distance_epsilon_m = 0.02;              ///< distance loop rests below this error
   bool use_target_velocity = true;  ///< predict the target between messages; speed feed-forward
-  double target_lost_hold_s = 0.5;  ///< Follow keeps the last target this long without one
+  /// Follow keeps the last target (predicted with its velocity) this long without one: from a
+  /// moving robot the person is found in some frames only.
+  double target_lost_hold_s = 2.0;
   bool follow_stops_at_obstacle = true;  ///< no forward motion in Follow while obstacle_ahead
 
   /// Throws motionslam::Error naming the Control.* key and its allowed range.

@@ -127,7 +127,9 @@ struct SlamNodeOptions {
   /// corridor would otherwise stop the robot short of its following distance). Corridor points
   /// that the frame's depth image sees through (the nearest depth around their pixel lies more
   /// than 0.15 m + 5 % behind them) do not count either: map points left where a person stood
-  /// are not an obstacle once the camera sees the space empty.
+  /// are not an obstacle once the camera sees the space empty. Nor do corridor points farther
+  /// ahead (robot x) than the followed target less this clearance: the robot stops at its
+  /// following distance before reaching them.
   double mobile_clearance_m = 0.4;
   ObstacleOptions obstacle;  ///< Planes.Obstacle.*: the corridor ahead of the robot
   /// The first SLAM_MAP_POINTS request is seq_base + 1. -1: the stamp clock's microseconds at
@@ -218,7 +220,7 @@ class SlamNode : public Node {
   void maybe_request_map(int64_t now);
   bool obstacle_ahead(const SlamFrame& f, int64_t now,
                       const std::vector<motionslam_lcm::mobile_object_t>& mobile,
-                      const PendingFrame& frame, const cv::Mat& depth);
+                      const PendingFrame& frame, const cv::Mat& depth, double target_x_m);
   template <class Msg>
   void publish_locked(const std::string& channel, const Msg& m);
 
