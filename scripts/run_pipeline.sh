@@ -12,7 +12,7 @@
 # Options:
 #   --sequence DIR    TUM-layout folder for camera_driver (e.g. from make_sequence)
 #   --sim-camera      no camera_driver: mbot_sim --perception camera (slam_node then runs the
-#                     flow_rigid keypoint filter with DIS ultrafast flow, and mbot_follower
+#                     flow_rigid keypoint filter with DIS ultrafast flow and Refine, and mbot_follower
 #                     turns at 0.8 rad/s at most, Explore at 0.6, unless --set or --settings
 #                     names Filters.Type, Control.MaxAngularSpeed, Control.ExploreTurnRate)
 #   --sim-compressed  --sim-camera frames JPEG/PNG-16 encoded (default raw: everything runs on this
@@ -142,6 +142,11 @@ if ((sim_camera)); then
   # ORB extraction, robot_follow at 15 frames/s; ATE 5.8 against 5.0 mm). Left out when a --set
   # or the --settings file names Filters.Type.
   named Filters.Type || slam+=(--set Filters.Type=flow_rigid --set Perception.Flow.Type=dis_ultrafast)
+  # SLAM gets only some of the 30 Hz frames (dropped ones in between): flow_rigid's test against
+  # the motion model's constant-velocity prediction then marked most keypoints dynamic (offline,
+  # robot_follow at 15 frames/s: 93 of 150 frames lost); refining the camera motion on the flow
+  # tracks all 150 (person found in 94, ATE 17 mm).
+  named Filters.FlowRigid.Refine || slam+=(--set Filters.FlowRigid.Refine=1)
   # Next to the renderer, SLAM gets 10-25 frames/s on two cores; turning at the follower's
   # default 2 rad/s, it lost track within 15 s of a 60 s run (0.1-0.2 rad between the frames it
   # got) and never relocalised while the stopped robot waited. Left out when given.

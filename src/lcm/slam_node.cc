@@ -346,11 +346,15 @@ bool SlamNode::obstacle_ahead(const SlamFrame& f, int64_t t,
     objects.emplace_back(p.x(), p.y());
   }
   const float r2 = float(o_.mobile_clearance_m * o_.mobile_clearance_m);
-  // Seen through: the current depth image has nothing at or in front of the point.
+  // Whether the current depth image confirms the point: false when it sees through it (nothing at
+  // or in front of it: map points left where a person stood) and when the point lies outside the
+  // view or nearer than 0.1 m (points the robot is about to pass under or beside; the camera
+  // 0.2 m up sees the corridor's bottom only from about 0.3 m on). A real obstacle comes into
+  // the corridor while still in view, at up to its length, and holds the robot there.
   const PinholeRgbd& cam = frame.camera;
   const SE3 T_cw = f.T_wc.inverse();
-  const auto seen_through = [&](const Eigen::Vector3f& pw) {
-    if (depth.empty() || depth.type() != CV_16UC1) return false;
+  const auto confirmed = [&](const Eigen::Vector3f& pw) {
+    if (depth.empty() || depth.type() != CV_16UC1) return true;  // nothing to check against
     const Vec3 pc = T_cw * pw.cast<double>();
     if (!(pc.z() > 0.1)) return false;
     const int u = static_cast<int>(std::lround(cam.fx * pc.x() / pc.z() + cam.cx));
@@ -362,7 +366,7 @@ bool SlamNode::obstacle_ahead(const SlamFrame& f, int64_t t,
         const uint16_t d = depth.at<uint16_t>(v + dv, u + du);
         if (d > 0) nearest = std::min(nearest, d / cam.depth_factor);
       }
-    return std::isfinite(nearest) && nearest > pc.z() * 1.05 + 0.15;
+    return !(std::isfinite(nearest) && nearest > pc.z() * 1.05 + 0.15);
   };
   int left = 0;
   for (int i : r.points) {
@@ -375,7 +379,7 @@ bool SlamNode::obstacle_ahead(const SlamFrame& f, int64_t t,
     bool near = false;
     if (o_.mobile_clearance_m > 0)
       for (const Eigen::Vector2f& q : objects) near = near || (p.head<2>() - q).squaredNorm() < r2;
-    if (near || seen_through(pw)) continue;
+    if (near || !confirmed(pw)) continue;
     if (++left >= o_.obstacle.min_points) return true;
   }
   return false;

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <random>
 #include <set>
+#include <utility>
 #include <vector>
 
 #include "motionslam/core/cli.h"
@@ -41,6 +42,8 @@ class Probe : public Node {
               m.state == motionslam_lcm::slam_pose_t::STATE_RELOCALISED)
             posed.insert(m.frame_seq);
           frames_dropped = m.frames_dropped;
+          if (state_changes.empty() || state_changes.back().second != m.state)
+            state_changes.emplace_back(m.utime, m.state);
           return true;
         });
     subscribe<motionslam_lcm::follow_target_t>(
@@ -75,6 +78,7 @@ class Probe : public Node {
   int64_t targets = 0, obstacles = 0, answers = 0, commands = 0, moving = 0, planes_last = -1;
   int64_t planes_last_seq = -1;
   int64_t frames_dropped = 0;
+  std::vector<std::pair<int64_t, int>> state_changes;  // (frame utime, new SLAM_POSE state)
 };
 
 double quantile(std::vector<double> v, double q) {
@@ -161,6 +165,10 @@ int main(int argc, char** argv) {
                     quantile(p.target_latency_ms, 0.5), quantile(p.target_latency_ms, 0.9));
         std::printf("tracking_median_ms %.2f\ntracking_p90_ms %.2f\n", quantile(p.tracking_ms, 0.5),
                     quantile(p.tracking_ms, 0.9));
+        // Tracking state over time (0 not initialised, 1 ok, 2 lost, 3 relocalised), seconds of
+        // the frames' clock since the first pose.
+        for (const auto& [t, st] : p.state_changes)
+          std::printf("state_change %.3f %d\n", (t - p.state_changes.front().first) * 1e-6, st);
         return 0;
       },
       2);

@@ -127,9 +127,11 @@ struct SlamNodeOptions {
   /// corridor would otherwise stop the robot short of its following distance). Corridor points
   /// that the frame's depth image sees through (the nearest depth around their pixel lies more
   /// than 0.15 m + 5 % behind them) do not count either: map points left where a person stood
-  /// are not an obstacle once the camera sees the space empty. Nor do corridor points farther
-  /// ahead (robot x) than the followed target less this clearance: the robot stops at its
-  /// following distance before reaching them.
+  /// are not an obstacle once the camera sees the space empty. Nor do points outside the view or
+  /// within 0.1 m of the camera, which the frame cannot confirm (following a person, the robot
+  /// drives where the person's stale points are; a real obstacle enters the corridor in view). Nor
+  /// do corridor points farther ahead (robot x) than the followed target less this clearance: the
+  /// robot stops at its following distance before reaching them.
   double mobile_clearance_m = 0.4;
   ObstacleOptions obstacle;  ///< Planes.Obstacle.*: the corridor ahead of the robot
   /// The first SLAM_MAP_POINTS request is seq_base + 1. -1: the stamp clock's microseconds at
