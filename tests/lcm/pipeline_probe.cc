@@ -52,6 +52,8 @@ class Probe : public Node {
             target_latency_ms.push_back((wall_utime() - m.utime) * 1e-3);
           ++targets;
           obstacles += m.obstacle_ahead;
+          if (target_samples.empty() || m.utime - target_samples.back().utime >= 2000000)
+            target_samples.push_back(m);
           return true;
         });
     subscribe<motionslam_lcm::map_points_t>(channels::kSlamMapPoints,
@@ -79,6 +81,7 @@ class Probe : public Node {
   int64_t planes_last_seq = -1;
   int64_t frames_dropped = 0;
   std::vector<std::pair<int64_t, int>> state_changes;  // (frame utime, new SLAM_POSE state)
+  std::vector<motionslam_lcm::follow_target_t> target_samples;  // one FOLLOW_TARGET every 2 s
 };
 
 double quantile(std::vector<double> v, double q) {
@@ -167,6 +170,10 @@ int main(int argc, char** argv) {
                     quantile(p.tracking_ms, 0.9));
         // Tracking state over time (0 not initialised, 1 ok, 2 lost, 3 relocalised), seconds of
         // the frames' clock since the first pose.
+        for (const auto& m : p.target_samples)
+          std::printf("target_sample %.3f has %d id %d x %.2f y %.2f obstacle %d\n",
+                      (m.utime - p.target_samples.front().utime) * 1e-6, int(m.has_target),
+                      int(m.target_id), m.x, m.y, int(m.obstacle_ahead));
         for (const auto& [t, st] : p.state_changes)
           std::printf("state_change %.3f %d\n", (t - p.state_changes.front().first) * 1e-6, st);
         return 0;
