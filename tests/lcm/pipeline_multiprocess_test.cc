@@ -2,10 +2,11 @@
 // The whole pipeline as separate processes over udpm://, inside a private network namespace that
 // scripts/run_pipeline.sh --netns creates (loopback only, multicast routed to it; no packet leaves
 // the test): camera_driver (a synthetic static_room sequence of 60 frames, replayed at 7.5 Hz so
-// that a loaded machine keeps up) -> slam_node -> plane_node -> mbot_follower -> mbot_sim, with
-// lcm-logger recording and pipeline_probe listening. Asserts poses for >= 95 % of the frames,
-// planes answered, motor commands issued, every program alive at the end and a clean exit.
-// Skipped where unshare is not permitted.
+// that a loaded machine keeps up; --preload: the files are read and decoded before the first
+// frame, so that the driver does not compete with slam_node for the CPU) -> slam_node -> plane_node
+// -> mbot_follower -> mbot_sim, with lcm-logger recording and pipeline_probe listening. Asserts
+// poses for >= 95 % of the frames, planes answered, motor commands issued, every program alive at
+// the end and a clean exit. Skipped where unshare is not permitted.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -49,7 +50,7 @@ TEST(LcmPipeline, CameraToMotorsInAPrivateNetworkNamespace) {
                             "' > '" + out + "/probe.txt'";
   const std::string cmd = "cd '" + dir + "' && timeout 150 '" + source_dir() +
                           "/scripts/run_pipeline.sh' --netns --bin '" + bin + "' --sequence '" +
-                          seq + "' --rate 0.25 --out '" + out +
+                          seq + "' --rate 0.25 --preload --out '" + out +
                           "' --set Planes.UpHint=0,-1,0 --also \"" + probe + "\" > result.txt 2>&1";
   const int rc = std::system(cmd.c_str());
   const std::string result = read_file(dir + "/result.txt");
