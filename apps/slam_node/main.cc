@@ -31,7 +31,7 @@ int main(int argc, char** argv) {
 
         lcmio::install_stop_signals();
         lcmio::SlamNode node(lcmio::connect(c.url), opt, lcmio::make_system_backend(c.settings));
-        node.set_mobile_object_hook(lcmio::make_system_mobile_hook());
+        node.set_mobile_object_hook(lcmio::make_system_mobile_hook(opt.target_min_speed_mps));
         const auto report = [&] {
           std::printf("slam_node: %s\n", node.summary().c_str());
           std::fflush(stdout);

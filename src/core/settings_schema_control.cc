@@ -129,6 +129,9 @@ std::vector<KeySpec> schema_part_control() {
              "the ground under a level camera looking along x (m)"),
       number("Lcm.Slam.ObstacleMaxAgeS", K::Real, "5.0", 0.01, 1e6,
              "obstacle_ahead is computed from SLAM_PLANES answers at most this old (s)"),
+      number("Lcm.Slam.TargetMinSpeed", K::Real, "0.15", 0, 100,
+             "a mobile object becomes the FOLLOW_TARGET target only when moving at least this "
+             "fast; the current target is kept while reported (m/s; 0: any)"),
       number("Lcm.Slam.MobileClearanceM", K::Real, "0.4", 0, 100,
              "map points closer than this (horizontally) to a reported mobile object do not "
              "block the way: the followed person is not an obstacle, nor the ghost points it "

@@ -115,6 +115,7 @@ int FollowChooser::choose(const std::vector<motionslam_lcm::mobile_object_t>& ob
   double best_d = 0;
   for (size_t i = 0; i < objects.size(); ++i) {
     const auto& o = objects[i];
+    if (Vec3(o.velocity[0], o.velocity[1], o.velocity[2]).norm() < min_speed_mps_) continue;
     const double d = (Vec3(o.position[0], o.position[1], o.position[2]) - camera_w).norm();
     if (best < 0 || o.n_points > objects[best].n_points ||
         (o.n_points == objects[best].n_points && d < best_d)) {
@@ -126,8 +127,8 @@ int FollowChooser::choose(const std::vector<motionslam_lcm::mobile_object_t>& ob
   return best;
 }
 
-MobileObjectHook make_system_mobile_hook() {
-  auto chooser = std::make_shared<FollowChooser>();
+MobileObjectHook make_system_mobile_hook(double min_speed_mps) {
+  auto chooser = std::make_shared<FollowChooser>(min_speed_mps);
   return [chooser](const SlamFrame& f, int64_t) {
     MobileObjects mo;
     if (!f.full) return mo;
@@ -169,6 +170,8 @@ void SlamNodeOptions::validate() const {
   if (seq_base < -1) throw Error(cat("slam node: seq base ", seq_base, " < -1"));
   if (!(obstacle_max_age_s > 0))
     throw Error(cat("Lcm.Slam.ObstacleMaxAgeS ", obstacle_max_age_s, " must be > 0"));
+  if (!(target_min_speed_mps >= 0))
+    throw Error(cat("Lcm.Slam.TargetMinSpeed ", target_min_speed_mps, " must be >= 0"));
   if (!(mobile_clearance_m >= 0))
     throw Error(cat("Lcm.Slam.MobileClearanceM ", mobile_clearance_m, " must be >= 0"));
   obstacle.validate();
@@ -181,6 +184,7 @@ SlamNodeOptions SlamNodeOptions::from_settings(const Settings& s) {
   o.camera_height_m = s.get_real("Lcm.Slam.CameraHeightM");
   o.obstacle_max_age_s = s.get_real("Lcm.Slam.ObstacleMaxAgeS");
   o.mobile_clearance_m = s.get_real("Lcm.Slam.MobileClearanceM");
+  o.target_min_speed_mps = s.get_real("Lcm.Slam.TargetMinSpeed");
   o.obstacle = ObstacleOptions::from_settings(s);
   o.validate();
   return o;

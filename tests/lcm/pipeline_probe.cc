@@ -171,9 +171,9 @@ int main(int argc, char** argv) {
         // Tracking state over time (0 not initialised, 1 ok, 2 lost, 3 relocalised), seconds of
         // the frames' clock since the first pose.
         for (const auto& m : p.target_samples)
-          std::printf("target_sample %.3f has %d id %d x %.2f y %.2f obstacle %d\n",
+          std::printf("target_sample %.3f has %d id %d x %.2f y %.2f vx %.2f vy %.2f obstacle %d\n",
                       (m.utime - p.target_samples.front().utime) * 1e-6, int(m.has_target),
-                      int(m.target_id), m.x, m.y, int(m.obstacle_ahead));
+                      int(m.target_id), m.x, m.y, m.vx, m.vy, int(m.obstacle_ahead));
         for (const auto& [t, st] : p.state_changes)
           std::printf("state_change %.3f %d\n", (t - p.state_changes.front().first) * 1e-6, st);
         return 0;

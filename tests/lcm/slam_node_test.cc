@@ -491,6 +491,18 @@ TEST(LcmSlamNode, SystemMobileHookPublishesTheTrackersObjectsAndKeepsItsTarget) 
   // Another backend (no full result): no objects, no target.
   FollowChooser c;
   EXPECT_EQ(c.choose({}, Vec3::Zero()), -1);
+  // With a minimum speed a slow object is never chosen, whatever its points; the chosen target
+  // is kept when it slows down, until it is gone.
+  motionslam_lcm::mobile_object_t slow{}, walking{};
+  slow.id = 8, slow.n_points = 90, slow.velocity[0] = 0.05;
+  walking.id = 9, walking.n_points = 10, walking.velocity[2] = 0.3;
+  FollowChooser fast(0.15);
+  EXPECT_EQ(fast.choose({slow}, Vec3::Zero()), -1);
+  EXPECT_EQ(fast.choose({slow, walking}, Vec3::Zero()), 1);
+  walking.velocity[2] = 0.0;  // stops: still followed
+  EXPECT_EQ(fast.choose({slow, walking}, Vec3::Zero()), 1);
+  EXPECT_EQ(fast.current(), 9);
+  EXPECT_EQ(fast.choose({slow}, Vec3::Zero()), -1);  // gone: the slow one does not take over
   SlamFrame bare;
   EXPECT_TRUE(make_system_mobile_hook()(bare, 0).objects.empty());
 }

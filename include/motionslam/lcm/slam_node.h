@@ -100,22 +100,27 @@ struct MobileObjects {
 };
 using MobileObjectHook = std::function<MobileObjects(const SlamFrame& frame, int64_t utime)>;
 
-/// Which mobile object FOLLOW_TARGET follows: the current target while it is still reported,
-/// else the one with the most points (ties: the nearer to the camera). Returns an index into
-/// `objects`, -1 when there are none.
+/// Which mobile object FOLLOW_TARGET follows: the current target while it is still reported
+/// (even when it stands still), else, of those moving at `min_speed_mps` or faster, the one with
+/// the most points (ties: the nearer to the camera). A person to follow walks; slow objects are
+/// mostly noise on static structure (in the camera loop, objects found on a wall 0.8 m ahead at
+/// 0-0.1 m/s, which the robot then "followed" standing still). Returns an index into `objects`,
+/// -1 when none qualifies.
 class FollowChooser {
  public:
+  explicit FollowChooser(double min_speed_mps = 0) : min_speed_mps_(min_speed_mps) {}
   int choose(const std::vector<motionslam_lcm::mobile_object_t>& objects, const Vec3& camera_w);
   int32_t current() const { return current_; }
 
  private:
+  double min_speed_mps_;
   int32_t current_ = -1;
 };
 
 /// The hook for the System backend: the frame's TrackResult::mobile_objects as MOBILE_OBJECTS
-/// (SLAM world frame), the target from a FollowChooser. Frames without a full result (another
-/// backend) give no objects.
-MobileObjectHook make_system_mobile_hook();
+/// (SLAM world frame), the target from a FollowChooser(min_speed_mps). Frames without a full
+/// result (another backend) give no objects.
+MobileObjectHook make_system_mobile_hook(double min_speed_mps = 0);
 
 struct SlamNodeOptions {
   double map_request_timeout_s = 2.0;  ///< Lcm.Slam.MapRequestTimeoutS
@@ -133,6 +138,8 @@ struct SlamNodeOptions {
   /// do corridor points farther ahead (robot x) than the followed target less this clearance: the
   /// robot stops at its following distance before reaching them.
   double mobile_clearance_m = 0.4;
+  /// Lcm.Slam.TargetMinSpeed: a new FOLLOW_TARGET target must move at least this fast (m/s).
+  double target_min_speed_mps = 0.15;
   ObstacleOptions obstacle;  ///< Planes.Obstacle.*: the corridor ahead of the robot
   /// The first SLAM_MAP_POINTS request is seq_base + 1. -1: the stamp clock's microseconds at
   /// construction, so that a restarted slam_node never takes a late answer to its predecessor's
