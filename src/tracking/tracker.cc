@@ -5,9 +5,11 @@
 #include <cmath>
 #include <numeric>
 #include <set>
+#include <unordered_map>
 
 #include <opencv2/calib3d.hpp>
 
+#include "image_depth_clusters.h"
 #include "motionslam/core/error.h"
 #include "motionslam/core/settings.h"
 #include "motionslam/core/timing.h"
@@ -41,6 +43,11 @@ TrackerOptions TrackerOptions::from_settings(const Settings& s) {
   o.close_points_per_keyframe = s.get_int("Tracking.ClosePointsPerKeyFrame");
   o.vo_points = s.get_int("Tracking.VisualOdometryPoints");
   o.seed = static_cast<uint64_t>(s.get_int("System.Seed"));
+  o.moving.enabled = s.get_bool("Tracking.MovingCluster.Enabled");
+  o.moving.min_fraction = s.get_real("Tracking.MovingCluster.MinFraction");
+  o.moving.foreground_ratio = s.get_real("Tracking.MovingCluster.ForegroundRatio");
+  o.moving.misfit_chi2 = s.get_real("Tracking.MovingCluster.MisfitChi2");
+  o.moving.misfit_ratio = s.get_real("Tracking.MovingCluster.MisfitRatio");
   o.validate();
   return o;
 }
@@ -55,6 +62,19 @@ void TrackerOptions::validate() const {
   if (close_points_per_keyframe < 0 || vo_points < 0)
     throw Error("Tracking.ClosePointsPerKeyFrame and Tracking.VisualOdometryPoints must be >= 0");
   pose.validate();
+  moving.validate();
+}
+
+void MovingClusterOptions::validate() const {
+  if (!(link_radius > 0 && link_radius <= 1) || !(depth_step >= 0 && depth_step < 1))
+    throw Error("Tracking.MovingCluster: link radius must be in (0, 1], depth step in [0, 1)");
+  if (!(min_fraction > 0 && min_fraction <= 1) || min_points < 6)
+    throw Error("Tracking.MovingCluster.MinFraction must be in (0, 1] (and min points >= 6)");
+  if (!(foreground_ratio > 0 && foreground_ratio <= 1))
+    throw Error("Tracking.MovingCluster.ForegroundRatio must be in (0, 1]");
+  if (!(misfit_chi2 > 0) || !(misfit_ratio >= 1))
+    throw Error("Tracking.MovingCluster.MisfitChi2 must be > 0 and MisfitRatio >= 1");
+  if (release_frames < 1) throw Error("Tracking.MovingCluster: release frames must be >= 1");
 }
 
 namespace {
@@ -73,6 +93,21 @@ std::vector<uint8_t> usable_mask(const Frame& f) {
 
 bool is_real(const MapPointPtr& p) {
   return p && !p->is_bad() && p->n_observations() > 0;
+}
+
+double median_of(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+  return v[v.size() / 2];
+}
+
+PoseObservation observation_of(const Frame& f, size_t i) {
+  PoseObservation o;
+  o.p_w = f.map_points()[i]->position();
+  o.uv = Eigen::Vector2d(f.undistorted()[i].x, f.undistorted()[i].y);
+  o.u_right = f.u_right(i);
+  o.inv_sigma2 = f.inv_sigma2(i);
+  return o;
 }
 
 // Keypoints of a keyframe that have a map point to match against.
@@ -123,6 +158,27 @@ struct Tracker::Impl {
   // Rejections collected over the stages of one frame (keypoint -> record).
   std::map<int, OutlierMatch> rot_out, pos_out;
 
+  // The moving-foreground test: map points flagged moving (by id: the group of the detection, and
+  // for how many frames in a row the point has fitted the camera's pose), the groups (the last
+  // frame one of their points misfitted), and per keypoint of the current and the last frame
+  // whether it is on something moving (no map or temporary points are made there).
+  struct MovingGroup {
+    uint64_t last_misfit = 0;  // the last frame one of its points did not fit
+  };
+  struct MovingPoint {
+    uint64_t group = 0;
+    int fits = 0;  // frames in a row it fitted the camera's pose
+  };
+  std::unordered_map<uint64_t, MovingPoint> moving;  // map point id
+  std::map<uint64_t, MovingGroup> moving_groups;
+  uint64_t next_group = 0;
+  std::vector<uint8_t> moving_kp, last_moving_kp;
+  bool moving_found = false;
+  int moving_matches = 0;
+  bool is_moving(const MapPointPtr& p) const {
+    return p && p->id() != UINT64_MAX && moving.count(p->id()) > 0;
+  }
+
   void note(std::map<int, OutlierMatch>& into, const Frame& f, int k, const MapPointPtr& p) {
     if (!p) return;
     into[k] = OutlierMatch{k, p->id(), p->position(), f.depth(k)};
@@ -136,6 +192,9 @@ struct Tracker::Impl {
   bool relocalize_from_motion(Frame& f);
   bool accept_relocalization(Frame& f, int good, const KeyFramePtr& ref);
   bool track_local_map(Frame& f);
+  bool test_moving_cluster(Frame& f);
+  void extend_moving(Frame& f);
+  void release_moving(Frame& f);
   int optimize(Frame& f, bool drop_outliers);
   bool need_keyframe(const Frame& f, const MapperStatus& m) const;
   KeyFramePtr create_keyframe(Frame& f);
@@ -174,6 +233,9 @@ void Tracker::reset() {
   d.good_reference.reset();
   d.local_kfs.clear();
   d.local_points.clear();
+  d.moving.clear();
+  d.moving_groups.clear();
+  d.last_moving_kp.clear();
   state_ = TrackingState::NotInitialized;
 }
 
@@ -199,7 +261,8 @@ bool Tracker::Impl::initialize(Frame& f, TrackOutput& out) {
 int Tracker::Impl::add_close_points(Frame& f, const KeyFramePtr& kf, bool all) {
   std::vector<std::pair<float, int>> by_depth;
   for (size_t i = 0; i < f.size(); ++i)
-    if (f.depth(i) > 0 && f.is_static()[i]) by_depth.push_back({f.depth(i), static_cast<int>(i)});
+    if (f.depth(i) > 0 && f.is_static()[i] && !(i < moving_kp.size() && moving_kp[i]))
+      by_depth.push_back({f.depth(i), static_cast<int>(i)});
   std::sort(by_depth.begin(), by_depth.end());
   int counted = 0, created = 0;
   for (const auto& [z, i] : by_depth) {
@@ -232,12 +295,17 @@ int Tracker::Impl::optimize(Frame& f, bool drop_outliers) {
   for (size_t i = 0; i < f.size(); ++i) {
     const MapPointPtr& p = f.map_points()[i];
     if (!p || p->is_bad()) continue;
-    PoseObservation o;
-    o.p_w = p->position();
-    o.uv = Eigen::Vector2d(f.undistorted()[i].x, f.undistorted()[i].y);
-    o.u_right = f.u_right(i);
-    o.inv_sigma2 = f.inv_sigma2(i);
-    obs.push_back(o);
+    if (is_moving(p)) {  // on a moving object: never part of the camera's pose
+      note(pos_out, f, static_cast<int>(i), p);
+      if (i < moving_kp.size()) moving_kp[i] = 1;
+      f.outlier()[i] = 1;
+      if (drop_outliers) {
+        f.map_points()[i].reset();
+        f.outlier()[i] = 0;
+      }
+      continue;
+    }
+    obs.push_back(observation_of(f, i));
     idx.push_back(static_cast<int>(i));
   }
   if (static_cast<int>(obs.size()) < 3) return 0;
@@ -305,7 +373,8 @@ void Tracker::Impl::update_last_frame() {
   if (last_is_keyframe || opt.vo_points == 0) return;
   std::vector<std::pair<float, int>> by_depth;
   for (size_t i = 0; i < last->size(); ++i)
-    if (last->depth(i) > 0 && last->is_static()[i])
+    if (last->depth(i) > 0 && last->is_static()[i] &&
+        !(i < last_moving_kp.size() && last_moving_kp[i]))
       by_depth.push_back({last->depth(i), static_cast<int>(i)});
   std::sort(by_depth.begin(), by_depth.end());
   const SE3 T_wc = last->T_cw().inverse();
@@ -647,9 +716,20 @@ bool Tracker::Impl::track_local_map(Frame& f) {
   for (size_t j = 0; j < r.rotation_outliers.size(); ++j)
     note(rot_out, f, r.rotation_outlier_keypoints[j], qpts[r.rotation_outliers[j]]);
 
-  // Final pose; count the inliers that are real map points.
+  // Final pose (the moving-foreground test may replace it); count the inliers that are real map
+  // points.
   inliers = 0;
+  if (opt.moving.enabled) extend_moving(f);
+  // While something moves in view, the last frame's temporary points (the nearest keypoints, so
+  // mostly on it) do not take part in the final pose.
+  if (!moving.empty())
+    for (auto& p : f.map_points())
+      if (p && !is_real(p)) p.reset();
   optimize(f, false);
+  if (opt.moving.enabled) {
+    moving_found = test_moving_cluster(f);
+    release_moving(f);
+  }
   for (size_t i = 0; i < f.size(); ++i) {
     MapPointPtr& p = f.map_points()[i];
     if (!p) continue;
@@ -666,6 +746,190 @@ bool Tracker::Impl::track_local_map(Frame& f) {
 }
 
 // ---------------------------------------------------------------------------------------------
+// The moving-foreground test (see MovingClusterOptions): a compact group of inliers in front of
+// the scene that the rest of the scene, on its own, says has moved.
+
+bool Tracker::Impl::test_moving_cluster(Frame& f) {
+  const MovingClusterOptions& mo = opt.moving;
+  // Inliers with depth: real map points and the last frame's temporary ones (these follow a
+  // moving object as readily as real ones do, so they belong to its group).
+  std::vector<int> in;
+  std::vector<cv::Point2f> uv;
+  std::vector<float> z;
+  for (size_t i = 0; i < f.size(); ++i) {
+    const MapPointPtr& p = f.map_points()[i];
+    if (!p || p->is_bad() || f.outlier()[i] || !(f.depth(i) > 0)) continue;
+    in.push_back(static_cast<int>(i));
+    uv.push_back(f.undistorted()[i]);
+    z.push_back(f.depth(i));
+  }
+  const int n = static_cast<int>(in.size());
+  if (n < 3 * mo.min_points) return false;
+  const int min_group = std::max(mo.min_points, static_cast<int>(std::ceil(mo.min_fraction * n)));
+  const auto groups = tracking_detail::image_depth_clusters(
+      uv, z, mo.link_radius * static_cast<float>(cam.width), mo.depth_step);
+  // Candidates: big enough, in front of the rest; the two largest are tested (ties: the first).
+  std::vector<const std::vector<int>*> cands;
+  for (const auto& g : groups) {
+    const int size = static_cast<int>(g.size());
+    if (size < min_group || n - size < 2 * mo.min_points) continue;
+    std::vector<uint8_t> member(n, 0);
+    std::vector<double> zg, zr;
+    for (int a : g) member[a] = 1, zg.push_back(z[a]);
+    for (int a = 0; a < n; ++a)
+      if (!member[a]) zr.push_back(z[a]);
+    if (median_of(zg) <= mo.foreground_ratio * median_of(zr)) cands.push_back(&g);
+  }
+  std::stable_sort(cands.begin(), cands.end(),
+                   [](const auto* a, const auto* b) { return a->size() > b->size(); });
+  if (cands.size() > 2) cands.resize(2);
+
+  const SE3 A = f.T_cw();
+  for (const std::vector<int>* group : cands) {
+    // The rest: every other match to a real, unflagged map point (outliers of A too); not the
+    // temporary points, which carry the last frame's pose, right or wrong.
+    std::vector<uint8_t> in_group(f.size(), 0);
+    for (int a : *group) in_group[in[a]] = 1;
+    std::vector<PoseObservation> rest, grp;
+    for (size_t i = 0; i < f.size(); ++i) {
+      const MapPointPtr& p = f.map_points()[i];
+      if (in_group[i])
+        grp.push_back(observation_of(f, i));
+      else if (is_real(p) && !is_moving(p))
+        rest.push_back(observation_of(f, i));
+    }
+    const PoseOptimizationResult B = optimize_pose(A, rest, cam, opt.pose);
+    if (!B.converged || !B.T_cw.is_finite()) continue;
+    int rest_fit_A = 0;
+    std::vector<double> rest_B;
+    for (size_t j = 0; j < rest.size(); ++j) {
+      const double chi2 = observation_chi2(A, rest[j], cam);
+      rest_fit_A += chi2 < (rest[j].u_right >= 0 ? opt.pose.chi2_stereo : opt.pose.chi2_mono);
+      if (B.inlier[j]) rest_B.push_back(B.chi2[j]);
+    }
+    std::vector<double> grp_A, grp_B;
+    for (const PoseObservation& o : grp) {
+      grp_A.push_back(observation_chi2(A, o, cam));
+      grp_B.push_back(observation_chi2(B.T_cw, o, cam));
+    }
+    const double misfit = median_of(grp_B);
+    const double own = std::max(median_of(grp_A), median_of(rest_B));
+    if (misfit < mo.misfit_chi2 || misfit < mo.misfit_ratio * own ||
+        B.n_inliers < 0.95 * rest_fit_A)
+      continue;
+
+    // Moving: flag the group's real points, drop its temporary ones, take the rest's pose.
+    const uint64_t gid = next_group++;
+    moving_groups[gid] = MovingGroup{f.id()};
+    for (size_t i = 0; i < f.size(); ++i) {
+      if (!in_group[i]) continue;
+      moving_kp[i] = 1;
+      MapPointPtr& p = f.map_points()[i];
+      if (is_real(p)) {
+        moving[p->id()] = MovingPoint{gid, 0};
+      } else {
+        p.reset();
+        f.outlier()[i] = 0;
+      }
+    }
+    f.set_pose(B.T_cw);
+    optimize(f, false);
+    return true;
+  }
+  return false;
+}
+
+// Before the final pose: the region of the image where the newest moving group is now (the
+// box of its matched points, widened by half the linking radius, at its depths) is on the
+// moving object. Real matches there join the group, temporary ones are dropped, and the other
+// keypoints there are marked, so that neither new map points nor the next frame's temporary
+// points are made on the moving object.
+void Tracker::Impl::extend_moving(Frame& f) {
+  if (moving.empty()) return;
+  const MovingClusterOptions& mo = opt.moving;
+  uint64_t newest = 0;
+  for (size_t i = 0; i < f.size(); ++i)
+    if (is_moving(f.map_points()[i]) && f.depth(i) > 0)
+      newest = std::max(newest, moving.at(f.map_points()[i]->id()).group);
+  std::vector<double> mz;
+  float u0 = 1e9f, v0 = 1e9f, u1 = -1e9f, v1 = -1e9f;
+  for (size_t i = 0; i < f.size(); ++i) {
+    const MapPointPtr& p = f.map_points()[i];
+    if (!is_moving(p)) continue;
+    moving_kp[i] = 1;
+    if (!(f.depth(i) > 0) || moving.at(p->id()).group != newest) continue;
+    const cv::Point2f& k = f.undistorted()[i];
+    u0 = std::min(u0, k.x), v0 = std::min(v0, k.y), u1 = std::max(u1, k.x), v1 = std::max(v1, k.y);
+    mz.push_back(f.depth(i));
+  }
+  if (static_cast<int>(mz.size()) < mo.min_points / 3) return;
+  auto pct = [](std::vector<double> v, double q) {
+    const size_t k = static_cast<size_t>(q * static_cast<double>(v.size() - 1));
+    std::nth_element(v.begin(), v.begin() + k, v.end());
+    return v[k];
+  };
+  const double zm = pct(mz, 0.5);
+  const double dz = std::max(mo.depth_step * zm, 0.5 * (pct(mz, 0.9) - pct(mz, 0.1)));
+  const float margin = 0.5f * mo.link_radius * static_cast<float>(cam.width);
+  for (size_t i = 0; i < f.size(); ++i) {
+    if (moving_kp[i] || !(std::abs(f.depth(i) - zm) <= dz)) continue;
+    const cv::Point2f& k = f.undistorted()[i];
+    if (k.x < u0 - margin || k.x > u1 + margin || k.y < v0 - margin || k.y > v1 + margin) continue;
+    moving_kp[i] = 1;
+    MapPointPtr& p = f.map_points()[i];
+    if (is_real(p)) {
+      moving[p->id()] = MovingPoint{newest, 0};
+    } else if (p) {
+      p.reset();
+      f.outlier()[i] = 0;
+    }
+  }
+}
+
+// After the final pose: a flagged point that fits the camera's pose (its chi-square below the
+// test's misfit level) for release_frames frames in a row is freed; groups none of whose points
+// was seen moving for a long time are forgotten.
+void Tracker::Impl::release_moving(Frame& f) {
+  if (moving.empty()) return;
+  const MovingClusterOptions& mo = opt.moving;
+  std::vector<double> inlier_chi2;
+  std::vector<std::pair<size_t, double>> flagged;
+  for (size_t i = 0; i < f.size(); ++i) {
+    const MapPointPtr& p = f.map_points()[i];
+    if (!p || p->is_bad()) continue;
+    const double chi2 = observation_chi2(f.T_cw(), observation_of(f, i), cam);
+    if (is_moving(p))
+      flagged.push_back({i, chi2});
+    else if (!f.outlier()[i])
+      inlier_chi2.push_back(chi2);
+  }
+  const double level = std::max(mo.misfit_chi2, mo.misfit_ratio * median_of(inlier_chi2));
+  for (const auto& [i, chi2] : flagged) {
+    const uint64_t id = f.map_points()[i]->id();
+    MovingPoint& m = moving.at(id);
+    if (chi2 >= level) {
+      m.fits = 0;
+      moving_groups[m.group].last_misfit = f.id();
+      ++moving_matches;
+    } else if (++m.fits >= mo.release_frames) {
+      moving.erase(id);
+      moving_kp[i] = 0;
+      f.outlier()[i] = 0;  // an inlier again from this frame on
+      pos_out.erase(static_cast<int>(i));
+    } else {
+      ++moving_matches;
+    }
+  }
+  std::set<uint64_t> forgotten;
+  for (const auto& [g, mg] : moving_groups)
+    if (f.id() > mg.last_misfit + 10 * static_cast<uint64_t>(opt.max_frames)) forgotten.insert(g);
+  if (forgotten.empty()) return;
+  for (auto it = moving.begin(); it != moving.end();)
+    it = forgotten.count(it->second.group) ? moving.erase(it) : std::next(it);
+  for (uint64_t g : forgotten) moving_groups.erase(g);
+}
+
+// ---------------------------------------------------------------------------------------------
 // Keyframe decision (ORB-SLAM's criteria for RGB-D).
 
 bool Tracker::Impl::need_keyframe(const Frame& f, const MapperStatus& m) const {
@@ -679,6 +943,7 @@ bool Tracker::Impl::need_keyframe(const Frame& f, const MapperStatus& m) const {
   int tracked_close = 0, untracked_close = 0;
   for (size_t i = 0; i < f.size(); ++i) {
     if (!(f.depth(i) > 0 && f.depth(i) < f.th_depth_m()) || !f.is_static()[i]) continue;
+    if (i < moving_kp.size() && moving_kp[i]) continue;
     if (is_real(f.map_points()[i]))
       ++tracked_close;
     else
@@ -699,7 +964,16 @@ KeyFramePtr Tracker::Impl::create_keyframe(Frame& f) {
   // The keyframe keeps the real matches; the mapper adds their observations.
   for (size_t i = 0; i < f.size(); ++i)
     if (f.map_points()[i] && !is_real(f.map_points()[i])) f.map_points()[i].reset();
+  // Keypoints on a moving object are not static in the keyframe either: the mapper makes no
+  // points there (triangulation, fusion).
+  std::vector<uint8_t> verdicts;
+  if (std::find(moving_kp.begin(), moving_kp.end(), 1) != moving_kp.end()) {
+    verdicts = f.is_static();
+    for (size_t i = 0; i < f.size(); ++i)
+      if (moving_kp[i]) f.is_static()[i] = 0;
+  }
   auto kf = std::make_shared<KeyFrame>(f, map.new_keyframe_id());
+  if (!verdicts.empty()) f.is_static() = std::move(verdicts);
   for (size_t i = 0; i < f.size(); ++i)
     if (f.map_points()[i]) kf->set_map_point(i, f.map_points()[i]);
   add_close_points(f, kf, false);
@@ -717,6 +991,9 @@ TrackOutput Tracker::track(const std::shared_ptr<Frame>& frame, const MapperStat
   TrackOutput out;
   d.rot_out.clear();
   d.pos_out.clear();
+  d.moving_kp.assign(f.size(), 0);
+  d.moving_found = false;
+  d.moving_matches = 0;
 
   if (state_ == TrackingState::NotInitialized) {
     if (d.initialize(f, out)) {
@@ -783,6 +1060,7 @@ TrackOutput Tracker::track(const std::shared_ptr<Frame>& frame, const MapperStat
     d.good_velocity = d.velocity;
     d.good_has_velocity = d.has_velocity;
     d.last = frame;
+    d.last_moving_kp = d.moving_kp;
     d.last_is_keyframe = static_cast<bool>(out.new_keyframe);
     d.last_reference = d.reference;
     d.last_T_c_ref = f.T_cw() * d.reference->T_wc();
@@ -796,6 +1074,8 @@ TrackOutput Tracker::track(const std::shared_ptr<Frame>& frame, const MapperStat
     if (!f.map_points()[k]) out.rotation_outliers.push_back(o);
   for (auto& [k, o] : d.pos_out)
     if (!f.map_points()[k]) out.position_outliers.push_back(o);
+  out.moving_cluster = d.moving_found;
+  out.moving_matches = d.moving_matches;
   out.state = state_;
   return out;
 }

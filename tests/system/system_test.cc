@@ -5,6 +5,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdio>
+#include <string>
+#include <vector>
+
 #include <opencv2/imgproc.hpp>
 
 #include "motionslam/core/error.h"
@@ -28,9 +33,9 @@ Settings synthetic_settings(bool deterministic) {
 // Renders frames of a scenario in-process (no files).
 class Scene {
  public:
-  Scene(const std::string& scenario, int frames)
+  Scene(const std::string& scenario, int frames, std::vector<std::string> overrides = {})
       : world_(sim::load_scenario(sim::resolve_scenario_path(scenario),
-                                  {"frames=" + std::to_string(frames)})),
+                                  with_frames(std::move(overrides), frames))),
         renderer_(world_) {}
   RgbdImage frame(int i) {
     const double t = world_.frame_time(i);
@@ -40,6 +45,10 @@ class Scene {
   SE3 T_wc(int i) const { return world_.camera_pose(world_.frame_time(i)); }
 
  private:
+  static std::vector<std::string> with_frames(std::vector<std::string> o, int frames) {
+    o.push_back("frames=" + std::to_string(frames));
+    return o;
+  }
   sim::World world_;
   sim::Renderer renderer_;
 };
@@ -86,6 +95,31 @@ TEST(System, TracksThroughABlackedOutGapAndRelocalises) {
   // The trajectory has no poses for the gap.
   EXPECT_EQ(slam.camera_trajectory().size(),
             static_cast<size_t>(kFrames - (kGapEnd - kGapBegin) - (first_after - kGapEnd)));
+}
+
+// The second report's Fig. 3: a textured box covering about a third of a still camera's view
+// crosses it in front of a far wall. Without the moving-foreground test the camera estimate
+// follows the box (centimetres within a second); with it the camera stays within 1 cm.
+TEST(System, LargeBoxCrossingAStillCameraIsNotCameraMotion) {
+  constexpr int kFrames = 45;
+  Scene scene("box_large", kFrames, {"objects.0.speed_mps=0.1", "objects.0.distance_m=1.55"});
+  auto largest_drift = [&](bool test_on) {
+    Settings s = synthetic_settings(true);
+    s.set("Tracking.MovingCluster.Enabled", test_on ? "1" : "0");
+    System slam(s);
+    double worst = 0;
+    for (int i = 0; i < kFrames; ++i) {
+      const TrackResult r = slam.track(scene.frame(i));
+      EXPECT_TRUE(r.has_pose) << "frame " << i;
+      if (r.has_pose) worst = std::max(worst, r.T_wc.translation().norm());
+    }
+    return worst;
+  };
+  const double with_test = largest_drift(true), without = largest_drift(false);
+  std::printf("box_large at 10 cm/s: largest camera drift %.4f m with the test, %.4f m without\n",
+              with_test, without);
+  EXPECT_LT(with_test, 0.01);
+  EXPECT_GT(without, 0.03);  // the scene is the hard case it is meant to be
 }
 
 TEST(System, BadInputIsAnErrorAndChangesNothing) {

@@ -28,6 +28,30 @@ namespace motionslam {
 
 class Settings;
 
+/// The moving-foreground test (Tracking.MovingCluster.*). A textured object that covers much of
+/// a still camera's view and moves sideways in front of a far background is explained as well by
+/// "the camera moves" as by "the object moves": the far background cannot tell lateral motion
+/// from a turn, and the object's many points win. After each frame's final pose, the largest
+/// group of inliers that is compact in the image, at one depth, and in front of the rest of the
+/// scene is left out and the pose is estimated again from the rest alone (the rest's map points,
+/// not the last frame's temporary ones). When the group fits that pose clearly worse than the
+/// rest does, and the rest fits it at least as well as the full pose, the group is moving: the
+/// frame takes the rest's pose, and the group's map points are left out of every pose estimate
+/// (they are reported as position outliers, so the mobile-object tracker follows them) until
+/// they fit the camera's pose again for `release_frames` frames in a row.
+struct MovingClusterOptions {
+  bool enabled = true;            ///< Tracking.MovingCluster.Enabled
+  float link_radius = 0.1f;       ///< keypoints link within this fraction of the image width
+  float depth_step = 0.1f;        ///< ... and this fraction of the nearer depth
+  double min_fraction = 0.15;     ///< a group has >= this fraction of the frame's inliers
+  int min_points = 30;            ///< ... and >= this many (the rest too, twice over)
+  double foreground_ratio = 0.6;  ///< group median depth <= this x the rest's (in front)
+  double misfit_chi2 = 1.5;       ///< group's median chi2 under the rest's pose at least this
+  double misfit_ratio = 3.0;      ///< ... and this many times the group's and the rest's own
+  int release_frames = 5;         ///< a flagged point fitting this many frames running is freed
+  void validate() const;
+};
+
 enum class TrackingState { NotInitialized, Ok, Relocalized, Lost };
 const char* to_string(TrackingState s);
 
@@ -43,6 +67,7 @@ struct TrackerOptions {
   int vo_points = 100;  ///< temporary points from the last frame's depth (motion model)
   uint64_t seed = 0;    ///< RANSAC seed (System.Seed)
   PoseOptimizerOptions pose;
+  MovingClusterOptions moving;
   static TrackerOptions from_settings(const Settings& s);
   void validate() const;
 };
@@ -76,6 +101,10 @@ struct TrackOutput {
   double local_map_ms = 0;     ///< local-map tracking time
   double keyframe_ms = 0;      ///< keyframe decision and creation
   bool relocalized = false;    ///< the pose came from relocalisation
+  /// The moving-foreground test found a moving group in this frame (its matches are position
+  /// outliers, and the pose comes from the rest of the scene).
+  bool moving_cluster = false;
+  int moving_matches = 0;  ///< matches to map points flagged moving (all position outliers)
 };
 
 class Tracker {
