@@ -839,49 +839,63 @@ bool Tracker::Impl::test_moving_cluster(Frame& f) {
   return false;
 }
 
-// Before the final pose: the region of the image where the newest moving group is now (the
-// box of its matched points, widened by half the linking radius, at its depths) is on the
-// moving object. Real matches there join the group, temporary ones are dropped, and the other
+// Before the final pose: where the moving object is in this frame. Two regions, each the box of
+// a set of keypoints (widened by half the linking radius) at that set's depths: the keypoints
+// matched to the newest group's points, and the keypoints that were on a moving object in the
+// last frame (the object has moved on since, and its old points no longer match where it is
+// now). Real matches there join the newest group, temporary ones are dropped, and the other
 // keypoints there are marked, so that neither new map points nor the next frame's temporary
 // points are made on the moving object.
 void Tracker::Impl::extend_moving(Frame& f) {
-  if (moving.empty()) return;
+  if (moving.empty() || moving_groups.empty()) return;
   const MovingClusterOptions& mo = opt.moving;
-  uint64_t newest = 0;
-  for (size_t i = 0; i < f.size(); ++i)
-    if (is_moving(f.map_points()[i]) && f.depth(i) > 0)
-      newest = std::max(newest, moving.at(f.map_points()[i]->id()).group);
-  std::vector<double> mz;
-  float u0 = 1e9f, v0 = 1e9f, u1 = -1e9f, v1 = -1e9f;
+  const uint64_t newest = moving_groups.rbegin()->first;
+  struct Region {
+    std::vector<double> u, v, z;
+    void add(const cv::Point2f& k, float depth) {
+      u.push_back(k.x), v.push_back(k.y), z.push_back(depth);
+    }
+  };
+  Region now, before;
   for (size_t i = 0; i < f.size(); ++i) {
     const MapPointPtr& p = f.map_points()[i];
     if (!is_moving(p)) continue;
     moving_kp[i] = 1;
-    if (!(f.depth(i) > 0) || moving.at(p->id()).group != newest) continue;
-    const cv::Point2f& k = f.undistorted()[i];
-    u0 = std::min(u0, k.x), v0 = std::min(v0, k.y), u1 = std::max(u1, k.x), v1 = std::max(v1, k.y);
-    mz.push_back(f.depth(i));
+    if (f.depth(i) > 0 && moving.at(p->id()).group == newest)
+      now.add(f.undistorted()[i], f.depth(i));
   }
-  if (static_cast<int>(mz.size()) < mo.min_points / 3) return;
+  if (last && last_moving_kp.size() == last->size())
+    for (size_t i = 0; i < last->size(); ++i)
+      if (last_moving_kp[i] && last->depth(i) > 0)
+        before.add(last->undistorted()[i], last->depth(i));
   auto pct = [](std::vector<double> v, double q) {
     const size_t k = static_cast<size_t>(q * static_cast<double>(v.size() - 1));
     std::nth_element(v.begin(), v.begin() + k, v.end());
     return v[k];
   };
-  const double zm = pct(mz, 0.5);
-  const double dz = std::max(mo.depth_step * zm, 0.5 * (pct(mz, 0.9) - pct(mz, 0.1)));
-  const float margin = 0.5f * mo.link_radius * static_cast<float>(cam.width);
-  for (size_t i = 0; i < f.size(); ++i) {
-    if (moving_kp[i] || !(std::abs(f.depth(i) - zm) <= dz)) continue;
-    const cv::Point2f& k = f.undistorted()[i];
-    if (k.x < u0 - margin || k.x > u1 + margin || k.y < v0 - margin || k.y > v1 + margin) continue;
-    moving_kp[i] = 1;
-    MapPointPtr& p = f.map_points()[i];
-    if (is_real(p)) {
-      moving[p->id()] = MovingPoint{newest, 0};
-    } else if (p) {
-      p.reset();
-      f.outlier()[i] = 0;
+  // The box spans the 5th to 95th percentile (a few stray keypoints do not widen it), the
+  // depths the median +- the larger of the depth step and half the 10-90 % spread (at most a
+  // quarter of the median: never the background behind).
+  const double margin = 0.5 * mo.link_radius * static_cast<double>(cam.width);
+  for (const Region* r : {&now, &before}) {
+    if (static_cast<int>(r->z.size()) < mo.min_points / 3) continue;
+    const double zm = pct(r->z, 0.5);
+    const double dz =
+        std::max(mo.depth_step * zm, std::min(0.25 * zm, 0.5 * (pct(r->z, 0.9) - pct(r->z, 0.1))));
+    const double u0 = pct(r->u, 0.05) - margin, u1 = pct(r->u, 0.95) + margin;
+    const double v0 = pct(r->v, 0.05) - margin, v1 = pct(r->v, 0.95) + margin;
+    for (size_t i = 0; i < f.size(); ++i) {
+      if (moving_kp[i] || !(std::abs(f.depth(i) - zm) <= dz)) continue;
+      const cv::Point2f& k = f.undistorted()[i];
+      if (k.x < u0 || k.x > u1 || k.y < v0 || k.y > v1) continue;
+      moving_kp[i] = 1;
+      MapPointPtr& p = f.map_points()[i];
+      if (is_real(p)) {
+        moving[p->id()] = MovingPoint{newest, 0};
+      } else if (p) {
+        p.reset();
+        f.outlier()[i] = 0;
+      }
     }
   }
 }
