@@ -101,6 +101,31 @@ double median_of(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
+// A surface that recedes across the image (the floor ahead, a wall seen at a slant): the depth
+// plane z = a + b u + c v fitted to the group spans more than `max_range_m` (a quarter of its
+// median depth) between its 10th and 90th percentile; the floor groups of a forward-moving camera
+// span 0.6-1.1 m at 1.9 m, the face of the Fig. 3 box 0.1-0.16 m at 1.25 m. Such a group is
+// structure, not an object in front of the scene, and a camera moving along it makes it misfit a
+// pose from the rest of the scene alone.
+bool receding(const std::vector<int>& g, const std::vector<cv::Point2f>& uv,
+              const std::vector<float>& z, double max_range_m) {
+  Eigen::Matrix3d AtA = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d Atz = Eigen::Vector3d::Zero();
+  for (int a : g) {
+    const Eigen::Vector3d r(1.0, uv[a].x, uv[a].y);
+    AtA += r * r.transpose();
+    Atz += r * z[a];
+  }
+  const Eigen::Vector3d c = AtA.ldlt().solve(Atz);
+  if (!c.allFinite()) return false;
+  std::vector<double> fitted;
+  fitted.reserve(g.size());
+  for (int a : g) fitted.push_back(c[0] + c[1] * uv[a].x + c[2] * uv[a].y);
+  std::sort(fitted.begin(), fitted.end());
+  const size_t lo = fitted.size() / 10, hi = fitted.size() - 1 - fitted.size() / 10;
+  return fitted[hi] - fitted[lo] > max_range_m;
+}
+
 PoseObservation observation_of(const Frame& f, size_t i) {
   PoseObservation o;
   o.p_w = f.map_points()[i]->position();
@@ -778,7 +803,9 @@ bool Tracker::Impl::test_moving_cluster(Frame& f) {
     for (int a : g) member[a] = 1, zg.push_back(z[a]);
     for (int a = 0; a < n; ++a)
       if (!member[a]) zr.push_back(z[a]);
-    if (median_of(zg) <= mo.foreground_ratio * median_of(zr)) cands.push_back(&g);
+    if (median_of(zg) > mo.foreground_ratio * median_of(zr)) continue;
+    if (receding(g, uv, z, 0.25 * median_of(zg))) continue;
+    cands.push_back(&g);
   }
   std::stable_sort(cands.begin(), cands.end(),
                    [](const auto* a, const auto* b) { return a->size() > b->size(); });
