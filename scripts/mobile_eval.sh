@@ -92,12 +92,8 @@ run_task() {
       "$bin/make_sequence" --scenario "$scen/$scenario.yaml" --out "$seq" --set seed="$seed" \
         --set frames="$frames" --set png_compression=0 --set objects.0.speed_mps="$mps" \
         --set objects.0.distance_m="$dist" >/dev/null
-      # The Fig. 3 case runs with the moving-foreground test (Tracking.MovingCluster, off by
-      # default): that is what it measures.
-      local extra=()
-      [[ $protocol == fig3 ]] && extra=(--set Tracking.MovingCluster.Enabled=1)
       "$bin/rgbd_slam" --settings "$seq/settings.yaml" --sequence "$seq" --out "$seq.out" \
-        --deterministic --quiet "${extra[@]}" >/dev/null
+        --deterministic --quiet >/dev/null
       "$py" "$here/scripts/mobile_eval.py" trial "$seq" "$seq.out" |
         "$py" -c "import json,sys; r=json.load(sys.stdin); r.update(protocol='$protocol', seed=$seed, speed_cms=$speed, distance_m=$dist); print(json.dumps(r))"
       ;;

@@ -22,7 +22,7 @@ std::vector<KeySpec> schema_part_tracking() {
              "new map points from depth a keyframe creates at least (nearest first)"),
       number("Tracking.VisualOdometryPoints", K::Int, "100", 0, 100000,
              "temporary points from the last frame's depth for the motion-model search"),
-      number("Tracking.MovingCluster.Enabled", K::Bool, "0", 0, 1,
+      number("Tracking.MovingCluster.Enabled", K::Bool, "1", 0, 1,
              "1: a compact group of points in front of the scene that moves is not the world"),
       number("Tracking.MovingCluster.MinFraction", K::Real, "0.15", 0.01, 1.0,
              "the group holds at least this fraction of the frame's inliers"),

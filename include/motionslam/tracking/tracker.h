@@ -38,11 +38,10 @@ class Settings;
 /// rest does, and the rest fits it at least as well as the full pose, the group is moving: the
 /// frame takes the rest's pose, and the group's map points are left out of every pose estimate
 /// (they are reported as position outliers, so the mobile-object tracker follows them) until
-/// they fit the camera's pose again for `release_frames` frames in a row. Off by default: with
-/// it on, the mobile-object tracker no longer finds the small box of the Table I protocol
-/// (scripts/mobile_eval.sh), which the test flags first; with it off the tracker is unchanged.
+/// they fit the camera's pose again for `release_frames` frames in a row. Groups on a receding
+/// surface (the floor ahead of a camera that moves forward) are structure and never tested.
 struct MovingClusterOptions {
-  bool enabled = false;           ///< Tracking.MovingCluster.Enabled (off by default)
+  bool enabled = true;            ///< Tracking.MovingCluster.Enabled
   float link_radius = 0.1f;       ///< keypoints link within this fraction of the image width
   float depth_step = 0.1f;        ///< ... and this fraction of the nearer depth
   double min_fraction = 0.15;     ///< a group has >= this fraction of the frame's inliers
