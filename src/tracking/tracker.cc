@@ -126,6 +126,13 @@ bool receding(const std::vector<int>& g, const std::vector<cv::Point2f>& uv,
   return fitted[hi] - fitted[lo] > max_range_m;
 }
 
+// The q-quantile (0..1) of a non-empty set, by rank floor(q (n - 1)).
+double percentile(std::vector<double> v, double q) {
+  const size_t k = static_cast<size_t>(q * static_cast<double>(v.size() - 1));
+  std::nth_element(v.begin(), v.begin() + k, v.end());
+  return v[k];
+}
+
 PoseObservation observation_of(const Frame& f, size_t i) {
   PoseObservation o;
   o.p_w = f.map_points()[i]->position();
@@ -187,15 +194,12 @@ struct Tracker::Impl {
   // for how many frames in a row the point has fitted the camera's pose), the groups (the last
   // frame one of their points misfitted), and per keypoint of the current and the last frame
   // whether it is on something moving (no map or temporary points are made there).
-  struct MovingGroup {
-    uint64_t last_misfit = 0;  // the last frame one of its points did not fit
-  };
   struct MovingPoint {
     uint64_t group = 0;
     int fits = 0;  // frames in a row it fitted the camera's pose
   };
   std::unordered_map<uint64_t, MovingPoint> moving;  // map point id
-  std::map<uint64_t, MovingGroup> moving_groups;
+  std::map<uint64_t, uint64_t> moving_groups;        // group id -> last frame a point misfitted
   uint64_t next_group = 0;
   std::vector<uint8_t> moving_kp, last_moving_kp;
   bool moving_found = false;
@@ -847,7 +851,7 @@ bool Tracker::Impl::test_moving_cluster(Frame& f) {
 
     // Moving: flag the group's real points, drop its temporary ones, take the rest's pose.
     const uint64_t gid = next_group++;
-    moving_groups[gid] = MovingGroup{f.id()};
+    moving_groups[gid] = f.id();
     for (size_t i = 0; i < f.size(); ++i) {
       if (!in_group[i]) continue;
       moving_kp[i] = 1;
@@ -895,22 +899,18 @@ void Tracker::Impl::extend_moving(Frame& f) {
     for (size_t i = 0; i < last->size(); ++i)
       if (last_moving_kp[i] && last->depth(i) > 0)
         before.add(last->undistorted()[i], last->depth(i));
-  auto pct = [](std::vector<double> v, double q) {
-    const size_t k = static_cast<size_t>(q * static_cast<double>(v.size() - 1));
-    std::nth_element(v.begin(), v.begin() + k, v.end());
-    return v[k];
-  };
   // The box spans the 5th to 95th percentile (a few stray keypoints do not widen it), the
   // depths the median +- the larger of the depth step and half the 10-90 % spread (at most a
   // quarter of the median: never the background behind).
   const double margin = 0.5 * mo.link_radius * static_cast<double>(cam.width);
   for (const Region* r : {&now, &before}) {
     if (static_cast<int>(r->z.size()) < mo.min_points / 3) continue;
-    const double zm = pct(r->z, 0.5);
+    const double zm = percentile(r->z, 0.5);
     const double dz =
-        std::max(mo.depth_step * zm, std::min(0.25 * zm, 0.5 * (pct(r->z, 0.9) - pct(r->z, 0.1))));
-    const double u0 = pct(r->u, 0.05) - margin, u1 = pct(r->u, 0.95) + margin;
-    const double v0 = pct(r->v, 0.05) - margin, v1 = pct(r->v, 0.95) + margin;
+        std::max(mo.depth_step * zm,
+                 std::min(0.25 * zm, 0.5 * (percentile(r->z, 0.9) - percentile(r->z, 0.1))));
+    const double u0 = percentile(r->u, 0.05) - margin, u1 = percentile(r->u, 0.95) + margin;
+    const double v0 = percentile(r->v, 0.05) - margin, v1 = percentile(r->v, 0.95) + margin;
     for (size_t i = 0; i < f.size(); ++i) {
       if (moving_kp[i] || !(std::abs(f.depth(i) - zm) <= dz)) continue;
       const cv::Point2f& k = f.undistorted()[i];
@@ -950,7 +950,7 @@ void Tracker::Impl::release_moving(Frame& f) {
     MovingPoint& m = moving.at(id);
     if (chi2 >= level) {
       m.fits = 0;
-      moving_groups[m.group].last_misfit = f.id();
+      moving_groups[m.group] = f.id();
       ++moving_matches;
     } else if (++m.fits >= mo.release_frames) {
       moving.erase(id);
@@ -962,8 +962,8 @@ void Tracker::Impl::release_moving(Frame& f) {
     }
   }
   std::set<uint64_t> forgotten;
-  for (const auto& [g, mg] : moving_groups)
-    if (f.id() > mg.last_misfit + 10 * static_cast<uint64_t>(opt.max_frames)) forgotten.insert(g);
+  for (const auto& [g, last_misfit] : moving_groups)
+    if (f.id() > last_misfit + 10 * static_cast<uint64_t>(opt.max_frames)) forgotten.insert(g);
   if (forgotten.empty()) return;
   for (auto it = moving.begin(); it != moving.end();)
     it = forgotten.count(it->second.group) ? moving.erase(it) : std::next(it);
