@@ -132,6 +132,10 @@ std::vector<KeySpec> schema_part_control() {
       number("Lcm.Slam.TargetMinSpeed", K::Real, "0.15", 0, 100,
              "a mobile object becomes the FOLLOW_TARGET target only when moving at least this "
              "fast; the current target is kept while reported (m/s; 0: any)"),
+      number("Lcm.Slam.NewMapAfterLostS", K::Real, "2.0", 0, 1e6,
+             "tracking lost this long (frame timestamps) without relocalising: slam_node drops "
+             "the map and starts a new one, whose first camera is the new world frame "
+             "(SLAM_POSE map_id counts up; s; 0: never)"),
       number("Lcm.Slam.MobileClearanceM", K::Real, "0.4", 0, 100,
              "map points closer than this (horizontally) to a reported mobile object do not "
              "block the way: the followed person is not an obstacle, nor the ghost points it "

@@ -122,10 +122,10 @@ bool check_images(const rgbd_frame_t& f, std::string* why) {
   return true;
 }
 
-bool decode_color(const rgbd_frame_t& f, cv::Mat& out, std::string* why) {
+bool decode_color(const rgbd_frame_t& f, cv::Mat& out, std::string* why, bool grey) {
   cv::Mat color;
   if (f.color_encoding == rgbd_frame_t::COLOR_JPEG)
-    color = decode_or_empty(f.color, cv::IMREAD_COLOR);
+    color = decode_or_empty(f.color, grey ? cv::IMREAD_GRAYSCALE : cv::IMREAD_COLOR);
   else
     color = cv::Mat(f.height, f.width, CV_8UC3, const_cast<uint8_t*>(f.color.data())).clone();
   if (color.empty()) return fail(why, "undecodable JPEG colour");

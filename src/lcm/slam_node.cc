@@ -58,6 +58,14 @@ class SystemBackend : public SlamBackend {
     for (const Vec3& v : p) out.push_back(v.cast<float>());
     return out;
   }
+  bool needs_color() const override { return color_needed_.load(); }
+  bool new_map() override {
+    if (!system_) return false;
+    system_->shutdown();
+    system_.reset();  // the next frame builds a new System (check_camera)
+    ++map_id_;
+    return true;
+  }
   void shutdown() override {
     if (system_) system_->shutdown();
   }
@@ -81,6 +89,7 @@ class SystemBackend : public SlamBackend {
     f.inliers = r.matches;
     f.map_changed = r.new_keyframe;
     f.tracking_ms = r.timings.tracking_ms;
+    f.map_id = map_id_;
     last_ = r;
     f.full = &last_;
     return f;
@@ -100,9 +109,12 @@ class SystemBackend : public SlamBackend {
     s.set("Camera.bf", format_number(fx0 > 0 && bf0 > 0 ? bf0 / fx0 * cam.fx : 0.08 * cam.fx));
     s.set("Camera.RGB", "0");  // the decoded colour is BGR
     system_ = std::make_unique<System>(s);
+    color_needed_.store(system_->needs_color());
   }
   Settings settings_;
   std::unique_ptr<System> system_;
+  std::atomic<bool> color_needed_{true};  // read by the node's decoder thread
+  int32_t map_id_ = 0;
   TrackResult last_;
 };
 }  // namespace
@@ -129,8 +141,11 @@ int FollowChooser::choose(const std::vector<motionslam_lcm::mobile_object_t>& ob
 
 MobileObjectHook make_system_mobile_hook(double min_speed_mps) {
   auto chooser = std::make_shared<FollowChooser>(min_speed_mps);
-  return [chooser](const SlamFrame& f, int64_t) {
+  auto map_id = std::make_shared<int32_t>(0);
+  return [chooser, map_id](const SlamFrame& f, int64_t) {
     MobileObjects mo;
+    if (f.map_id != *map_id) chooser->reset();  // a new map numbers its objects anew
+    *map_id = f.map_id;
     if (!f.full) return mo;
     auto clamp16 = [](float v) {
       return static_cast<int16_t>(std::max(-32768.0f, std::min(32767.0f, std::round(v))));
@@ -174,6 +189,8 @@ void SlamNodeOptions::validate() const {
     throw Error(cat("Lcm.Slam.TargetMinSpeed ", target_min_speed_mps, " must be >= 0"));
   if (!(mobile_clearance_m >= 0))
     throw Error(cat("Lcm.Slam.MobileClearanceM ", mobile_clearance_m, " must be >= 0"));
+  if (!(new_map_after_lost_s >= 0))
+    throw Error(cat("Lcm.Slam.NewMapAfterLostS ", new_map_after_lost_s, " must be >= 0"));
   obstacle.validate();
 }
 
@@ -185,6 +202,7 @@ SlamNodeOptions SlamNodeOptions::from_settings(const Settings& s) {
   o.obstacle_max_age_s = s.get_real("Lcm.Slam.ObstacleMaxAgeS");
   o.mobile_clearance_m = s.get_real("Lcm.Slam.MobileClearanceM");
   o.target_min_speed_mps = s.get_real("Lcm.Slam.TargetMinSpeed");
+  o.new_map_after_lost_s = s.get_real("Lcm.Slam.NewMapAfterLostS");
   o.obstacle = ObstacleOptions::from_settings(s);
   o.validate();
   return o;
@@ -351,7 +369,10 @@ bool SlamNode::obstacle_ahead(const SlamFrame& f, int64_t t,
   }
   const float r2 = float(o_.mobile_clearance_m * o_.mobile_clearance_m);
   // Whether the current depth image confirms the point: false when it sees through it (nothing at
-  // or in front of it: map points left where a person stood) and when the point lies outside the
+  // or in front of it: map points left where a person stood), when it has no reading around the
+  // point's pixel (a hole: in the camera loop, the floor 0.8-1 m ahead of the low camera, seen at
+  // a grazing angle, read no depth, and floor points the mapper triangulated 7 cm too high there
+  // held the robot back while the person walked away), and when the point lies outside the
   // view or nearer than 0.1 m (points the robot is about to pass under or beside; the camera
   // 0.2 m up sees the corridor's bottom only from about 0.3 m on). A real obstacle comes into
   // the corridor while still in view, at up to its length, and holds the robot there.
@@ -365,12 +386,14 @@ bool SlamNode::obstacle_ahead(const SlamFrame& f, int64_t t,
     const int v = static_cast<int>(std::lround(cam.fy * pc.y() / pc.z() + cam.cy));
     if (u < 1 || v < 1 || u >= depth.cols - 1 || v >= depth.rows - 1) return false;
     double nearest = std::numeric_limits<double>::infinity();
-    for (int dv = -1; dv <= 1; ++dv)
-      for (int du = -1; du <= 1; ++du) {
-        const uint16_t d = depth.at<uint16_t>(v + dv, u + du);
+    for (int dv = -2; dv <= 2; ++dv)
+      for (int du = -2; du <= 2; ++du) {
+        const int y = std::clamp(v + dv, 0, depth.rows - 1),
+                  x = std::clamp(u + du, 0, depth.cols - 1);
+        const uint16_t d = depth.at<uint16_t>(y, x);
         if (d > 0) nearest = std::min(nearest, d / cam.depth_factor);
       }
-    return !(std::isfinite(nearest) && nearest > pc.z() * 1.05 + 0.15);
+    return std::isfinite(nearest) && nearest <= pc.z() * 1.05 + 0.15;
   };
   int left = 0;
   for (int i : r.points) {
@@ -444,6 +467,7 @@ void SlamNode::process(const PendingFrame& m) {
   p.n_inliers = f.inliers;
   p.frames_dropped =
       static_cast<int32_t>(std::min<uint64_t>(raw_.dropped() + frames_.dropped(), INT32_MAX));
+  p.map_id = f.map_id;
   publish_locked(channels::kSlamPose, p);
 
   const int64_t t = now();
@@ -485,7 +509,29 @@ void SlamNode::process(const PendingFrame& m) {
     std::lock_guard<std::mutex> lock(map_mutex_);
     map_dirty_ = true;
   }
+  watch_lost(f, m.utime);
   maybe_request_map(t);
+}
+
+void SlamNode::watch_lost(const SlamFrame& f, int64_t utime) {
+  if (f.state != motionslam_lcm::slam_pose_t::STATE_LOST) {
+    lost_since_utime_ = -1;
+    return;
+  }
+  if (lost_since_utime_ < 0) lost_since_utime_ = utime;
+  if (o_.new_map_after_lost_s <= 0 ||
+      utime - lost_since_utime_ < static_cast<int64_t>(std::llround(o_.new_map_after_lost_s * 1e6)))
+    return;
+  if (!backend_->new_map()) return;
+  ++new_maps_;
+  lost_since_utime_ = -1;
+  // The old map's planes and its outstanding request belong to a world frame that is gone: a late
+  // answer is counted stale, and obstacle_ahead waits for the new map's planes.
+  std::lock_guard<std::mutex> lock(map_mutex_);
+  answer_.reset();
+  outstanding_ = -1;
+  pending_points_.reset();
+  map_dirty_ = false;
 }
 
 bool SlamNode::decode_next(int timeout_ms) {
@@ -515,7 +561,8 @@ bool SlamNode::decode_next(int timeout_ms) {
     p.set_value(decode_depth_job());
     f.depth = p.get_future().share();
   }
-  if (!decode_color(m, f.color, nullptr)) {
+  // Grey when tracking reads no colour: a JPEG's luma alone is about half the decoding work.
+  if (!decode_color(m, f.color, nullptr, !backend_->needs_color())) {
     ++undecodable_;
     f.depth.wait();
     return true;
@@ -601,6 +648,7 @@ SlamNodeStats SlamNode::stats() const {
   s.obstacle_frames = obstacle_frames_;
   s.mobile_frames = mobile_frames_;
   s.target_frames = target_frames_;
+  s.new_maps = new_maps_;
   std::lock_guard<std::mutex> lock(timing_mutex_);
   const double n = s.frames_processed > 0 ? double(s.frames_processed) : 1.0;
   s.wait_ms_mean = wait_ms_sum_ / n;
@@ -633,7 +681,7 @@ std::string SlamNode::summary() const {
              s.frames_refused, " refused; map requests ", s.map_requests, ", answered ",
              s.map_answers, ", timed out ", s.map_timeouts, ", stale answers ", s.stale_answers,
              "; obstacle frames ", s.obstacle_frames, ", with mobile objects ", s.mobile_frames,
-             ", with a target ", s.target_frames, "; per frame: wait ",
+             ", with a target ", s.target_frames, ", new maps ", s.new_maps, "; per frame: wait ",
              format_number(std::round(s.wait_ms_mean * 100) / 100), " ms, decode ",
              format_number(std::round(s.decode_ms_mean * 100) / 100), " ms, track ",
              format_number(std::round(s.track_ms_mean * 100) / 100),

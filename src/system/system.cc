@@ -187,6 +187,9 @@ const PinholeRgbd& System::camera() const {
 const Settings& System::settings() const {
   return impl_->settings;
 }
+bool System::needs_color() const {
+  return impl_->filters.needs_color();
+}
 
 namespace {
 // Checks the colour of a frame handed over through the API and reorders it to BGR (Camera.RGB).

@@ -28,11 +28,12 @@ namespace {
 class Probe : public Node {
  public:
   explicit Probe(std::shared_ptr<::lcm::LCM> lc) : Node(std::move(lc)) {
-    subscribe<motionslam_lcm::rgbd_frame_t>(channels::kRgbdFrame,
-                                            [this](const motionslam_lcm::rgbd_frame_t& m, int64_t) {
-                                              frame_utimes.insert(m.utime);
-                                              return true;
-                                            });
+    subscribe<motionslam_lcm::rgbd_frame_t>(
+        channels::kRgbdFrame, [this](const motionslam_lcm::rgbd_frame_t& m, int64_t) {
+          frame_utimes.insert(m.utime);
+          frame_transport_ms.push_back((wall_utime() - m.utime) * 1e-3);
+          return true;
+        });
     subscribe<motionslam_lcm::slam_pose_t>(
         channels::kSlamPose, [this](const motionslam_lcm::slam_pose_t& m, int64_t) {
           const int64_t now = wall_utime();
@@ -42,6 +43,7 @@ class Probe : public Node {
               m.state == motionslam_lcm::slam_pose_t::STATE_RELOCALISED)
             posed.insert(m.frame_seq);
           frames_dropped = m.frames_dropped;
+          maps = std::max(maps, m.map_id + 1);
           if (state_changes.empty() || state_changes.back().second != m.state)
             state_changes.emplace_back(m.utime, m.state);
           return true;
@@ -77,6 +79,8 @@ class Probe : public Node {
   }
   std::set<int64_t> frame_utimes, posed, requests;
   std::vector<double> pose_latency_ms, target_latency_ms, tracking_ms;
+  int32_t maps = 0;                        // maps SLAM_POSE named (map_id + 1)
+  std::vector<double> frame_transport_ms;  // RGBD_FRAME publish to its arrival here
   int64_t targets = 0, obstacles = 0, answers = 0, commands = 0, moving = 0, planes_last = -1;
   int64_t planes_last_seq = -1;
   int64_t frames_dropped = 0;
@@ -158,6 +162,7 @@ int main(int argc, char** argv) {
         std::printf("targets %lld\nobstacle_frames %lld\nmap_requests %zu\nplanes_answers %lld\n",
                     static_cast<long long>(p.targets), static_cast<long long>(p.obstacles),
                     p.requests.size(), static_cast<long long>(p.answers));
+        std::printf("maps %d\n", p.maps);
         std::printf("planes_last_seq %lld\n", static_cast<long long>(p.planes_last_seq));
         std::printf("motor_commands %lld\nmoving_commands %lld\nmalformed %llu\n",
                     static_cast<long long>(p.commands), static_cast<long long>(p.moving),
@@ -166,6 +171,7 @@ int main(int argc, char** argv) {
                     quantile(p.pose_latency_ms, 0.5), quantile(p.pose_latency_ms, 0.9));
         std::printf("target_latency_median_ms %.2f\ntarget_latency_p90_ms %.2f\n",
                     quantile(p.target_latency_ms, 0.5), quantile(p.target_latency_ms, 0.9));
+        std::printf("frame_transport_median_ms %.2f\n", quantile(p.frame_transport_ms, 0.5));
         std::printf("tracking_median_ms %.2f\ntracking_p90_ms %.2f\n", quantile(p.tracking_ms, 0.5),
                     quantile(p.tracking_ms, 0.9));
         // Tracking state over time (0 not initialised, 1 ok, 2 lost, 3 relocalised), seconds of

@@ -42,12 +42,28 @@ struct FakeBackend : SlamBackend {
   int delay_ms = 0;
   std::vector<Eigen::Vector3f> points;
   double hold_z = -1;  ///< >= 0: the camera stays at this z instead of moving 0.1 m per frame
+  bool color = true;   ///< needs_color()
+  int lost_from = -1;  ///< >= 0: from this call on, tracking is lost until new_map()
+  int32_t map_id = 0;
+  bool new_map() override {
+    ++map_id;
+    lost_from = -1;
+    return true;
+  }
+  std::atomic<int> last_channels{0};  ///< of the last colour image tracked
+  bool needs_color() const override { return color; }
   SlamFrame track(const DecodedRgbd& im, const PinholeRgbd& cam, double) override {
     if (cam.width != im.color.cols) throw Error("size");
+    last_channels = im.color.channels();
     if (cam.fx == 77) throw Error("refused");  // a frame the backend cannot use
     if (delay_ms) std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms));
     const int k = calls++;
     SlamFrame f;
+    f.map_id = map_id;
+    if (lost_from >= 0 && k >= lost_from) {
+      f.state = slam_pose_t::STATE_LOST;
+      return f;
+    }
     f.has_pose = true;
     f.T_wc = SE3(Eigen::Quaterniond::Identity(), Vec3(0, 0, hold_z >= 0 ? hold_z : 0.1 * k));
     f.state = slam_pose_t::STATE_OK;
@@ -142,6 +158,81 @@ TEST(LcmSlamNode, PoseAndTargetWithoutTargetForEveryFrame) {
   }
   EXPECT_TRUE(fx.objects.got.empty());  // MOBILE_OBJECTS only with a tracker hook
   EXPECT_EQ(fx.node->stats().frames_processed, 3u);
+}
+
+TEST(LcmSlamNode, DecodesJpegToGreyOnlyWhenTheBackendReadsNoColour) {
+  Fixture fx;
+  rgbd_frame_t jpeg = frame(0);
+  const cv::Mat color(24, 32, CV_8UC3, cv::Scalar(10, 20, 30));
+  encode_images(color, cv::Mat(24, 32, CV_16UC1, cv::Scalar(5000)), RgbdEncoding{}, jpeg);
+  ASSERT_EQ(jpeg.color_encoding, +rgbd_frame_t::COLOR_JPEG);
+  const auto channels_of = [&](const rgbd_frame_t& f) {
+    fx.send(f);
+    deliver(*fx.lc);
+    EXPECT_TRUE(fx.node->process_next(0));
+    return fx.backend->last_channels.load();
+  };
+  EXPECT_EQ(channels_of(jpeg), 3);
+  fx.backend->color = false;
+  jpeg.seq = 1, jpeg.utime += 33333;
+  EXPECT_EQ(channels_of(jpeg), 1);  // the luma alone
+  rgbd_frame_t raw = frame(2);
+  EXPECT_EQ(channels_of(raw), 3);  // raw colour is only copied: it stays BGR
+  deliver(*fx.lc);
+  ASSERT_EQ(fx.poses.got.size(), 3u);
+}
+
+TEST(LcmSlamNode, StartsANewMapWhenTrackingStaysLost) {
+  SlamNodeOptions o = quick_options();
+  o.new_map_after_lost_s = 0.1;  // frames come every 33.333 ms
+  Fixture fx(o);
+  fx.backend->lost_from = 2;
+  const auto step = [&](int i) {
+    fx.send(frame(i));
+    deliver(*fx.lc);
+    EXPECT_TRUE(fx.node->process_next(0));
+    deliver(*fx.lc);
+  };
+  for (int i = 0; i < 2; ++i) step(i);  // frame 0 a keyframe: a map-points request goes out
+  ASSERT_GE(fx.node->outstanding_request(), 0);
+  for (int i = 2; i < 6; ++i) step(i);  // lost since frame 2, for 100 ms less a microsecond
+  EXPECT_EQ(fx.node->stats().new_maps, 0u);
+  EXPECT_EQ(fx.backend->map_id, 0);
+  EXPECT_EQ(fx.targets.got.size(), 2u);  // no FOLLOW_TARGET without a pose
+  step(6);                               // 133 ms: a new map
+  EXPECT_EQ(fx.node->stats().new_maps, 1u);
+  EXPECT_EQ(fx.backend->map_id, 1);
+  EXPECT_EQ(fx.node->outstanding_request(), -1);  // the old map's request is given up
+  fx.answer(fx.node->last_request_seq());         // its late answer is stale
+  deliver(*fx.lc);
+  EXPECT_EQ(fx.node->stats().stale_answers, 1u);
+  step(7);
+  ASSERT_EQ(fx.poses.got.size(), 8u);
+  EXPECT_EQ(fx.poses.got[6].state, +slam_pose_t::STATE_LOST);
+  EXPECT_EQ(fx.poses.got[6].map_id, 0);
+  EXPECT_EQ(fx.poses.got[7].state, +slam_pose_t::STATE_OK);
+  EXPECT_EQ(fx.poses.got[7].map_id, 1);
+  EXPECT_EQ(fx.targets.got.size(), 3u);
+  EXPECT_NE(fx.node->summary().find("new maps 1"), std::string::npos);
+
+  // 0: the map is kept however long tracking is lost.
+  o.new_map_after_lost_s = 0;
+  Fixture keep(o);
+  keep.backend->lost_from = 0;
+  for (int i = 0; i < 100; ++i) {
+    keep.send(frame(i));
+    deliver(*keep.lc);
+    EXPECT_TRUE(keep.node->process_next(0));
+  }
+  EXPECT_EQ(keep.node->stats().new_maps, 0u);
+  EXPECT_EQ(keep.backend->map_id, 0);
+  o.new_map_after_lost_s = -1;
+  try {
+    o.validate();
+    ADD_FAILURE() << "a negative Lcm.Slam.NewMapAfterLostS passed";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("Lcm.Slam.NewMapAfterLostS"), std::string::npos);
+  }
 }
 
 TEST(LcmSlamNode, KeepsOnlyTheNewestFrameAndCountsTheDropped) {
@@ -344,6 +435,14 @@ TEST(LcmSlamNode, ObstacleAheadFromThePlanesAnswer) {
   deliver(*fx.lc);
   EXPECT_FALSE(fx.targets.got.back().obstacle_ahead);
   EXPECT_EQ(fx.node->stats().obstacle_frames, 1u);
+  // A depth image with no reading around them (a hole: the floor at a grazing angle, where the
+  // mapper triangulated points without depth a few cm too high) cannot confirm them either.
+  fx.send(frame(3, 32, 24, 0));
+  deliver(*fx.lc);
+  fx.node->process_next(0);
+  deliver(*fx.lc);
+  EXPECT_FALSE(fx.targets.got.back().obstacle_ahead);
+  EXPECT_EQ(fx.node->stats().obstacle_frames, 1u);
   // A mobile object standing among the points (within Lcm.Slam.MobileClearanceM, 0.4 m, in the
   // ground plane; its position is up on its body) clears them: the followed person is no
   // obstacle. 0.5 m to the side it does not. The camera stays at z = 0.1.
@@ -360,7 +459,7 @@ TEST(LcmSlamNode, ObstacleAheadFromThePlanesAnswer) {
   });
   for (const bool side : {false, true}) {
     beside = side;
-    fx.send(frame(side ? 4 : 3, 32, 24, 2000));
+    fx.send(frame(side ? 5 : 4, 32, 24, 2000));
     deliver(*fx.lc);
     fx.node->process_next(0);
     deliver(*fx.lc);

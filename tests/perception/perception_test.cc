@@ -50,6 +50,7 @@ TEST(Perception, FileDetectorAndSegmenterReadTheSimulatorLayout) {
   s.set("Perception.Segmenter.Type", "sim");
   s.set("Perception.DataDir", dir);
   Perception p(options_of(s), {true, true, false, false});
+  EXPECT_TRUE(p.needs_color());
   const cv::Mat img(480, 640, CV_8UC3, cv::Scalar(0, 0, 0)), gray(480, 640, CV_8UC1);
   const PerceptionResult r = p.run(img, gray, cv::Mat(), 1700000000.0);
   ASSERT_EQ(r.detections.size(), 2u);  // the 0.2 one is below Perception.Detector.Confidence
@@ -120,6 +121,7 @@ TEST(Perception, DenseFlowPointsFromThisFrameToThePreviousOne) {
     Settings s;
     s.set("Perception.Flow.Type", type);
     Perception p(options_of(s), {false, false, true, false});
+    EXPECT_FALSE(p.needs_color()) << type;  // the flow reads grey only (no colour given here)
     const cv::Mat img;
     const PerceptionResult r = p.run(img, cur, prev, 1.0);
     ASSERT_EQ(r.flow.type(), CV_32FC2) << type;

@@ -219,6 +219,27 @@ TEST(System, DeferredDepthGivesTheSameResult) {
   }
 }
 
+TEST(System, GreyServesAsColourWhenNoFilterReadsColour) {
+  // Without a detector or segmenter nothing reads the colour: a grey image tracks the same.
+  Scene scene("static_room", 4);
+  Settings flow = synthetic_settings(true);
+  flow.set("Filters.Type", "flow_rigid");
+  EXPECT_FALSE(System(flow).needs_color());
+  System a(synthetic_settings(true)), b(synthetic_settings(true));
+  EXPECT_FALSE(a.needs_color());
+  for (int i = 0; i < 4; ++i) {
+    const RgbdImage img = scene.frame(i);
+    cv::Mat grey;
+    // track_rgbd() takes the colour in Camera.RGB order (1 in synthetic.yaml): reordered here.
+    cv::cvtColor(img.color, grey, cv::COLOR_RGB2GRAY);
+    const TrackResult ra = a.track_rgbd(img.color, img.depth_m, img.timestamp);
+    const TrackResult rb = b.track_rgbd(grey, img.depth_m, img.timestamp);
+    ASSERT_EQ(ra.has_pose, rb.has_pose) << i;
+    EXPECT_EQ(ra.matches, rb.matches) << i;
+    EXPECT_TRUE(ra.T_wc.translation() == rb.T_wc.translation()) << i;
+  }
+}
+
 std::string run_trajectory(int frames) {
   Scene scene("walking_xyz", frames);
   System slam(synthetic_settings(true));

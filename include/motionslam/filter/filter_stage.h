@@ -28,6 +28,9 @@ class FilterStage {
   FilterStage& operator=(FilterStage&&) noexcept;
   bool enabled() const { return static_cast<bool>(filter_); }
   std::string name() const { return filter_ ? filter_->name() : "none"; }
+  /// Whether run() reads the colour of `bgr` (the filter's detector or segmenter does); when not,
+  /// a grey `bgr` serves as well.
+  bool needs_color() const { return perception_ && perception_->needs_color(); }
 
   /// Filters one frame. bgr / gray: the frame's images; keypoints as detected, undistorted,
   /// depth (m, 0 = none) per keypoint; t in seconds.

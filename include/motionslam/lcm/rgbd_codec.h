@@ -56,7 +56,9 @@ bool decode_images(const motionslam_lcm::rgbd_frame_t& f, DecodedRgbd& out, std:
 /// encodings, byte counts), decode_color() / decode_depth() decode one image of a checked frame
 /// (false with `why`: undecodable, or another size or type than the header says).
 bool check_images(const motionslam_lcm::rgbd_frame_t& f, std::string* why);
-bool decode_color(const motionslam_lcm::rgbd_frame_t& f, cv::Mat& color, std::string* why);
+/// grey: a JPEG is decoded to its luma only (CV_8UC1); raw colour stays BGR8 either way.
+bool decode_color(const motionslam_lcm::rgbd_frame_t& f, cv::Mat& color, std::string* why,
+                  bool grey = false);
 bool decode_depth(const motionslam_lcm::rgbd_frame_t& f, cv::Mat& depth, std::string* why);
 
 /// A 64-bit FNV-1a-style hash of the pixels of `m` (row by row, eight bytes at a step): equal

@@ -10,7 +10,8 @@
 ///    counted as dropped. The frame goes to the worker as soon as its colour is decoded: the
 ///    depth decodes on a thread of its own meanwhile, and the worker waits for it only after the
 ///    ORB extraction (SlamBackend::track_deferred), so that decoding the depth (a PNG of noisy
-///    depth takes about as long as the extraction) is off the latency path when a core is free;
+///    depth takes about as long as the extraction) is off the latency path when a core is free.
+///    A JPEG colour is decoded to grey only when the backend reads no colour (needs_color());
 ///  - the worker thread takes the newest frame, tracks it (SlamBackend: System in the program)
 ///    and publishes SLAM_POSE for every processed frame, FOLLOW_TARGET, MOBILE_OBJECTS (only with
 ///    a mobile-object hook) and, after map updates, SLAM_MAP_POINTS with a sequence number.
@@ -56,6 +57,9 @@ struct SlamFrame {
   int8_t state = 0;          ///< slam_pose_t::STATE_*
   int inliers = 0;           ///< map points used for the pose
   bool map_changed = false;  ///< the map got a keyframe (time to send SLAM_MAP_POINTS)
+  /// The map the pose is in: 0, then one more each time the backend starts a new map
+  /// (SlamBackend::new_map(); the SLAM world frame restarts with it).
+  int32_t map_id = 0;
   /// Time spent tracking this frame (System: TrackTimings::tracking_ms, i.e. ORB extraction,
   /// keypoint filters and pose tracking; not the wait for the depth, nor mobile objects).
   double tracking_ms = 0;
@@ -68,8 +72,9 @@ struct SlamFrame {
 class SlamBackend {
  public:
   virtual ~SlamBackend() = default;
-  /// Tracks one frame (colour BGR8, depth u16 in `camera.depth_factor` units per metre, at
-  /// t_s seconds, increasing). Throws Error for a frame it cannot use (nothing changes).
+  /// Tracks one frame (colour BGR8, or grey when needs_color() is false; depth u16 in
+  /// `camera.depth_factor` units per metre, at t_s seconds, increasing). Throws Error for a frame
+  /// it cannot use (nothing changes).
   virtual SlamFrame track(const DecodedRgbd& images, const PinholeRgbd& camera, double t_s) = 0;
   /// The same with the depth fetched late: `depth()` returns it (it may wait for a decoder) and
   /// is called once, when the backend needs it; its exceptions propagate. The default fetches
@@ -78,8 +83,15 @@ class SlamBackend {
                                    const PinholeRgbd& camera, double t_s) {
     return track(DecodedRgbd{color, depth()}, camera, t_s);
   }
+  /// Whether track() reads the colour; when false, a grey image (CV_8UC1) serves as well, and
+  /// the node decodes JPEG colour straight to grey. Called from the node's decoder thread, while
+  /// the worker tracks: must be thread-safe. The default: true.
+  virtual bool needs_color() const { return true; }
   /// The map's points (SLAM world, metres).
   virtual std::vector<Eigen::Vector3f> map_points() = 0;
+  /// Drops the map and starts a new one with the next frame (whose camera becomes the new SLAM
+  /// world frame; SlamFrame::map_id counts up). Returns false when it cannot (the default).
+  virtual bool new_map() { return false; }
   /// Finishes background work; idempotent.
   virtual void shutdown() {}
 };
@@ -87,6 +99,8 @@ class SlamBackend {
 /// motionslam::System behind the interface. The System is built at the first frame, with the
 /// settings' Camera.fx/fy/cx/cy/width/height and DepthMapFactor replaced by the frame's (the
 /// baseline bf/fx kept); a later frame with other intrinsics or size is refused (Error).
+/// needs_color() is true until then, afterwards System::needs_color(). new_map() shuts the
+/// System down and builds a new one at the next frame.
 std::unique_ptr<SlamBackend> make_system_backend(const Settings& settings);
 
 /// Hook for the mobile-object tracker (make_system_mobile_hook()). Called on the worker thread for
@@ -111,6 +125,8 @@ class FollowChooser {
   explicit FollowChooser(double min_speed_mps = 0) : min_speed_mps_(min_speed_mps) {}
   int choose(const std::vector<motionslam_lcm::mobile_object_t>& objects, const Vec3& camera_w);
   int32_t current() const { return current_; }
+  /// Forgets the current target (a new map numbers its objects anew).
+  void reset() { current_ = -1; }
 
  private:
   double min_speed_mps_;
@@ -118,8 +134,8 @@ class FollowChooser {
 };
 
 /// The hook for the System backend: the frame's TrackResult::mobile_objects as MOBILE_OBJECTS
-/// (SLAM world frame), the target from a FollowChooser(min_speed_mps). Frames without a full
-/// result (another backend) give no objects.
+/// (SLAM world frame), the target from a FollowChooser(min_speed_mps), reset when the frame's
+/// map_id changes. Frames without a full result (another backend) give no objects.
 MobileObjectHook make_system_mobile_hook(double min_speed_mps = 0);
 
 struct SlamNodeOptions {
@@ -130,9 +146,11 @@ struct SlamNodeOptions {
   /// Lcm.Slam.MobileClearanceM: corridor points closer than this (horizontal distance, m) to a
   /// mobile object of the frame do not count for obstacle_ahead (a followed target inside the
   /// corridor would otherwise stop the robot short of its following distance). Corridor points
-  /// that the frame's depth image sees through (the nearest depth around their pixel lies more
-  /// than 0.15 m + 5 % behind them) do not count either: map points left where a person stood
-  /// are not an obstacle once the camera sees the space empty. Nor do points outside the view or
+  /// that the frame's depth image sees through (the nearest depth within 2 pixels of theirs lies
+  /// more than 0.15 m + 5 % behind them) do not count either: map points left where a person
+  /// stood are not an obstacle once the camera sees the space empty. Nor do points where the
+  /// depth image reads nothing within 2 pixels (points triangulated without depth, e.g. on the
+  /// floor seen at a grazing angle, a few cm off). Nor do points outside the view or
   /// within 0.1 m of the camera, which the frame cannot confirm (following a person, the robot
   /// drives where the person's stale points are; a real obstacle enters the corridor in view). Nor
   /// do corridor points farther ahead (robot x) than the followed target less this clearance: the
@@ -140,6 +158,12 @@ struct SlamNodeOptions {
   double mobile_clearance_m = 0.4;
   /// Lcm.Slam.TargetMinSpeed: a new FOLLOW_TARGET target must move at least this fast (m/s).
   double target_min_speed_mps = 0.15;
+  /// Lcm.Slam.NewMapAfterLostS: tracking lost this long (frame timestamps, s) without
+  /// relocalising -> the backend starts a new map (SlamBackend::new_map()): the robot needs its
+  /// surroundings, not the old map, to follow, and a robot that stopped where it lost track may
+  /// never see a place of the old map again. The planes of the old map are dropped with it.
+  /// 0: never (the map is kept however long tracking is lost).
+  double new_map_after_lost_s = 2.0;
   ObstacleOptions obstacle;  ///< Planes.Obstacle.*: the corridor ahead of the robot
   /// The first SLAM_MAP_POINTS request is seq_base + 1. -1: the stamp clock's microseconds at
   /// construction, so that a restarted slam_node never takes a late answer to its predecessor's
@@ -163,6 +187,7 @@ struct SlamNodeStats {
   uint64_t obstacle_frames = 0;     ///< FOLLOW_TARGET with obstacle_ahead raised
   uint64_t mobile_frames = 0;       ///< MOBILE_OBJECTS with at least one object
   uint64_t target_frames = 0;       ///< FOLLOW_TARGET with has_target
+  uint64_t new_maps = 0;            ///< maps started after tracking was lost (new_map())
   double wait_ms_mean = 0;          ///< processed frames: receive -> worker start (mailbox), ms
   double decode_ms_mean = 0;        ///< processed frames: JPEG/PNG decoding (both images), ms
   double track_ms_mean = 0;         ///< processed frames: the backend's track() call, ms
@@ -227,6 +252,8 @@ class SlamNode : public Node {
   /// Decoder step: the newest raw frame into frames_; false when none came.
   bool decode_next(int timeout_ms);
   void maybe_request_map(int64_t now);
+  /// Worker: after the frame's state, starts a new map when tracking has been lost too long.
+  void watch_lost(const SlamFrame& f, int64_t utime);
   bool obstacle_ahead(const SlamFrame& f, int64_t now,
                       const std::vector<motionslam_lcm::mobile_object_t>& mobile,
                       const PendingFrame& frame, const cv::Mat& depth, double target_x_m);
@@ -251,7 +278,8 @@ class SlamNode : public Node {
 
   std::atomic<uint64_t> received_{0}, processed_{0}, undecodable_{0}, refused_{0};
   std::atomic<uint64_t> map_requests_{0}, map_answers_{0}, map_timeouts_{0}, stale_answers_{0};
-  std::atomic<uint64_t> obstacle_frames_{0}, mobile_frames_{0}, target_frames_{0};
+  std::atomic<uint64_t> obstacle_frames_{0}, mobile_frames_{0}, target_frames_{0}, new_maps_{0};
+  int64_t lost_since_utime_ = -1;  // worker: first frame of the current loss (frame clock)
   mutable std::mutex timing_mutex_;
   double wait_ms_sum_ = 0, decode_ms_sum_ = 0, track_ms_sum_ = 0, depth_wait_ms_sum_ = 0;
   std::string last_refusal_;

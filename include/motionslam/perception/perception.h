@@ -131,6 +131,8 @@ class Perception {
   /// Runs what is needed on one frame. `prev_gray` empty: no flow this frame.
   PerceptionResult run(const cv::Mat& bgr, const cv::Mat& gray, const cv::Mat& prev_gray,
                        double timestamp);
+  /// Whether run() reads `bgr` (a detector or segmenter is open); else its grey serves.
+  bool needs_color() const { return detector_ || segmenter_; }
 
  private:
   PerceptionOptions opt_;

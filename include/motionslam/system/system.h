@@ -111,6 +111,10 @@ class System {
   /// not part of tracking_ms. Throws Error for bad input; exceptions from `depth` propagate.
   /// Either way nothing changes.
   TrackResult track_rgbd_deferred(const cv::Mat& color, const DepthSource& depth, double timestamp);
+  /// Whether tracking reads the colour of the images: only a keypoint filter's detector or
+  /// segmenter does (Filters.Type, Perception.*). When false, a grey image serves as well as
+  /// colour (e.g. a JPEG decoded straight to its luma, about half the decoding work).
+  bool needs_color() const;
 
   /// Finishes local mapping (the queue is processed) and stops its thread. Idempotent.
   void shutdown();
