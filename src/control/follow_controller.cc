@@ -22,6 +22,8 @@ const char* to_string(FollowState s) {
       return "explore";
     case FollowState::Follow:
       return "follow";
+    case FollowState::Search:
+      return "search";
   }
   return "?";
 }
@@ -57,6 +59,8 @@ void FollowControllerOptions::validate() const {
   check("Control.HeadingEpsilonRad", heading_epsilon_rad, 0, 3.2);
   check("Control.DistanceEpsilonM", distance_epsilon_m, 0, 10);
   check("Control.TargetLostHoldS", target_lost_hold_s, 0, 60);
+  check("Control.SearchS", search_s, 0, 600);
+  check("Control.SearchTurnRate", search_turn_rate, 1e-3, 100);
 }
 
 FollowControllerOptions FollowControllerOptions::from_settings(const Settings& s) {
@@ -82,6 +86,8 @@ FollowControllerOptions FollowControllerOptions::from_settings(const Settings& s
   o.use_target_velocity = s.get_bool("Control.UseTargetVelocity");
   o.target_lost_hold_s = s.get_real("Control.TargetLostHoldS");
   o.follow_stops_at_obstacle = s.get_bool("Control.FollowStopsAtObstacle");
+  o.search_s = s.get_real("Control.SearchS");
+  o.search_turn_rate = s.get_real("Control.SearchTurnRate");
   o.validate();
   return o;
 }
@@ -100,11 +106,26 @@ bool FollowController::on_target(const FollowTarget& t, double now_s) {
     t_follow_ = now_s;
     origin_ = odom_;  // re-zero: the target is relative to where the robot is now
     status_.state = FollowState::Follow;
-  } else if (status_.state != FollowState::Follow || now_s - t_follow_ > o_.target_lost_hold_s) {
-    if (status_.state != FollowState::Explore) have_prev_error_ = false;
+  } else if (status_.state == FollowState::Follow) {
+    if (now_s - t_follow_ > o_.target_lost_hold_s) target_lost(now_s);
+  } else if (status_.state == FollowState::Idle ||
+             (status_.state == FollowState::Search && now_s - t_search_ > o_.search_s)) {
+    have_prev_error_ = false;
     status_.state = FollowState::Explore;
   }
   return true;
+}
+
+void FollowController::target_lost(double now_s) {
+  have_prev_error_ = false;
+  if (o_.search_s > 0) {
+    // The side of the target's last predicted bearing (follow_command's heading error).
+    search_dir_ = status_.heading_error_rad >= 0 ? 1.0 : -1.0;
+    t_search_ = now_s;
+    status_.state = FollowState::Search;
+  } else {
+    status_.state = FollowState::Explore;
+  }
 }
 
 bool FollowController::on_odometry(const Pose2& pose_odom, double now_s) {
@@ -200,15 +221,19 @@ Twist2 FollowController::step(double now_s) {
     have_prev_error_ = false;
     return status_.command;
   }
-  // A lost target held for too long (no new message to switch us) falls back to Explore.
+  // A lost target held for too long (no new message to switch us): Search, then Explore.
   if (status_.state == FollowState::Follow && !target_.has_target &&
-      now_s - t_follow_ > o_.target_lost_hold_s) {
+      now_s - t_follow_ > o_.target_lost_hold_s)
+    target_lost(now_s);
+  if (status_.state == FollowState::Search && now_s - t_search_ > o_.search_s) {
     status_.state = FollowState::Explore;
     have_prev_error_ = false;
   }
 
   Twist2 want;
-  if (status_.state == FollowState::Explore) {
+  if (status_.state == FollowState::Search) {
+    want = {0.0, search_dir_ * o_.search_turn_rate};
+  } else if (status_.state == FollowState::Explore) {
     status_.explore =
         target_.obstacle_ahead ? ExploreSubstate::TurnRight : ExploreSubstate::Forward;
     if (status_.explore == ExploreSubstate::Forward)

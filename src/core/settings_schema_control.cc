@@ -54,6 +54,11 @@ std::vector<KeySpec> schema_part_control() {
       number("Control.TargetLostHoldS", K::Real, "2.0", 0, 60,
              "Follow keeps the last target this long after messages without target (s; "
              "a target seen in every few frames only must not send the robot exploring)"),
+      number("Control.SearchS", K::Real, "6.0", 0, 600,
+             "a target lost for longer than Control.TargetLostHoldS is searched for this long "
+             "first: the robot turns on the spot towards the side of its last predicted bearing, "
+             "then explores (s; 0: explore at once, as the report's Algorithm 2)"),
+      number("Control.SearchTurnRate", K::Real, "0.6", 0.001, 100, "Search turn rate (rad/s)"),
       number("Control.FollowStopsAtObstacle", K::Bool, "1", 0, 1,
              "1: no forward motion in Follow while obstacle_ahead is raised"),
       // ---- MBot.*: the robot and the simulated world (control/mbot_sim.h) ----
@@ -132,7 +137,7 @@ std::vector<KeySpec> schema_part_control() {
       number("Lcm.Slam.TargetMinSpeed", K::Real, "0.15", 0, 100,
              "a mobile object becomes the FOLLOW_TARGET target only when moving at least this "
              "fast; the current target is kept while reported (m/s; 0: any)"),
-      number("Lcm.Slam.NewMapAfterLostS", K::Real, "2.0", 0, 1e6,
+      number("Lcm.Slam.NewMapAfterLostS", K::Real, "1.0", 0, 1e6,
              "tracking lost this long (frame timestamps) without relocalising: slam_node drops "
              "the map and starts a new one, whose first camera is the new world frame "
              "(SLAM_POSE map_id counts up; s; 0: never)"),

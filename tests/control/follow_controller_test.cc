@@ -204,11 +204,45 @@ TEST(FollowController, FollowStopsAtObstacleAndLosesTheTargetAfterTheHold) {
   FollowTarget blocked = at(2.0, 0);
   blocked.obstacle_ahead = true;
   EXPECT_LE(hold(c, t, 1.0, blocked).v, 0.0);
-  // Without target: Follow is kept for target_lost_hold_s, then Explore.
+  // Without target: Follow is kept for target_lost_hold_s, then Search, then Explore.
   hold(c, t, o.target_lost_hold_s * 0.5, none());
   EXPECT_EQ(c.state(), FollowState::Follow);
   hold(c, t, o.target_lost_hold_s, none());
+  EXPECT_EQ(c.state(), FollowState::Search);
+  hold(c, t, o.search_s, none());
   EXPECT_EQ(c.state(), FollowState::Explore);
+}
+
+TEST(FollowController, SearchTurnsTowardsTheLostTargetsSideThenExplores) {
+  for (const double side : {0.6, -0.6}) {
+    FollowControllerOptions o;
+    FollowController c(o);
+    double t = 0;
+    hold(c, t, 1.0, at(2.0, side));
+    hold(c, t, o.target_lost_hold_s + 0.1, none());
+    ASSERT_EQ(c.state(), FollowState::Search) << side;
+    Twist2 cmd = hold(c, t, 1.0, none(true));  // turning on the spot, blocked or not
+    EXPECT_EQ(cmd.v, 0.0);
+    EXPECT_NEAR(cmd.w, side > 0 ? o.search_turn_rate : -o.search_turn_rate, 1e-9) << side;
+    hold(c, t, o.search_s - 1.0, none());
+    EXPECT_EQ(c.state(), FollowState::Explore);
+    cmd = hold(c, t, 1.0, none());
+    EXPECT_NEAR(cmd.v, o.explore_speed, 1e-9);
+    // Found again: Follow at once.
+    hold(c, t, kDt, at(2.0, 0));
+    EXPECT_EQ(c.state(), FollowState::Follow);
+  }
+  // Control.SearchS = 0: Follow falls back to Explore directly (Algorithm 2 as published).
+  FollowControllerOptions o;
+  o.search_s = 0;
+  FollowController c(o);
+  double t = 0;
+  hold(c, t, 1.0, at(2.0, 0.6));
+  hold(c, t, o.target_lost_hold_s + 0.1, none());
+  EXPECT_EQ(c.state(), FollowState::Explore);
+  o.search_turn_rate = 0;
+  EXPECT_NE(motionslam::testing::error_of([&] { o.validate(); }).find("Control.SearchTurnRate"),
+            std::string::npos);
 }
 
 TEST(FollowController, WatchdogStopsWithinItsTimeout) {

@@ -8,6 +8,10 @@
 ///  - Follow (message with target): heading and distance setpoints from the target, two
 ///    closed-loop PD controllers; between messages the robot's motion comes from odometry, and
 ///    each new message recomputes the setpoints and re-zeroes the odometry;
+///  - Search (ours, not the report's): a target lost for longer than the hold is first looked
+///    for where it went: the robot turns on the spot towards the side of its last predicted
+///    bearing for Control.SearchS, then explores (Control.SearchS = 0: Algorithm 2 as
+///    published, Follow falls back to Explore directly);
 /// with speed and acceleration limits and a watchdog that stops the motors at once when the
 /// inputs go stale. Pure logic: time is passed in (seconds on any monotonic clock), no I/O.
 /// Robot frame: x forward, y left; angles CCW positive (rad); metres, m/s, rad/s.
@@ -34,7 +38,7 @@ struct FollowTarget {
   bool is_finite() const;
 };
 
-enum class FollowState { Idle, Explore, Follow };
+enum class FollowState { Idle, Explore, Follow, Search };
 enum class ExploreSubstate { Forward, TurnRight };
 const char* to_string(FollowState s);
 const char* to_string(ExploreSubstate s);
@@ -62,6 +66,11 @@ struct FollowControllerOptions {
   /// moving robot the person is found in some frames only.
   double target_lost_hold_s = 2.0;
   bool follow_stops_at_obstacle = true;  ///< no forward motion in Follow while obstacle_ahead
+  /// Search: how long to turn towards the lost target's side before exploring (s; 0: no
+  /// Search). Explore drives straight on and turns right at walls, away from a person who
+  /// turned left round a corner.
+  double search_s = 6.0;
+  double search_turn_rate = 0.6;  ///< Search turn rate (rad/s, positive number)
 
   /// Throws motionslam::Error naming the Control.* key and its allowed range.
   void validate() const;
@@ -102,14 +111,18 @@ class FollowController {
 
  private:
   Twist2 follow_command(double now_s, double dt);
+  /// Follow lost its target for longer than the hold: Search, or Explore without one.
+  void target_lost(double now_s);
   Twist2 limit(const Twist2& want, double dt) const;
 
   FollowControllerOptions o_;
   FollowStatus status_;
-  FollowTarget target_;  // last message
-  FollowTarget follow_;  // last message with a target
-  double t_target_ = 0;  // receive time of the last message
-  double t_follow_ = 0;  // receive time of the last message with a target
+  FollowTarget target_;    // last message
+  FollowTarget follow_;    // last message with a target
+  double t_target_ = 0;    // receive time of the last message
+  double t_follow_ = 0;    // receive time of the last message with a target
+  double t_search_ = 0;    // start of the current Search
+  double search_dir_ = 1;  // +1: turn left (CCW), -1: right
   double t_odom_ = 0;
   bool have_target_msg_ = false, have_odom_ = false;
   Pose2 odom_, origin_;  // current odometry pose; odometry pose at the last target

@@ -163,7 +163,7 @@ struct SlamNodeOptions {
   /// surroundings, not the old map, to follow, and a robot that stopped where it lost track may
   /// never see a place of the old map again. The planes of the old map are dropped with it.
   /// 0: never (the map is kept however long tracking is lost).
-  double new_map_after_lost_s = 2.0;
+  double new_map_after_lost_s = 1.0;
   ObstacleOptions obstacle;  ///< Planes.Obstacle.*: the corridor ahead of the robot
   /// The first SLAM_MAP_POINTS request is seq_base + 1. -1: the stamp clock's microseconds at
   /// construction, so that a restarted slam_node never takes a late answer to its predecessor's
