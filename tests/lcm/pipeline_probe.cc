@@ -82,9 +82,9 @@ class Probe : public Node {
   }
   std::set<int64_t> frame_utimes, posed, requests;
   std::vector<double> pose_latency_ms, target_latency_ms, tracking_ms;
-  int32_t maps = 0;                        // maps SLAM_POSE named (map_id + 1)
+  int32_t maps = 0;                                       // maps SLAM_POSE named (map_id + 1)
   std::vector<motionslam_lcm::slam_pose_t> pose_samples;  // every 0.5 s and at state changes
-  std::vector<double> frame_transport_ms;  // RGBD_FRAME publish to its arrival here
+  std::vector<double> frame_transport_ms;                 // RGBD_FRAME publish to its arrival here
   int64_t targets = 0, obstacles = 0, answers = 0, commands = 0, moving = 0, planes_last = -1;
   int64_t planes_last_seq = -1;
   int64_t frames_dropped = 0;
@@ -186,8 +186,8 @@ int main(int argc, char** argv) {
                       int(m.target_id), m.x, m.y, m.vx, m.vy, int(m.obstacle_ahead));
         for (const auto& m : p.pose_samples)
           std::printf("pose_sample %.3f state %d map %d inliers %d tracking_ms %.1f dropped %d\n",
-                      (m.utime - p.pose_samples.front().utime) * 1e-6, int(m.state),
-                      int(m.map_id), int(m.n_inliers), m.tracking_ms, int(m.frames_dropped));
+                      (m.utime - p.pose_samples.front().utime) * 1e-6, int(m.state), int(m.map_id),
+                      int(m.n_inliers), m.tracking_ms, int(m.frames_dropped));
         for (const auto& [t, st] : p.state_changes)
           std::printf("state_change %.3f %d\n", (t - p.state_changes.front().first) * 1e-6, st);
         return 0;
