@@ -29,15 +29,15 @@ if(TARGET motionslam::lcm)
                        make_sequence mbot_sim mbot_follower lcm_pipeline_probe)
     endif()
     # The full camera loop: mbot_sim --perception camera -> slam_node -> mbot_follower (issue 7's
-    # acceptance run, 20 simulated seconds). Opt-in until it passes: in the runs so far the
-    # mobile-object tracker reports the walking person in ~50 % of the frames from the moving
-    # robot, and obstacle_ahead stops the robot (or Explore turns it away) before it follows.
-    option(MOTIONSLAM_CAMERA_LOOP_TEST "register lcm/camera_loop_multiprocess (not yet passing)"
-           OFF)
+    # acceptance run, 20 simulated seconds, in real time). Opt-in: rendering and SLAM take ~1.6 of
+    # the 2 cores, and the outcome depends on the machine's load. On 2026-12-15 (2-core machine
+    # shared with other jobs) 2 of 3 runs passed; the failed one processed 384 of 600 frames.
+    option(MOTIONSLAM_CAMERA_LOOP_TEST "register lcm/camera_loop_multiprocess (load-dependent)" OFF)
     if(MOTIONSLAM_CAMERA_LOOP_TEST AND TARGET slam_node AND TARGET plane_node AND TARGET mbot_sim
        AND TARGET mbot_follower)
       motionslam_add_test(lcm camera_loop_multiprocess LABEL integration LIBS motionslam::core
                           TIMEOUT 240)
+      set_tests_properties(lcm/camera_loop_multiprocess PROPERTIES RUN_SERIAL TRUE)
       add_dependencies(test_lcm_camera_loop_multiprocess slam_node plane_node mbot_sim
                        mbot_follower)
     endif()

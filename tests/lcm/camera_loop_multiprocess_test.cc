@@ -7,8 +7,8 @@
 // MBOT_MOTOR_COMMAND -> mbot_sim. A short run (ctest; CI time): after the simulated seconds the
 // robot must be within 0.5 m of its following distance. scripts/run_pipeline.sh --sim-camera
 // --sim-duration 60 runs the long version. Skipped where unshare is not permitted.
-// Not yet passing (the robot stops or turns away before the person is detected: see the
-// MOTIONSLAM_CAMERA_LOOP_TEST option in tests/lcm/CMakeLists.txt).
+// Opt-in and run alone (RUN_SERIAL): the loop runs in real time and its outcome depends on the
+// machine's load (see the MOTIONSLAM_CAMERA_LOOP_TEST option in tests/lcm/CMakeLists.txt).
 #include <gtest/gtest.h>
 #include <unistd.h>
 
