@@ -141,6 +141,10 @@ std::vector<KeySpec> schema_part_control() {
              "tracking lost this long (frame timestamps) without relocalising: slam_node drops "
              "the map and starts a new one, whose first camera is the new world frame "
              "(SLAM_POSE map_id counts up; s; 0: never)"),
+      number("Lcm.Slam.ObstacleDepthMinM", K::Real, "0.5", 0, 100,
+             "the depth camera's minimum range: a corridor point nearer than this with no depth "
+             "reading around its pixel still blocks the way; a farther one without any reading "
+             "does not (m)"),
       number("Lcm.Slam.MobileClearanceM", K::Real, "0.4", 0, 100,
              "map points closer than this (horizontally) to a reported mobile object do not "
              "block the way: the followed person is not an obstacle, nor the ghost points it "

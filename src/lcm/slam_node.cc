@@ -189,6 +189,8 @@ void SlamNodeOptions::validate() const {
     throw Error(cat("Lcm.Slam.TargetMinSpeed ", target_min_speed_mps, " must be >= 0"));
   if (!(mobile_clearance_m >= 0))
     throw Error(cat("Lcm.Slam.MobileClearanceM ", mobile_clearance_m, " must be >= 0"));
+  if (!(obstacle_depth_min_m >= 0))
+    throw Error(cat("Lcm.Slam.ObstacleDepthMinM ", obstacle_depth_min_m, " must be >= 0"));
   if (!(new_map_after_lost_s >= 0))
     throw Error(cat("Lcm.Slam.NewMapAfterLostS ", new_map_after_lost_s, " must be >= 0"));
   obstacle.validate();
@@ -203,6 +205,7 @@ SlamNodeOptions SlamNodeOptions::from_settings(const Settings& s) {
   o.mobile_clearance_m = s.get_real("Lcm.Slam.MobileClearanceM");
   o.target_min_speed_mps = s.get_real("Lcm.Slam.TargetMinSpeed");
   o.new_map_after_lost_s = s.get_real("Lcm.Slam.NewMapAfterLostS");
+  o.obstacle_depth_min_m = s.get_real("Lcm.Slam.ObstacleDepthMinM");
   o.obstacle = ObstacleOptions::from_settings(s);
   o.validate();
   return o;
@@ -393,7 +396,10 @@ bool SlamNode::obstacle_ahead(const SlamFrame& f, int64_t t,
         const uint16_t d = depth.at<uint16_t>(y, x);
         if (d > 0) nearest = std::min(nearest, d / cam.depth_factor);
       }
-    return std::isfinite(nearest) && nearest <= pc.z() * 1.05 + 0.15;
+    // No reading at all: unconfirmed where the camera could have read one; nearer than its
+    // range, the point counts (a depth camera reads nothing that close to it).
+    if (!std::isfinite(nearest)) return pc.z() < o_.obstacle_depth_min_m;
+    return nearest <= pc.z() * 1.05 + 0.15;
   };
   int left = 0;
   for (int i : r.points) {

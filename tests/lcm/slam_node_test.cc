@@ -393,17 +393,25 @@ motionslam_lcm::plane_t plane_msg(std::vector<int32_t> inliers, int8_t label) {
   return p;
 }
 
-TEST(LcmSlamNode, ObstacleAheadFromThePlanesAnswer) {
-  Fixture fx;
-  // World = first camera frame (y down); the camera is 0.2 m above the ground (y = +0.2).
+/// A ground plane and 8 points 15 cm high, 0.6 m ahead of the first camera (world = first camera
+/// frame, y down; the camera 0.2 m above the ground); returns the ground's point indices.
+std::vector<int32_t> obstacle_scene(FakeBackend& backend) {
   std::vector<Eigen::Vector3f> pts;
   std::vector<int32_t> ground;
   for (int i = 0; i < 40; ++i) {
     ground.push_back(int32_t(pts.size()));
     pts.emplace_back(-1.0f + 0.05f * i, 0.2f, 0.2f + 0.05f * i);
   }
-  for (int i = 0; i < 8; ++i) pts.emplace_back(0.01f * i, 0.05f, 0.6f);  // 15 cm high, 0.6 m ahead
-  fx.backend->points = pts;
+  for (int i = 0; i < 8; ++i) pts.emplace_back(0.01f * i, 0.05f, 0.6f);
+  backend.points = pts;
+  return ground;
+}
+
+TEST(LcmSlamNode, ObstacleAheadFromThePlanesAnswer) {
+  SlamNodeOptions o = quick_options();
+  o.obstacle_depth_min_m = 0.3;  // the points are 0.5 m from the camera below
+  Fixture fx(o);
+  const std::vector<int32_t> ground = obstacle_scene(*fx.backend);
   fx.send(frame(0));
   deliver(*fx.lc);
   fx.node->process_next(0);
@@ -436,7 +444,8 @@ TEST(LcmSlamNode, ObstacleAheadFromThePlanesAnswer) {
   EXPECT_FALSE(fx.targets.got.back().obstacle_ahead);
   EXPECT_EQ(fx.node->stats().obstacle_frames, 1u);
   // A depth image with no reading around them (a hole: the floor at a grazing angle, where the
-  // mapper triangulated points without depth a few cm too high) cannot confirm them either.
+  // mapper triangulated points without depth a few cm too high) cannot confirm them either
+  // beyond the camera's minimum range (ObstacleDepthMinM).
   fx.send(frame(3, 32, 24, 0));
   deliver(*fx.lc);
   fx.node->process_next(0);
@@ -497,6 +506,24 @@ TEST(LcmSlamNode, ObstacleAheadFromThePlanesAnswer) {
   fx.node->process_next(0);
   deliver(*fx.lc);
   EXPECT_FALSE(fx.targets.got.back().obstacle_ahead);
+}
+
+TEST(LcmSlamNode, PointsNearerThanTheDepthRangeBlockWithoutAReading) {
+  SlamNodeOptions o = quick_options();
+  o.obstacle_depth_min_m = 0.7;  // the points are 0.5 m from the camera below
+  Fixture fx(o);
+  const std::vector<int32_t> ground = obstacle_scene(*fx.backend);
+  fx.send(frame(0));
+  deliver(*fx.lc);
+  fx.node->process_next(0);
+  deliver(*fx.lc);
+  fx.answer(1, {plane_msg(ground, motionslam_lcm::plane_t::LABEL_GROUND)});
+  deliver(*fx.lc);
+  fx.send(frame(1, 32, 24, 0));  // camera at z = 0.1, no depth reading anywhere
+  deliver(*fx.lc);
+  fx.node->process_next(0);
+  deliver(*fx.lc);
+  EXPECT_TRUE(fx.targets.got.back().obstacle_ahead);
 }
 
 TEST(LcmSlamNode, MobileObjectHookGivesTheTargetInTheRobotFrame) {

@@ -149,13 +149,18 @@ struct SlamNodeOptions {
   /// that the frame's depth image sees through (the nearest depth within 2 pixels of theirs lies
   /// more than 0.15 m + 5 % behind them) do not count either: map points left where a person
   /// stood are not an obstacle once the camera sees the space empty. Nor do points where the
-  /// depth image reads nothing within 2 pixels (points triangulated without depth, e.g. on the
-  /// floor seen at a grazing angle, a few cm off). Nor do points outside the view or
+  /// depth image reads nothing within 2 pixels, unless they are nearer than
+  /// obstacle_depth_min_m (points triangulated without depth, e.g. on the floor seen at a
+  /// grazing angle, a few cm off). Nor do points outside the view or
   /// within 0.1 m of the camera, which the frame cannot confirm (following a person, the robot
   /// drives where the person's stale points are; a real obstacle enters the corridor in view). Nor
   /// do corridor points farther ahead (robot x) than the followed target less this clearance: the
   /// robot stops at its following distance before reaching them.
   double mobile_clearance_m = 0.4;
+  /// Lcm.Slam.ObstacleDepthMinM: the depth camera's minimum range (camera z, m). A corridor point
+  /// nearer than this with no depth reading around it still counts for obstacle_ahead (the
+  /// camera cannot read that near); a farther one does not.
+  double obstacle_depth_min_m = 0.5;
   /// Lcm.Slam.TargetMinSpeed: a new FOLLOW_TARGET target must move at least this fast (m/s).
   double target_min_speed_mps = 0.15;
   /// Lcm.Slam.NewMapAfterLostS: tracking lost this long (frame timestamps, s) without
