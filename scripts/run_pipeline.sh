@@ -12,9 +12,10 @@
 # Options:
 #   --sequence DIR    TUM-layout folder for camera_driver (e.g. from make_sequence)
 #   --sim-camera      no camera_driver: mbot_sim --perception camera (slam_node then runs the
-#                     flow_rigid keypoint filter with DIS ultrafast flow and Refine, and mbot_follower
-#                     turns at 0.8 rad/s at most, Explore at 0.6, unless --set or --settings
-#                     names Filters.Type, Control.MaxAngularSpeed, Control.ExploreTurnRate)
+#                     flow_rigid keypoint filter with DIS ultrafast flow, Refine and RelativeError
+#                     0.1, and mbot_follower turns at 0.8 rad/s at most, Explore at 0.6, unless
+#                     --set or --settings names Filters.Type, Filters.FlowRigid.*,
+#                     Control.MaxAngularSpeed, Control.ExploreTurnRate)
 #   --sim-compressed  --sim-camera frames JPEG/PNG-16 encoded (default raw: everything runs on this
 #                     machine over loopback, where encoding and decoding a noisy rendered depth
 #                     PNG took about a fifth of the two cores' time, next to rendering and SLAM)
@@ -147,6 +148,11 @@ if ((sim_camera)); then
   # robot_follow at 15 frames/s: 93 of 150 frames lost); refining the camera motion on the flow
   # tracks all 150 (person found in 94, ATE 17 mm).
   named Filters.FlowRigid.Refine || slam+=(--set Filters.FlowRigid.Refine=1)
+  # With two or more frames dropped in between, the fixed 1.5 px tolerance of the rigid test
+  # still marked most of the background moving: offline, robot_follow at 10 frames/s lost track
+  # in 98 of 200 frames; with 0.1 px per pixel of predicted motion none (person found in 77
+  # frames against 39, ATE 6.7 mm), at 15 and 30 frames/s as before (143 of 300, 457 of 600).
+  named Filters.FlowRigid.RelativeError || slam+=(--set Filters.FlowRigid.RelativeError=0.1)
   # Next to the renderer, SLAM gets 10-25 frames/s on two cores; turning at the follower's
   # default 2 rad/s, it lost track within 15 s of a 60 s run (0.1-0.2 rad between the frames it
   # got) and never relocalised while the stopped robot waited. Left out when given.

@@ -37,6 +37,9 @@ std::vector<KeySpec> schema_part_filters() {
              "depth noise"),
       number("Filters.FlowRigid.DepthNoise", K::Real, "1", 0, 100,
              "flow_rigid: scale of the depth noise model sigma(z) = 0.0012 + 0.0019 (z - 0.4)^2 m"),
+      number("Filters.FlowRigid.RelativeError", K::Real, "0", 0, 10,
+             "flow_rigid: tolerance added per pixel of a static point's predicted image motion "
+             "(the flow errs more over larger motions, e.g. with frames dropped in between)"),
       number("Filters.FlowRigid.Refine", K::Bool, "0", 0, 1,
              "flow_rigid: 1: refine the predicted camera motion on the flow of the keypoints "
              "outside dynamic boxes (robust Gauss-Newton); without a prediction it always does"),

@@ -110,7 +110,13 @@ GeometricResult RigidFlowTest::run(const FilterInput& in) const {
     const Vec3 X2 = X[k] * ((z + depth_sigma(z, o_.rigid_depth_noise)) / z);
     const Eigen::Vector2d q2 = cam.project(T * X2);
     const double sigma_px = (q2 - q).norm();
-    g.moves[idx[k]] = r > o_.rigid_threshold_px + o_.rigid_depth_sigmas * sigma_px ? 1 : 0;
+    // The static point's predicted image motion (this frame -> the previous one).
+    const cv::Point2f& u = (*in.undistorted)[idx[k]];
+    const double moved_px = std::hypot(q.x() - u.x, q.y() - u.y);
+    g.moves[idx[k]] =
+        r > o_.rigid_threshold_px + o_.rigid_depth_sigmas * sigma_px + o_.rigid_relative * moved_px
+            ? 1
+            : 0;
   }
   return g;
 }

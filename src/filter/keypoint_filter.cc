@@ -47,6 +47,7 @@ FilterOptions FilterOptions::from_settings(const Settings& s) {
   o.rigid_depth_sigmas = s.get_real("Filters.FlowRigid.DepthSigmas");
   o.rigid_depth_noise = s.get_real("Filters.FlowRigid.DepthNoise");
   o.rigid_refine = s.get_bool("Filters.FlowRigid.Refine");
+  o.rigid_relative = s.get_real("Filters.FlowRigid.RelativeError");
   o.epi_threshold_px = s.get_real("Filters.Epipolar.ThresholdPx");
   o.epi_ransac_px = s.get_real("Filters.Epipolar.RansacPx");
   o.lk_window = s.get_int("Filters.Epipolar.LkWindow");
@@ -75,6 +76,7 @@ void FilterOptions::validate() const {
   if (types.size() > 1 && std::find(types.begin(), types.end(), "none") != types.end())
     throw Error("Filters.Type: 'none' cannot be part of a chain");
   if (lk_window % 2 == 0) throw Error("Filters.Epipolar.LkWindow must be odd");
+  if (!(rigid_relative >= 0)) throw Error("Filters.FlowRigid.RelativeError must be >= 0");
   if (combined_geometric != "flow_rigid" && combined_geometric != "epipolar")
     throw Error("Filters.Combined.Geometric must be flow_rigid or epipolar");
 }

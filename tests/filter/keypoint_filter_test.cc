@@ -206,6 +206,39 @@ TEST(KeypointFilter, FlowRigidHoldsUnderRotationWhereTheMedianFails) {
   EXPECT_GT(static_marked, 0);
 }
 
+TEST(KeypointFilter, FlowRigidRelativeErrorToleratesAFlowThatErrsWithTheMotion) {
+  // The rotation of the test above, with a flow 12 % too long everywhere (as a coarse flow over
+  // frames with drops in between): the fixed tolerance marks background; one growing with the
+  // predicted motion does not, and the patch moving 4 px on its own stays marked.
+  const SE3 T(Eigen::AngleAxisd(0.035, Vec3(0.3, 1.0, 0.8).normalized()).toRotationMatrix(),
+              Vec3(0.01, 0.0, 0.005));
+  const cv::Rect patch(200, 60, 70, 100);
+  RigidScene s(T, patch, cv::Vec2f(0.0f, 4.0f));
+  s.seen.flow *= 1.12;
+  FilterInput in = input_of(s.p, s.seen, s.cam);
+  in.has_motion = true;
+  in.T_cur_prev = T;
+  const auto wrong = [&](double relative, int* moving_missed) {
+    FilterOptions o;
+    o.rigid_relative = relative;
+    const FilterVerdicts v = run_filter("flow_rigid", in, o);
+    int static_marked = 0;
+    *moving_missed = 0;
+    for (size_t i = 0; i < s.moving.size(); ++i) {
+      static_marked += !s.moving[i] && !v.is_static[i];
+      *moving_missed += s.moving[i] && v.is_static[i];
+    }
+    return static_marked;
+  };
+  int missed = 0;
+  EXPECT_GT(wrong(0.0, &missed), 10);
+  EXPECT_EQ(wrong(0.15, &missed), 0);
+  EXPECT_EQ(missed, 0);
+  FilterOptions bad;
+  bad.rigid_relative = -0.1;
+  EXPECT_NE(error_of([&] { bad.validate(); }).find("RelativeError"), std::string::npos);
+}
+
 namespace {
 cv::Mat texture(int seed) {
   cv::Mat t(240, 320, CV_8UC1);

@@ -82,6 +82,10 @@ struct FilterOptions {
   double flow_median_delta_px = 2;
   double rigid_threshold_px = 1.5, rigid_depth_sigmas = 3, rigid_depth_noise = 1;
   bool rigid_refine = false;
+  /// flow_rigid: tolerance added per pixel of a static point's predicted image motion (the
+  /// flow's error grows with the displacement; with frames dropped between two tracked ones a
+  /// fixed 1.5 px marked most of the background moving).
+  double rigid_relative = 0;
   double epi_threshold_px = 1, epi_ransac_px = 0.7;
   int lk_window = 9, lk_levels = 1, lk_iterations = 10;
   double vote_fraction = 0.3;
