@@ -29,9 +29,9 @@ if(TARGET motionslam::lcm)
                        make_sequence mbot_sim mbot_follower lcm_pipeline_probe)
     endif()
     # The full camera loop: mbot_sim --perception camera -> slam_node -> mbot_follower (issue 7's
-    # acceptance run, 20 simulated seconds, in real time). Opt-in: rendering and SLAM take ~1.6 of
+    # acceptance run, 30 simulated seconds, in real time). Opt-in: rendering and SLAM take ~1.6 of
     # the 2 cores, and the outcome depends on the machine's load. On 2026-12-15 (2-core machine
-    # shared with other jobs) 2 of 3 runs passed; the failed one processed 384 of 600 frames.
+    # shared with other jobs, load 3.2-3.5) 5 of 6 runs passed; the failed one ended 2.15 m away.
     option(MOTIONSLAM_CAMERA_LOOP_TEST "register lcm/camera_loop_multiprocess (load-dependent)" OFF)
     if(MOTIONSLAM_CAMERA_LOOP_TEST AND TARGET slam_node AND TARGET plane_node AND TARGET mbot_sim
        AND TARGET mbot_follower)

@@ -39,7 +39,7 @@ TEST(LcmCameraLoop, SimulatedCameraThroughSlamToMotors) {
     GTEST_SKIP() << "unshare -n is not permitted here";
   const std::string dir = scratch_dir("lcm_camera_loop");
   const std::string bin = binary_dir() + "/bin", out = dir + "/out";
-  const double follow_m = 0.8, sim_s = 20;
+  const double follow_m = 0.8, sim_s = 30;
   // The person starts 1.6 m ahead of the robot and walks a 2.6 m x 2 m loop at 0.3 m/s; the
   // camera renders at 30 Hz (at 15 Hz the mobile-object tracker found it in 2-10 % of the
   // frames, at 30 Hz in ~50 %).
