@@ -41,8 +41,8 @@ TEST(LcmCameraLoop, SimulatedCameraThroughSlamToMotors) {
   const std::string bin = binary_dir() + "/bin", out = dir + "/out";
   const double follow_m = 0.8, sim_s = 30;
   // The person starts 1.6 m ahead of the robot and walks a 2.6 m x 2 m loop at 0.3 m/s; the
-  // camera renders at 30 Hz (at 15 Hz the mobile-object tracker found it in 2-10 % of the
-  // frames, at 30 Hz in ~50 %).
+  // camera renders at 30 Hz (at 15 Hz the mobile-object tracker found the person in 2-10 % of
+  // the frames; at 30 Hz slam_node, dropping some, had a target in 55-83 % of those it tracked).
   const std::string scene =
       " --set MBot.StartPose=-2,-0.5,0 --set MBot.TargetPath=-0.4,-0.5,2.2,-0.5,2.2,1.5,-0.4,1.5"
       " --set MBot.TargetStartS=0 --set MBot.PerceptionRateHz=30";
