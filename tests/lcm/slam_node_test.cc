@@ -121,6 +121,13 @@ struct Fixture {
     node = std::make_unique<SlamNode>(lc, o, std::move(b), clock, clock);
   }
   void send(const rgbd_frame_t& f) { lc->publish(channels::kRgbdFrame, &f); }
+  /// Sends `f`, lets the node track it and delivers what it published.
+  void track(const rgbd_frame_t& f) {
+    send(f);
+    deliver(*lc);
+    node->process_next(0);
+    deliver(*lc);
+  }
   void answer(int64_t seq, std::vector<motionslam_lcm::plane_t> planes = {}) {
     planes_t a{};
     a.seq = seq;
@@ -363,10 +370,7 @@ TEST(LcmSlamNode, MinimumIntervalBetweenRequests) {
   SlamNodeOptions o = quick_options();
   o.map_min_interval_s = 1.0;
   Fixture fx(o);
-  fx.send(frame(0));
-  deliver(*fx.lc);
-  fx.node->process_next(0);
-  deliver(*fx.lc);
+  fx.track(frame(0));
   fx.answer(1);
   deliver(*fx.lc);
   for (int i = 1; i <= 3; ++i) {  // keyframe 3 comes 0.1 s later: too soon
@@ -412,10 +416,7 @@ TEST(LcmSlamNode, ObstacleAheadFromThePlanesAnswer) {
   o.obstacle_depth_min_m = 0.3;  // the points are 0.5 m from the camera below
   Fixture fx(o);
   const std::vector<int32_t> ground = obstacle_scene(*fx.backend);
-  fx.send(frame(0));
-  deliver(*fx.lc);
-  fx.node->process_next(0);
-  deliver(*fx.lc);
+  fx.track(frame(0));
   ASSERT_EQ(fx.requests.got.size(), 1u);
   EXPECT_FALSE(fx.targets.got.back().obstacle_ahead);
   // An answer with an inlier index outside the request is refused (malformed).
@@ -428,28 +429,19 @@ TEST(LcmSlamNode, ObstacleAheadFromThePlanesAnswer) {
   EXPECT_EQ(fx.node->outstanding_request(), -1);
   // Camera at z = 0.1: the points are 0.5 m ahead, inside the corridor, and the depth image
   // sees something at 0.4 m there (it does not see through them).
-  fx.send(frame(1, 32, 24, 2000));
-  deliver(*fx.lc);
-  fx.node->process_next(0);
-  deliver(*fx.lc);
+  fx.track(frame(1, 32, 24, 2000));
   EXPECT_TRUE(fx.targets.got.back().obstacle_ahead);
   EXPECT_FALSE(fx.targets.got.back().has_target);
   EXPECT_EQ(fx.node->stats().obstacle_frames, 1u);
   // A depth image that reads 1 m where the points are sees through them: stale map points (where
   // someone stood) are no obstacle.
-  fx.send(frame(2, 32, 24, 5000));
-  deliver(*fx.lc);
-  fx.node->process_next(0);
-  deliver(*fx.lc);
+  fx.track(frame(2, 32, 24, 5000));
   EXPECT_FALSE(fx.targets.got.back().obstacle_ahead);
   EXPECT_EQ(fx.node->stats().obstacle_frames, 1u);
   // A depth image with no reading around them (a hole: the floor at a grazing angle, where the
   // mapper triangulated points without depth a few cm too high) cannot confirm them either
   // beyond the camera's minimum range (ObstacleDepthMinM).
-  fx.send(frame(3, 32, 24, 0));
-  deliver(*fx.lc);
-  fx.node->process_next(0);
-  deliver(*fx.lc);
+  fx.track(frame(3, 32, 24, 0));
   EXPECT_FALSE(fx.targets.got.back().obstacle_ahead);
   EXPECT_EQ(fx.node->stats().obstacle_frames, 1u);
   // A mobile object standing among the points (within Lcm.Slam.MobileClearanceM, 0.4 m, in the
@@ -468,10 +460,7 @@ TEST(LcmSlamNode, ObstacleAheadFromThePlanesAnswer) {
   });
   for (const bool side : {false, true}) {
     beside = side;
-    fx.send(frame(side ? 5 : 4, 32, 24, 2000));
-    deliver(*fx.lc);
-    fx.node->process_next(0);
-    deliver(*fx.lc);
+    fx.track(frame(side ? 5 : 4, 32, 24, 2000));
     EXPECT_EQ(fx.targets.got.back().obstacle_ahead, side) << "object beside: " << side;
   }
   EXPECT_EQ(fx.node->stats().obstacle_frames, 2u);
@@ -491,20 +480,14 @@ TEST(LcmSlamNode, ObstacleAheadFromThePlanesAnswer) {
   });
   for (const double z : {0.65, 1.6}) {
     ahead_z = z;
-    fx.send(frame(z < 1 ? 10 : 11, 32, 24, 2000));
-    deliver(*fx.lc);
-    fx.node->process_next(0);
-    deliver(*fx.lc);
+    fx.track(frame(z < 1 ? 10 : 11, 32, 24, 2000));
     ASSERT_TRUE(fx.targets.got.back().has_target);
     EXPECT_EQ(fx.targets.got.back().obstacle_ahead, z > 1) << "target at camera z " << z;
   }
   EXPECT_EQ(fx.node->stats().obstacle_frames, 3u);
   // Once the answer is older than Lcm.Slam.ObstacleMaxAgeS it no longer counts.
   fx.clock.advance_s(6);
-  fx.send(frame(12, 32, 24, 2000));
-  deliver(*fx.lc);
-  fx.node->process_next(0);
-  deliver(*fx.lc);
+  fx.track(frame(12, 32, 24, 2000));
   EXPECT_FALSE(fx.targets.got.back().obstacle_ahead);
 }
 
@@ -513,10 +496,7 @@ TEST(LcmSlamNode, PointsNearerThanTheDepthRangeBlockWithoutAReading) {
   o.obstacle_depth_min_m = 0.7;  // the points are 0.5 m from the camera below
   Fixture fx(o);
   const std::vector<int32_t> ground = obstacle_scene(*fx.backend);
-  fx.send(frame(0));
-  deliver(*fx.lc);
-  fx.node->process_next(0);
-  deliver(*fx.lc);
+  fx.track(frame(0));
   fx.answer(1, {plane_msg(ground, motionslam_lcm::plane_t::LABEL_GROUND)});
   deliver(*fx.lc);
   fx.send(frame(1, 32, 24, 0));  // camera at z = 0.1, no depth reading anywhere
@@ -540,10 +520,7 @@ TEST(LcmSlamNode, MobileObjectHookGivesTheTargetInTheRobotFrame) {
     mo.follow = 0;
     return mo;
   });
-  fx.send(frame(0));
-  deliver(*fx.lc);
-  fx.node->process_next(0);
-  deliver(*fx.lc);
+  fx.track(frame(0));
   ASSERT_EQ(fx.objects.got.size(), 1u);
   EXPECT_EQ(fx.objects.got[0].n, 1);
   ASSERT_EQ(fx.targets.got.size(), 1u);
