@@ -412,9 +412,9 @@ std::vector<int32_t> obstacle_scene(FakeBackend& backend) {
 }
 
 TEST(LcmSlamNode, ObstacleAheadFromThePlanesAnswer) {
-  SlamNodeOptions o = quick_options();
-  o.obstacle_depth_min_m = 0.3;  // the points are 0.5 m from the camera below
-  Fixture fx(o);
+  SlamNodeOptions opt = quick_options();
+  opt.obstacle_depth_min_m = 0.3;  // the points are 0.5 m from the camera below
+  Fixture fx(opt);
   const std::vector<int32_t> ground = obstacle_scene(*fx.backend);
   fx.track(frame(0));
   ASSERT_EQ(fx.requests.got.size(), 1u);
