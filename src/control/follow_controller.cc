@@ -106,24 +106,31 @@ bool FollowController::on_target(const FollowTarget& t, double now_s) {
     t_follow_ = now_s;
     origin_ = odom_;  // re-zero: the target is relative to where the robot is now
     status_.state = FollowState::Follow;
-  } else if (status_.state == FollowState::Follow) {
-    if (now_s - t_follow_ > o_.target_lost_hold_s) target_lost(now_s);
-  } else if (status_.state == FollowState::Idle ||
-             (status_.state == FollowState::Search && now_s - t_search_ > o_.search_s)) {
-    have_prev_error_ = false;
-    status_.state = FollowState::Explore;
+  } else {
+    if (status_.state == FollowState::Idle) {
+      have_prev_error_ = false;
+      status_.state = FollowState::Explore;
+    }
+    expire(now_s);
   }
   return true;
 }
 
-void FollowController::target_lost(double now_s) {
-  have_prev_error_ = false;
-  if (o_.search_s > 0) {
-    // The side of the target's last predicted bearing (follow_command's heading error).
-    search_dir_ = status_.heading_error_rad >= 0 ? 1.0 : -1.0;
-    t_search_ = now_s;
-    status_.state = FollowState::Search;
-  } else {
+void FollowController::expire(double now_s) {
+  if (status_.state == FollowState::Follow && !target_.has_target &&
+      now_s - t_follow_ > o_.target_lost_hold_s) {
+    have_prev_error_ = false;
+    if (o_.search_s > 0) {
+      // The side of the target's last predicted bearing (follow_command's heading error).
+      search_dir_ = status_.heading_error_rad >= 0 ? 1.0 : -1.0;
+      t_search_ = now_s;
+      status_.state = FollowState::Search;
+    } else {
+      status_.state = FollowState::Explore;
+    }
+  }
+  if (status_.state == FollowState::Search && now_s - t_search_ > o_.search_s) {
+    have_prev_error_ = false;
     status_.state = FollowState::Explore;
   }
 }
@@ -222,13 +229,7 @@ Twist2 FollowController::step(double now_s) {
     return status_.command;
   }
   // A lost target held for too long (no new message to switch us): Search, then Explore.
-  if (status_.state == FollowState::Follow && !target_.has_target &&
-      now_s - t_follow_ > o_.target_lost_hold_s)
-    target_lost(now_s);
-  if (status_.state == FollowState::Search && now_s - t_search_ > o_.search_s) {
-    status_.state = FollowState::Explore;
-    have_prev_error_ = false;
-  }
+  expire(now_s);
 
   Twist2 want;
   if (status_.state == FollowState::Search) {

@@ -111,8 +111,9 @@ class FollowController {
 
  private:
   Twist2 follow_command(double now_s, double dt);
-  /// Follow lost its target for longer than the hold: Search, or Explore without one.
-  void target_lost(double now_s);
+  /// The timeouts at `now_s`: Follow without a target for longer than the hold -> Search (or
+  /// Explore when Control.SearchS is 0); Search for longer than Control.SearchS -> Explore.
+  void expire(double now_s);
   Twist2 limit(const Twist2& want, double dt) const;
 
   FollowControllerOptions o_;
