@@ -207,6 +207,18 @@ struct Tracker::Impl {
   bool is_moving(const MapPointPtr& p) const {
     return p && p->id() != UINT64_MAX && moving.count(p->id()) > 0;
   }
+  // Keypoint i is on the moving object of `group`: its real map point is flagged (fits reset), a
+  // temporary one is dropped.
+  void flag_moving(Frame& f, size_t i, uint64_t group) {
+    moving_kp[i] = 1;
+    MapPointPtr& p = f.map_points()[i];
+    if (is_real(p)) {
+      moving[p->id()] = MovingPoint{group, 0};
+    } else if (p) {
+      p.reset();
+      f.outlier()[i] = 0;
+    }
+  }
 
   void note(std::map<int, OutlierMatch>& into, const Frame& f, int k, const MapPointPtr& p) {
     if (!p) return;
@@ -852,17 +864,8 @@ bool Tracker::Impl::test_moving_cluster(Frame& f) {
     // Moving: flag the group's real points, drop its temporary ones, take the rest's pose.
     const uint64_t gid = next_group++;
     moving_groups[gid] = f.id();
-    for (size_t i = 0; i < f.size(); ++i) {
-      if (!in_group[i]) continue;
-      moving_kp[i] = 1;
-      MapPointPtr& p = f.map_points()[i];
-      if (is_real(p)) {
-        moving[p->id()] = MovingPoint{gid, 0};
-      } else {
-        p.reset();
-        f.outlier()[i] = 0;
-      }
-    }
+    for (size_t i = 0; i < f.size(); ++i)
+      if (in_group[i]) flag_moving(f, i, gid);
     f.set_pose(B.T_cw);
     optimize(f, false);
     return true;
@@ -915,14 +918,7 @@ void Tracker::Impl::extend_moving(Frame& f) {
       if (moving_kp[i] || !(std::abs(f.depth(i) - zm) <= dz)) continue;
       const cv::Point2f& k = f.undistorted()[i];
       if (k.x < u0 || k.x > u1 || k.y < v0 || k.y > v1) continue;
-      moving_kp[i] = 1;
-      MapPointPtr& p = f.map_points()[i];
-      if (is_real(p)) {
-        moving[p->id()] = MovingPoint{newest, 0};
-      } else if (p) {
-        p.reset();
-        f.outlier()[i] = 0;
-      }
+      flag_moving(f, i, newest);
     }
   }
 }
