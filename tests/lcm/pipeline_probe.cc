@@ -8,7 +8,6 @@
 #include <cstdio>
 #include <random>
 #include <set>
-#include <utility>
 #include <vector>
 
 #include "motionslam/core/cli.h"
@@ -44,8 +43,6 @@ class Probe : public Node {
             posed.insert(m.frame_seq);
           frames_dropped = m.frames_dropped;
           maps = std::max(maps, m.map_id + 1);
-          if (state_changes.empty() || state_changes.back().second != m.state)
-            state_changes.emplace_back(m.utime, m.state);
           if (pose_samples.empty() || m.utime - pose_samples.back().utime >= 500000 ||
               m.state != pose_samples.back().state)
             pose_samples.push_back(m);
@@ -88,7 +85,6 @@ class Probe : public Node {
   int64_t targets = 0, obstacles = 0, answers = 0, commands = 0, moving = 0, planes_last = -1;
   int64_t planes_last_seq = -1;
   int64_t frames_dropped = 0;
-  std::vector<std::pair<int64_t, int>> state_changes;  // (frame utime, new SLAM_POSE state)
   std::vector<motionslam_lcm::follow_target_t> target_samples;  // one FOLLOW_TARGET every 2 s
 };
 
@@ -178,8 +174,7 @@ int main(int argc, char** argv) {
         std::printf("frame_transport_median_ms %.2f\n", quantile(p.frame_transport_ms, 0.5));
         std::printf("tracking_median_ms %.2f\ntracking_p90_ms %.2f\n", quantile(p.tracking_ms, 0.5),
                     quantile(p.tracking_ms, 0.9));
-        // Tracking state over time (0 not initialised, 1 ok, 2 lost, 3 relocalised), seconds of
-        // the frames' clock since the first pose.
+        // Seconds of the frames' clock since the first sample.
         for (const auto& m : p.target_samples)
           std::printf("target_sample %.3f has %d id %d x %.2f y %.2f vx %.2f vy %.2f obstacle %d\n",
                       (m.utime - p.target_samples.front().utime) * 1e-6, int(m.has_target),
@@ -188,8 +183,13 @@ int main(int argc, char** argv) {
           std::printf("pose_sample %.3f state %d map %d inliers %d tracking_ms %.1f dropped %d\n",
                       (m.utime - p.pose_samples.front().utime) * 1e-6, int(m.state), int(m.map_id),
                       int(m.n_inliers), m.tracking_ms, int(m.frames_dropped));
-        for (const auto& [t, st] : p.state_changes)
-          std::printf("state_change %.3f %d\n", (t - p.state_changes.front().first) * 1e-6, st);
+        // Tracking state over time (0 not initialised, 1 ok, 2 lost, 3 relocalised): the pose
+        // samples hold every change (the first sample is the first pose).
+        for (size_t i = 0; i < p.pose_samples.size(); ++i)
+          if (i == 0 || p.pose_samples[i].state != p.pose_samples[i - 1].state)
+            std::printf("state_change %.3f %d\n",
+                        (p.pose_samples[i].utime - p.pose_samples.front().utime) * 1e-6,
+                        int(p.pose_samples[i].state));
         return 0;
       },
       2);
