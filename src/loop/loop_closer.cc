@@ -236,12 +236,17 @@ void LoopCloser::process(const KeyFramePtr& kf) {
     db_.purge_bad();  // under the map's lock: culling writes the flags it reads
   }
   for (const KeyFramePtr& cand : cands) {
+    // The points and poses are copied under the map's lock; the verification (matching, RANSAC,
+    // pose optimisation, projection search) runs without it.
     Match m;
-    bool ok;
+    bool ok = false;
+    VerifyInput in;
     {
       std::lock_guard<std::mutex> lk(map_.mutex());
-      ok = !kf->is_bad() && !cand->is_bad() && verify(kf, cand, m);
+      ok = !kf->is_bad() && !cand->is_bad();
+      if (ok) in = verify_input(kf, cand);
     }
+    ok = ok && verify(in, m);
     {
       std::lock_guard<std::mutex> slk(stats_mutex_);
       ++stats_.candidates;
@@ -303,12 +308,45 @@ std::vector<KeyFramePtr> LoopCloser::detect(const KeyFramePtr& kf, const BowVect
 
 // ---------------------------------------------------------------------------------------------
 
+LoopCloser::VerifyInput LoopCloser::verify_input(const KeyFramePtr& kf,
+                                                 const KeyFramePtr& cand) const {
+  VerifyInput in;
+  in.kf = kf;
+  in.cand = cand;
+  in.kf_T_cw = kf->T_cw();
+  in.cand_T_cw = cand->T_cw();
+  const auto points_of = [](const KeyFrame& k) {
+    std::vector<MapPointPtr> pts(k.size());
+    for (size_t i = 0; i < k.size(); ++i)
+      if (good_point(k.map_point(i))) pts[i] = k.map_point(i);
+    return pts;
+  };
+  in.kf_points = points_of(*kf);
+  in.cand_points = points_of(*cand);
+  for (const MapPointPtr& p : in.kf_points) in.kf_positions.push_back(p ? p->position() : Vec3());
+  for (const MapPointPtr& p : in.cand_points)
+    in.cand_positions.push_back(p ? p->position() : Vec3());
+  std::vector<KeyFrame*> group = cand->best_covisibles(10);
+  group.insert(group.begin(), cand.get());
+  std::set<const MapPoint*> seen;
+  for (KeyFrame* g : group)
+    for (const auto& p : g->map_points())
+      if (good_point(p) && seen.insert(p.get()).second) in.loop_points.emplace_back(p);
+  return in;
+}
+
 bool LoopCloser::verify(const KeyFramePtr& kf, const KeyFramePtr& cand, Match& m) const {
+  return verify(verify_input(kf, cand), m);
+}
+
+// Works on the copy verify_input() took: the keyframes' features never change.
+bool LoopCloser::verify(const VerifyInput& in, Match& m) const {
+  const KeyFramePtr& kf = in.kf;
+  const KeyFramePtr& cand = in.cand;
   // Descriptor matches between the keyframe's and the candidate's map points.
   std::vector<uint8_t> qmask(kf->size()), tmask(cand->size());
-  for (size_t i = 0; i < kf->size(); ++i)
-    qmask[i] = kf->is_static(i) && good_point(kf->map_point(i));
-  for (size_t i = 0; i < cand->size(); ++i) tmask[i] = good_point(cand->map_point(i));
+  for (size_t i = 0; i < kf->size(); ++i) qmask[i] = kf->is_static(i) && in.kf_points[i];
+  for (size_t i = 0; i < cand->size(); ++i) tmask[i] = in.cand_points[i] != nullptr;
   DescriptorMatchOptions mo;
   mo.ratio = 0.75f;
   const ProjectionMatchResult r =
@@ -318,13 +356,11 @@ bool LoopCloser::verify(const KeyFramePtr& kf, const KeyFramePtr& cand, Match& m
   std::vector<Vec3> pa, pb;  // the same point in the keyframe's and the candidate's camera
   for (size_t i = 0; i < kf->size(); ++i) {
     if (r.keypoint[i] < 0) continue;
-    const MapPointPtr& a = kf->map_point(i);
-    const MapPointPtr& b = cand->map_point(r.keypoint[i]);
-    if (a == b) continue;
+    if (in.kf_points[i] == in.cand_points[r.keypoint[i]]) continue;
     qi.push_back(static_cast<int>(i));
     ti.push_back(r.keypoint[i]);
-    pa.push_back(kf->T_cw() * a->position());
-    pb.push_back(cand->T_cw() * b->position());
+    pa.push_back(in.kf_T_cw * in.kf_positions[i]);
+    pb.push_back(in.cand_T_cw * in.cand_positions[r.keypoint[i]]);
   }
   const int n = static_cast<int>(qi.size());
   if (n < opt_.min_inliers) return false;
@@ -366,9 +402,9 @@ bool LoopCloser::verify(const KeyFramePtr& kf, const KeyFramePtr& cand, Match& m
   std::vector<PoseObservation> obs;
   std::vector<int> obs_kp;
   std::vector<MapPointPtr> obs_pt;
-  auto add_obs = [&](int i, const MapPointPtr& p) {
+  auto add_obs = [&](int i, const MapPointPtr& p, const Vec3& p_w) {
     PoseObservation o;
-    o.p_w = p->position();
+    o.p_w = p_w;
     o.uv = Eigen::Vector2d(kf->undistorted()[i].x, kf->undistorted()[i].y);
     o.u_right = kf->u_right(i);
     o.inv_sigma2 = kf->inv_sigma2(i);
@@ -376,8 +412,8 @@ bool LoopCloser::verify(const KeyFramePtr& kf, const KeyFramePtr& cand, Match& m
     obs_kp.push_back(i);
     obs_pt.push_back(p);
   };
-  for (int k : best) add_obs(qi[k], cand->map_point(ti[k]));
-  PoseOptimizationResult pr = optimize_pose(best_T * cand->T_cw(), obs, kf->camera());
+  for (int k : best) add_obs(qi[k], in.cand_points[ti[k]], in.cand_positions[ti[k]]);
+  PoseOptimizationResult pr = optimize_pose(best_T * in.cand_T_cw, obs, kf->camera());
   if (!pr.converged || pr.n_inliers < opt_.min_inliers || !pr.T_cw.is_finite()) return false;
 
   // Projection search of the loop's points (candidate and its neighbours).
@@ -386,32 +422,27 @@ bool LoopCloser::verify(const KeyFramePtr& kf, const KeyFramePtr& cand, Match& m
   for (size_t i = 0; i < kf->size(); ++i) usable[i] = kf->is_static(i);
   for (size_t j = 0; j < obs.size(); ++j)
     if (pr.inlier[j]) usable[obs_kp[j]] = 0, have.insert(obs_pt[j].get());
-  std::vector<KeyFrame*> group = cand->best_covisibles(10);
-  group.insert(group.begin(), cand.get());
   m.loop_points.clear();
-  std::set<const MapPoint*> seen;
-  for (KeyFrame* g : group)
-    for (const auto& p : g->map_points())
-      if (good_point(p) && seen.insert(p.get()).second) m.loop_points.push_back(p);
+  for (const MapPointView& p : in.loop_points) m.loop_points.push_back(p.point);
   const int n_levels = static_cast<int>(kf->scales().size());
   const double log_scale = n_levels > 1 ? std::log(kf->scales()[1]) : std::log(1.2);
   std::vector<ProjectionQuery> q;
-  std::vector<MapPointPtr> qp;
-  for (const auto& p : m.loop_points) {
-    if (have.count(p.get())) continue;
-    const Vec3 pc = pr.T_cw * p->position();
+  std::vector<const MapPointView*> qp;
+  for (const MapPointView& p : in.loop_points) {
+    if (have.count(p.point.get()) || p.descriptor.empty()) continue;
+    const Vec3 pc = pr.T_cw * p.p_w;
     if (pc.z() <= 0) continue;
     const Eigen::Vector2d uv = kf->camera().project(pc);
     if (!kf->in_image(static_cast<float>(uv.x()), static_cast<float>(uv.y()))) continue;
     const double dist = pc.norm();
-    if (dist < p->min_distance() || dist > p->max_distance()) continue;
+    if (dist < p.min_distance || dist > p.max_distance) continue;
     ProjectionQuery pq;
     pq.uv = cv::Point2f(static_cast<float>(uv.x()), static_cast<float>(uv.y()));
-    pq.level = p->predict_level(dist, log_scale, n_levels);
-    pq.descriptor = p->descriptor().ptr<uint8_t>();
+    pq.level = p.predict_level(dist, log_scale, n_levels);
+    pq.descriptor = p.descriptor.ptr<uint8_t>();
     pq.radius_scale = 10.0f / 7.0f;
     q.push_back(pq);
-    qp.push_back(p);
+    qp.push_back(&p);
   }
   ProjectionMatchOptions po;
   po.max_distance = kOrbThLow;
@@ -419,7 +450,7 @@ bool LoopCloser::verify(const KeyFramePtr& kf, const KeyFramePtr& cand, Match& m
   const ProjectionMatchResult pm = match_by_projection(
       q, kf->grid(), kf->keypoints(), kf->descriptors(), kf->scales(), po, &usable);
   for (size_t j = 0; j < qp.size(); ++j)
-    if (pm.keypoint[j] >= 0) add_obs(pm.keypoint[j], qp[j]);
+    if (pm.keypoint[j] >= 0) add_obs(pm.keypoint[j], qp[j]->point, qp[j]->p_w);
   pr = optimize_pose(pr.T_cw, obs, kf->camera());
   if (!pr.converged || !pr.T_cw.is_finite()) return false;
   m.points.assign(kf->size(), nullptr);

@@ -109,11 +109,30 @@ void MapPoint::compute_distinctive_descriptor() {
   std::copy(d[best], d[best] + 32, descriptor_.ptr<uint8_t>());
 }
 
-int MapPoint::predict_level(double distance, double log_scale_factor, int n_levels) const {
-  if (distance <= 0 || max_distance_ <= 0) return 0;
+namespace {
+int level_at(float level0_distance, double distance, double log_scale_factor, int n_levels) {
+  if (distance <= 0 || level0_distance <= 0) return 0;
   const int level =
-      static_cast<int>(std::ceil(std::log(max_distance_ / distance) / log_scale_factor));
+      static_cast<int>(std::ceil(std::log(level0_distance / distance) / log_scale_factor));
   return std::clamp(level, 0, n_levels - 1);
+}
+}  // namespace
+
+int MapPoint::predict_level(double distance, double log_scale_factor, int n_levels) const {
+  return level_at(max_distance_, distance, log_scale_factor, n_levels);
+}
+
+MapPointView::MapPointView(const MapPointPtr& p)
+    : point(p),
+      p_w(p->position()),
+      normal(p->normal()),
+      descriptor(p->descriptor()),
+      min_distance(p->min_distance()),
+      max_distance(p->max_distance()),
+      level0_distance(p->level0_distance()) {}
+
+int MapPointView::predict_level(double distance, double log_scale_factor, int n_levels) const {
+  return level_at(level0_distance, distance, log_scale_factor, n_levels);
 }
 
 }  // namespace motionslam

@@ -38,14 +38,15 @@ namespace {
 
 constexpr double kChi2Mono = 5.991, kChi2Stereo = 7.815;
 
-// Whitened squared reprojection error of world point p at keypoint i of kf (optim's measure).
-double reprojection_chi2(const KeyFrame& kf, size_t i, const Vec3& p_w) {
+// Whitened squared reprojection error of world point p at keypoint i of kf at pose T_cw (optim's
+// measure).
+double reprojection_chi2(const KeyFrame& kf, const SE3& T_cw, size_t i, const Vec3& p_w) {
   PoseObservation o;
   o.p_w = p_w;
   o.uv = Eigen::Vector2d(kf.undistorted()[i].x, kf.undistorted()[i].y);
   o.u_right = kf.u_right(i);
   o.inv_sigma2 = kf.inv_sigma2(i);
-  return observation_chi2(kf.T_cw(), o, kf.camera());
+  return observation_chi2(T_cw, o, kf.camera());
 }
 
 double chi2_threshold(const KeyFrame& kf, size_t i) {
@@ -53,7 +54,7 @@ double chi2_threshold(const KeyFrame& kf, size_t i) {
 }
 
 // Linear (DLT) triangulation of normalised image rays x1, x2 (z = 1) under T1, T2 (T_cw).
-bool triangulate(const Vec3& x1, const Vec3& x2, const SE3& T1, const SE3& T2, Vec3& out) {
+bool triangulate_rays(const Vec3& x1, const Vec3& x2, const SE3& T1, const SE3& T2, Vec3& out) {
   const Eigen::Matrix<double, 3, 4> P1 = T1.matrix().topRows<3>(), P2 = T2.matrix().topRows<3>();
   Eigen::Matrix4d A;
   A.row(0) = x1.x() * P1.row(2) - P1.row(0);
@@ -157,22 +158,40 @@ void LocalMapper::run() {
   }
 }
 
+// Every step that reads much of the map copies what it needs under the map's lock, works without
+// it, and takes the lock again only to write its result (re-checking what may have changed), so
+// that tracking never waits for triangulation, fusion or bundle adjustment; the keyframes'
+// features (keypoints, descriptors, depths, static flags) never change and need no lock.
 void LocalMapper::process(const KeyFramePtr& kf) {
   Stopwatch sw;
+  TriangulationJob tri;
   {
     std::lock_guard<std::mutex> lk(map_.mutex());
     process_new_keyframe(kf);
     cull_recent_points(kf);
-    create_new_points(kf);
+    tri = triangulation_job(kf);
+  }
+  const std::vector<NewPoint> fresh = triangulate(tri);
+  {
+    std::lock_guard<std::mutex> lk(map_.mutex());
+    add_new_points(tri, fresh);
   }
   if (queued() == 0) {
+    FusionJob fj;
     {
       std::lock_guard<std::mutex> lk(map_.mutex());
-      fuse_with_neighbours(kf);
+      fj = fusion_job(kf);
+    }
+    const FusionPlan plan = plan_fusion(fj);
+    {
+      std::lock_guard<std::mutex> lk(map_.mutex());
+      apply_fusion(kf, fj, plan);
     }
     if (opt_.local_ba && queued() == 0) local_bundle_adjustment(kf);
-    std::lock_guard<std::mutex> lk(map_.mutex());
-    if (opt_.keyframe_culling) cull_keyframes(kf);
+    if (opt_.keyframe_culling) {
+      std::lock_guard<std::mutex> lk(map_.mutex());
+      cull_keyframes(kf);
+    }
   }
   {
     std::lock_guard<std::mutex> lk(map_.mutex());
@@ -233,50 +252,70 @@ void LocalMapper::cull_recent_points(const KeyFramePtr& kf) {
 // New points from keypoints of kf and of each covisible keyframe that no point explains yet:
 // descriptor matches that satisfy the epipolar constraint, triangulated (or taken from depth
 // when depth gives more parallax), checked for positive depth, reprojection error and scale.
-void LocalMapper::create_new_points(const KeyFramePtr& kf) {
-  const auto neighbours = kf->best_covisibles(opt_.covisible_keyframes);
-  const PinholeRgbd& cam = kf->camera();
-  const Vec3 c1 = kf->center();
-  const auto& scales = kf->scales();
+// triangulation_job() copies the poses and free keypoints under the map's lock, triangulate()
+// works on the copy without it, add_new_points() makes the points under the lock again.
+LocalMapper::TriangulationJob LocalMapper::triangulation_job(const KeyFramePtr& kf) const {
+  const auto free_of = [](const KeyFrame& k) {
+    std::vector<int> f;
+    for (size_t i = 0; i < k.size(); ++i)
+      if (!k.map_point(i) && k.is_static(i)) f.push_back(static_cast<int>(i));
+    return f;
+  };
+  TriangulationJob job;
+  job.first = {kf, kf->T_cw(), free_of(*kf)};
+  for (KeyFrame* n : kf->best_covisibles(opt_.covisible_keyframes))
+    if (!n->is_bad()) job.neighbours.push_back({n->shared_from_this(), n->T_cw(), free_of(*n)});
+  return job;
+}
+
+std::vector<LocalMapper::NewPoint> LocalMapper::triangulate(const TriangulationJob& job) const {
+  const KeyFrame& kf = *job.first.kf;
+  const SE3& T1 = job.first.T_cw;
+  const SE3 T1_wc = T1.inverse();
+  const PinholeRgbd& cam = kf.camera();
+  const Vec3 c1 = T1_wc.translation();
+  const auto& scales = kf.scales();
   const double ratio_factor = 1.5 * (scales.size() > 1 ? scales[1] : 1.2);
-  const Mat3 Kinv = [&] {
-    Mat3 K;
-    K << cam.fx, 0, cam.cx, 0, cam.fy, cam.cy, 0, 0, 1;
-    return Mat3(K.inverse());
-  }();
-  size_t created = 0;
-  for (KeyFrame* kf2 : neighbours) {
-    if (queued() > 0 && created > 0) break;  // keep up with the tracker
-    const Vec3 c2 = kf2->center();
+  Mat3 K;
+  K << cam.fx, 0, cam.cx, 0, cam.fy, cam.cy, 0, 0, 1;
+  const Mat3 Kinv = K.inverse();
+  const auto unproject_world = [&](const KeyFrame& k, const SE3& T_wc, size_t i) {
+    return T_wc * cam.unproject(k.undistorted()[i].x, k.undistorted()[i].y, k.depth(i));
+  };
+  std::vector<NewPoint> out;
+  std::vector<uint8_t> taken1(kf.size(), 0);  // keypoints of kf given a point already
+  for (size_t nb = 0; nb < job.neighbours.size(); ++nb) {
+    if (queued() > 0 && !out.empty()) break;  // keep up with the tracker
+    const KeyFrame& kf2 = *job.neighbours[nb].kf;
+    const SE3& T2 = job.neighbours[nb].T_cw;
+    const SE3 T2_wc = T2.inverse();
+    const Vec3 c2 = T2_wc.translation();
     if ((c2 - c1).norm() < cam.baseline_m()) continue;
     // Fundamental matrix F12 (x1^T F12 x2 = 0) from the relative pose.
-    const SE3 T12 = kf->T_cw() * kf2->T_wc();
+    const SE3 T12 = T1 * T2_wc;
     const Mat3 E = skew(T12.translation()) * T12.rotation_matrix();
-    Mat3 K;
-    K << cam.fx, 0, cam.cx, 0, cam.fy, cam.cy, 0, 0, 1;
-    const Mat3 F = K.transpose().inverse() * E * K.inverse();
+    const Mat3 F = K.transpose().inverse() * E * Kinv;
 
-    std::vector<int> free1, free2;
-    for (size_t i = 0; i < kf->size(); ++i)
-      if (!kf->map_point(i) && kf->is_static(i)) free1.push_back(static_cast<int>(i));
-    for (size_t j = 0; j < kf2->size(); ++j)
-      if (!kf2->map_point(j) && kf2->is_static(j)) free2.push_back(static_cast<int>(j));
+    std::vector<int> free1;
+    for (int i : job.first.free)
+      if (!taken1[i]) free1.push_back(i);
+    const std::vector<int>& free2 = job.neighbours[nb].free;
     // Best epipolar-consistent match of each free keypoint of kf; a kf2 keypoint is taken once.
     std::map<int, std::pair<int, int>> taken2;  // j -> (i, distance)
-    std::vector<int> match1(kf->size(), -1);
+    std::vector<int> match1(kf.size(), -1);
     for (int i : free1) {
-      const uint8_t* d1 = kf->descriptors().ptr<uint8_t>(i);
-      const Vec3 x1(kf->undistorted()[i].x, kf->undistorted()[i].y, 1.0);
+      const uint8_t* d1 = kf.descriptors().ptr<uint8_t>(i);
+      const Vec3 x1(kf.undistorted()[i].x, kf.undistorted()[i].y, 1.0);
       const Eigen::RowVector3d l = x1.transpose() * F;  // line in image 2: l . x2 = 0
       const double ln = l.head<2>().squaredNorm();
       if (ln <= 0) continue;
       int best = kOrbThLow + 1, best_j = -1;
       for (int j : free2) {
-        const int d = OrbExtractor::distance(d1, kf2->descriptors().ptr<uint8_t>(j));
+        const int d = OrbExtractor::distance(d1, kf2.descriptors().ptr<uint8_t>(j));
         if (d >= best) continue;
-        const Vec3 x2(kf2->undistorted()[j].x, kf2->undistorted()[j].y, 1.0);
+        const Vec3 x2(kf2.undistorted()[j].x, kf2.undistorted()[j].y, 1.0);
         const double dist2 = std::pow(l.dot(x2), 2) / ln;
-        const double s = scales[kf2->keypoints()[j].octave];
+        const double s = scales[kf2.keypoints()[j].octave];
         if (dist2 >= 3.84 * s * s) continue;
         best = d, best_j = j;
       }
@@ -293,8 +332,8 @@ void LocalMapper::create_new_points(const KeyFramePtr& kf) {
     std::vector<std::vector<int>> hist(30);
     for (int i : free1)
       if (match1[i] >= 0)
-        hist[rotation_bin(kf->keypoints()[i].angle, kf2->keypoints()[match1[i]].angle, 30)]
-            .push_back(i);
+        hist[rotation_bin(kf.keypoints()[i].angle, kf2.keypoints()[match1[i]].angle, 30)].push_back(
+            i);
     const auto top = dominant_rotation_bins(hist);
     for (int b = 0; b < 30; ++b)
       if (b != top[0] && b != top[1] && b != top[2])
@@ -302,109 +341,77 @@ void LocalMapper::create_new_points(const KeyFramePtr& kf) {
 
     for (int i : free1) {
       const int j = match1[i];
-      if (j < 0 || kf->map_point(i) || kf2->map_point(j)) continue;
-      const cv::Point2f u1 = kf->undistorted()[i], u2 = kf2->undistorted()[j];
+      if (j < 0) continue;
+      const cv::Point2f u1 = kf.undistorted()[i], u2 = kf2.undistorted()[j];
       const Vec3 xn1 = Kinv * Vec3(u1.x, u1.y, 1), xn2 = Kinv * Vec3(u2.x, u2.y, 1);
-      const Vec3 ray1 = kf->T_wc().rotation_matrix() * xn1;
-      const Vec3 ray2 = kf2->T_wc().rotation_matrix() * xn2;
+      const Vec3 ray1 = T1_wc.rotation_matrix() * xn1;
+      const Vec3 ray2 = T2_wc.rotation_matrix() * xn2;
       const double cos_rays = ray1.dot(ray2) / (ray1.norm() * ray2.norm());
-      const bool depth1 = kf->depth(i) > 0, depth2 = kf2->depth(j) > 0;
+      const bool depth1 = kf.depth(i) > 0, depth2 = kf2.depth(j) > 0;
       const double b = cam.baseline_m();
-      const double cos_st1 = depth1 ? std::cos(2 * std::atan2(b / 2, kf->depth(i))) : 2.0;
-      const double cos_st2 = depth2 ? std::cos(2 * std::atan2(b / 2, kf2->depth(j))) : 2.0;
+      const double cos_st1 = depth1 ? std::cos(2 * std::atan2(b / 2, kf.depth(i))) : 2.0;
+      const double cos_st2 = depth2 ? std::cos(2 * std::atan2(b / 2, kf2.depth(j))) : 2.0;
       const double cos_st = std::min(cos_st1, cos_st2);
       Vec3 p;
       if (cos_rays < cos_st && cos_rays > 0 && (depth1 || depth2 || cos_rays < 0.9998)) {
-        if (!triangulate(xn1, xn2, kf->T_cw(), kf2->T_cw(), p)) continue;
+        if (!triangulate_rays(xn1, xn2, T1, T2, p)) continue;
       } else if (depth1 && cos_st1 < cos_st2) {
-        p = kf->unproject_world(i);
+        p = unproject_world(kf, T1_wc, i);
       } else if (depth2 && cos_st2 < cos_st1) {
-        p = kf2->unproject_world(j);
+        p = unproject_world(kf2, T2_wc, j);
       } else {
         continue;
       }
-      if ((kf->T_cw() * p).z() <= 0 || (kf2->T_cw() * p).z() <= 0) continue;
-      if (reprojection_chi2(*kf, i, p) > chi2_threshold(*kf, i)) continue;
-      if (reprojection_chi2(*kf2, j, p) > chi2_threshold(*kf2, j)) continue;
+      if ((T1 * p).z() <= 0 || (T2 * p).z() <= 0) continue;
+      if (reprojection_chi2(kf, T1, i, p) > chi2_threshold(kf, i)) continue;
+      if (reprojection_chi2(kf2, T2, j, p) > chi2_threshold(kf2, j)) continue;
       const double dist1 = (p - c1).norm(), dist2 = (p - c2).norm();
       if (dist1 == 0 || dist2 == 0) continue;
       const double ratio_dist = dist2 / dist1;
       const double ratio_octave =
-          scales[kf->keypoints()[i].octave] / scales[kf2->keypoints()[j].octave];
+          scales[kf.keypoints()[i].octave] / scales[kf2.keypoints()[j].octave];
       if (ratio_dist * ratio_factor < ratio_octave || ratio_dist > ratio_octave * ratio_factor)
         continue;
-      auto mp = std::make_shared<MapPoint>(map_.new_point_id(), p, kf->id(), kf->frame_id());
-      mp->add_observation(kf.get(), i);
-      mp->add_observation(kf2, j);
-      kf->set_map_point(i, mp);
-      kf2->set_map_point(j, mp);
-      mp->compute_distinctive_descriptor();
-      mp->update_normal_and_depth();
-      map_.add_point(mp);
-      recent_.push_back(mp);
-      ++created;
+      out.push_back({nb, i, j, p});
+      taken1[i] = 1;
     }
+  }
+  return out;
+}
+
+void LocalMapper::add_new_points(const TriangulationJob& job, const std::vector<NewPoint>& fresh) {
+  const KeyFramePtr& kf = job.first.kf;
+  size_t created = 0;
+  for (const NewPoint& np : fresh) {
+    KeyFrame* kf2 = job.neighbours[np.neighbour].kf.get();
+    // Tracking and loop closing never give these keyframes points meanwhile; culling may drop one.
+    if (kf->is_bad() || kf2->is_bad() || kf->map_point(np.i) || kf2->map_point(np.j)) continue;
+    auto mp = std::make_shared<MapPoint>(map_.new_point_id(), np.p_w, kf->id(), kf->frame_id());
+    mp->add_observation(kf.get(), np.i);
+    mp->add_observation(kf2, np.j);
+    kf->set_map_point(np.i, mp);
+    kf2->set_map_point(np.j, mp);
+    mp->compute_distinctive_descriptor();
+    mp->update_normal_and_depth();
+    map_.add_point(mp);
+    recent_.push_back(mp);
+    ++created;
   }
   std::lock_guard<std::mutex> lk(stats_mutex_);
   stats_.points_created += created;
 }
 
-// Projects `points` into `target` and merges each with the keypoint it matches there: a point
+// Fusion: the keyframe's points are projected into its neighbours (and their best neighbours),
+// and their points into it; a point is merged with the keypoint it matches there: a point
 // already at that keypoint is fused (the one with fewer observations gives way), otherwise the
-// point gains an observation.
-int LocalMapper::fuse(KeyFrame* target, const std::vector<MapPointPtr>& points) {
-  const PinholeRgbd& cam = target->camera();
-  const auto& scales = target->scales();
-  const int n_levels = static_cast<int>(scales.size());
-  const double log_scale = n_levels > 1 ? std::log(scales[1]) : std::log(1.2);
-  const Vec3 center = target->center();
-  int fused = 0;
-  for (const auto& p : points) {
-    if (!p || p->is_bad() || p->observed_by(target) || p->descriptor().empty()) continue;
-    const Vec3 pc = target->T_cw() * p->position();
-    if (pc.z() <= 0) continue;
-    const Eigen::Vector2d uv = cam.project(pc);
-    if (!target->in_image(static_cast<float>(uv.x()), static_cast<float>(uv.y()))) continue;
-    const double ur = uv.x() - cam.bf / pc.z();
-    const Vec3 po = p->position() - center;
-    const double dist = po.norm();
-    if (dist < p->min_distance() || dist > p->max_distance()) continue;
-    if (po.dot(p->normal()) < 0.5 * dist) continue;
-    const int level = p->predict_level(dist, log_scale, n_levels);
-    const float radius = static_cast<float>(3.0 * scales[level]);
-    int best = kOrbThLow + 1, best_k = -1;
-    for (int k : target->in_area(static_cast<float>(uv.x()), static_cast<float>(uv.y()), radius)) {
-      const int kl = target->keypoints()[k].octave;
-      if (kl < level - 1 || kl > level) continue;
-      const cv::Point2f& ku = target->undistorted()[k];
-      double e2 = (uv.x() - ku.x) * (uv.x() - ku.x) + (uv.y() - ku.y) * (uv.y() - ku.y);
-      if (target->u_right(k) >= 0) e2 += (ur - target->u_right(k)) * (ur - target->u_right(k));
-      if (e2 * target->inv_sigma2(k) > chi2_threshold(*target, k)) continue;
-      const int d = OrbExtractor::distance(p->descriptor().ptr<uint8_t>(),
-                                           target->descriptors().ptr<uint8_t>(k));
-      if (d < best) best = d, best_k = k;
-    }
-    if (best_k < 0 || !target->is_static(best_k)) continue;
-    const MapPointPtr there = target->map_point(best_k);
-    if (there && !there->is_bad()) {
-      if (there.get() == p.get()) continue;
-      if (there->n_observations() > p->n_observations())
-        p->replace_with(there);
-      else
-        there->replace_with(p);
-      ++fused;
-    } else {
-      p->add_observation(target, best_k);
-      target->set_map_point(best_k, p);
-    }
-  }
-  return fused;
-}
-
-void LocalMapper::fuse_with_neighbours(const KeyFramePtr& kf) {
-  std::vector<KeyFrame*> targets;
+// point gains an observation. fusion_job() copies the poses and points under the map's lock,
+// plan_fusion() searches without it, apply_fusion() merges under the lock again (skipping
+// whatever changed meanwhile).
+LocalMapper::FusionJob LocalMapper::fusion_job(const KeyFramePtr& kf) const {
+  FusionJob job;
   const uint64_t tag = kf->id();
   kf->fuse_target_for_kf = tag;
+  std::vector<KeyFrame*> targets;
   for (KeyFrame* n : kf->best_covisibles(opt_.covisible_keyframes)) {
     if (n->is_bad() || n->fuse_target_for_kf == tag) continue;
     n->fuse_target_for_kf = tag;
@@ -417,16 +424,108 @@ void LocalMapper::fuse_with_neighbours(const KeyFramePtr& kf) {
       n2->fuse_target_for_kf = tag;
       targets.push_back(n2);
     }
-  int fused = 0;
-  for (KeyFrame* t : targets) fused += fuse(t, kf->map_points());
-  std::vector<MapPointPtr> candidates;
+  job.kf = kf;
+  job.T_cw = kf->T_cw();
+  for (KeyFrame* t : targets) job.targets.push_back({t->shared_from_this(), t->T_cw(), {}});
+  for (const auto& p : kf->map_points()) {
+    if (!p || p->is_bad() || p->descriptor().empty()) continue;
+    const size_t k = job.own.size();
+    job.own.emplace_back(p);
+    for (FusionJob::Target& t : job.targets)
+      if (!p->observed_by(t.kf.get())) t.own_unseen.push_back(static_cast<int>(k));
+    p->fuse_kf_id = tag;
+  }
   for (KeyFrame* t : targets)
     for (const auto& p : t->map_points())
       if (p && !p->is_bad() && p->fuse_kf_id != tag) {
         p->fuse_kf_id = tag;
-        candidates.push_back(p);
+        if (!p->observed_by(kf.get()) && !p->descriptor().empty()) job.candidates.emplace_back(p);
       }
-  fused += fuse(kf.get(), candidates);
+  return job;
+}
+
+namespace {
+
+// The keypoint of `target` (at pose T_cw) that the point matches in a projection search, or -1:
+// in front, inside the image, within its distance range and seen within 60 deg of its mean
+// viewing direction; keypoints at the predicted level or one finer, within 3 px x the level's
+// scale, that fit the projection (chi-square, with the virtual right coordinate) and are
+// static; the smallest descriptor distance below ORB's strict threshold.
+int fusion_keypoint(const KeyFrame& target, const SE3& T_cw, const MapPointView& v) {
+  const PinholeRgbd& cam = target.camera();
+  const auto& scales = target.scales();
+  const int n_levels = static_cast<int>(scales.size());
+  const double log_scale = n_levels > 1 ? std::log(scales[1]) : std::log(1.2);
+  const Vec3 pc = T_cw * v.p_w;
+  if (pc.z() <= 0) return -1;
+  const Eigen::Vector2d uv = cam.project(pc);
+  if (!target.in_image(static_cast<float>(uv.x()), static_cast<float>(uv.y()))) return -1;
+  const double ur = uv.x() - cam.bf / pc.z();
+  const Vec3 po = v.p_w - T_cw.inverse().translation();
+  const double dist = po.norm();
+  if (dist < v.min_distance || dist > v.max_distance) return -1;
+  if (po.dot(v.normal) < 0.5 * dist) return -1;
+  const int level = v.predict_level(dist, log_scale, n_levels);
+  const float radius = static_cast<float>(3.0 * scales[level]);
+  int best = kOrbThLow + 1, best_k = -1;
+  for (int k : target.in_area(static_cast<float>(uv.x()), static_cast<float>(uv.y()), radius)) {
+    const int kl = target.keypoints()[k].octave;
+    if (kl < level - 1 || kl > level) continue;
+    const cv::Point2f& ku = target.undistorted()[k];
+    double e2 = (uv.x() - ku.x) * (uv.x() - ku.x) + (uv.y() - ku.y) * (uv.y() - ku.y);
+    if (target.u_right(k) >= 0) e2 += (ur - target.u_right(k)) * (ur - target.u_right(k));
+    if (e2 * target.inv_sigma2(k) > chi2_threshold(target, k)) continue;
+    const int d =
+        OrbExtractor::distance(v.descriptor.ptr<uint8_t>(), target.descriptors().ptr<uint8_t>(k));
+    if (d < best) best = d, best_k = k;
+  }
+  if (best_k < 0 || !target.is_static(best_k)) return -1;
+  return best_k;
+}
+
+}  // namespace
+
+LocalMapper::FusionPlan LocalMapper::plan_fusion(const FusionJob& job) const {
+  FusionPlan plan;
+  plan.into_targets.resize(job.targets.size());
+  for (size_t t = 0; t < job.targets.size(); ++t) {
+    const FusionJob::Target& tg = job.targets[t];
+    for (int k : tg.own_unseen) {
+      const int kp = fusion_keypoint(*tg.kf, tg.T_cw, job.own[k]);
+      if (kp >= 0) plan.into_targets[t].push_back({k, kp});
+    }
+  }
+  for (size_t c = 0; c < job.candidates.size(); ++c) {
+    const int kp = fusion_keypoint(*job.kf, job.T_cw, job.candidates[c]);
+    if (kp >= 0) plan.into_kf.push_back({static_cast<int>(c), kp});
+  }
+  return plan;
+}
+
+// Merges point p into keypoint k of target (see fusion_job()); returns whether a point was fused.
+bool LocalMapper::merge(KeyFrame* target, const MapPointPtr& p, int k) {
+  if (!p || p->is_bad() || target->is_bad() || p->observed_by(target)) return false;
+  const MapPointPtr there = target->map_point(k);
+  if (there && !there->is_bad()) {
+    if (there.get() == p.get()) return false;
+    if (there->n_observations() > p->n_observations())
+      p->replace_with(there);
+    else
+      there->replace_with(p);
+    return true;
+  }
+  p->add_observation(target, k);
+  target->set_map_point(k, p);
+  return false;
+}
+
+void LocalMapper::apply_fusion(const KeyFramePtr& kf, const FusionJob& job,
+                               const FusionPlan& plan) {
+  int fused = 0;
+  for (size_t t = 0; t < job.targets.size(); ++t)
+    for (const auto& [k, kp] : plan.into_targets[t])
+      fused += merge(job.targets[t].kf.get(), job.own[k].point, kp);
+  for (const auto& [c, kp] : plan.into_kf) fused += merge(kf.get(), job.candidates[c].point, kp);
   for (const auto& p : kf->map_points())
     if (p && !p->is_bad()) {
       p->compute_distinctive_descriptor();

@@ -134,6 +134,17 @@ class LoopCloser {
   bool verify(const KeyFramePtr& kf, const KeyFramePtr& cand, Match& m) const;
 
  private:
+  // What verification reads of the map, copied under its mutex (verify_input()) so that the
+  // verification itself (verify(VerifyInput)) runs without it.
+  struct VerifyInput {
+    KeyFramePtr kf, cand;
+    SE3 kf_T_cw, cand_T_cw;
+    std::vector<MapPointPtr> kf_points, cand_points;  // per keypoint: good point or null
+    std::vector<Vec3> kf_positions, cand_positions;   // their positions (world)
+    std::vector<MapPointView> loop_points;            // the candidate's and its neighbours'
+  };
+  VerifyInput verify_input(const KeyFramePtr& kf, const KeyFramePtr& cand) const;
+  bool verify(const VerifyInput& in, Match& m) const;
   void process(const KeyFramePtr& kf);
   std::vector<KeyFramePtr> detect(const KeyFramePtr& kf, const BowVector& bow);
   void correct(const KeyFramePtr& kf, Match& m);

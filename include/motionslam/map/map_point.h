@@ -62,6 +62,9 @@ class MapPoint {
   /// Distance range (m) over which the point can be matched: [min, max].
   float min_distance() const { return 0.8f * min_distance_; }
   float max_distance() const { return 1.2f * max_distance_; }
+  /// Distance (m) at which the point appears at pyramid level 0 (where it was first seen, times
+  /// that level's scale); predict_level() counts levels from it.
+  float level0_distance() const { return max_distance_; }
   /// Pyramid level at which the point appears at `distance` (m), clamped to [0, n_levels).
   int predict_level(double distance, double log_scale_factor, int n_levels) const;
 
@@ -102,5 +105,20 @@ class MapPoint {
 };
 
 using MapPointPtr = std::shared_ptr<MapPoint>;
+
+/// A copy of what a projection search reads of a map point, taken while the map's mutex is
+/// held, so that the search itself can run without it (descriptor bytes are never written in
+/// place: a new descriptor is a new matrix, so the copy's stays valid).
+struct MapPointView {
+  MapPointPtr point;
+  Vec3 p_w = Vec3::Zero();                   ///< world frame, metres
+  Vec3 normal = Vec3::Zero();                ///< mean viewing direction (world)
+  cv::Mat descriptor;                        ///< 1x32 CV_8U (empty: none yet)
+  float min_distance = 0, max_distance = 0;  ///< as MapPoint::min_distance(), max_distance()
+  float level0_distance = 0;                 ///< distance at which it appears at level 0 (m)
+  explicit MapPointView(const MapPointPtr& p);
+  /// As MapPoint::predict_level().
+  int predict_level(double distance, double log_scale_factor, int n_levels) const;
+};
 
 }  // namespace motionslam

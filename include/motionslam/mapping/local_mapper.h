@@ -74,13 +74,49 @@ class LocalMapper {
   TimingStats timings() const;
 
  private:
+  // Triangulation and fusion read a copy of the map taken under its mutex and work without it.
+  struct TriangulationJob {
+    struct Side {
+      KeyFramePtr kf;
+      SE3 T_cw;
+      std::vector<int> free;  // static keypoints without a map point
+    };
+    Side first;                    // the new keyframe
+    std::vector<Side> neighbours;  // its best covisible keyframes
+  };
+  struct NewPoint {
+    size_t neighbour;  // index in TriangulationJob::neighbours
+    int i, j;          // keypoints in the keyframe and the neighbour
+    Vec3 p_w;
+  };
+  struct FusionJob {
+    struct Target {
+      KeyFramePtr kf;
+      SE3 T_cw;
+      std::vector<int> own_unseen;  // FusionJob::own entries it does not observe
+    };
+    KeyFramePtr kf;
+    SE3 T_cw;
+    std::vector<Target> targets;           // neighbours, then their best neighbours
+    std::vector<MapPointView> own;         // the keyframe's points
+    std::vector<MapPointView> candidates;  // the targets' points the keyframe does not observe
+  };
+  struct FusionPlan {
+    std::vector<std::vector<std::pair<int, int>>> into_targets;  // per target: (own, keypoint)
+    std::vector<std::pair<int, int>> into_kf;                    // (candidate, keypoint)
+  };
+
   void process(const KeyFramePtr& kf);
   void run();
   void process_new_keyframe(const KeyFramePtr& kf);
   void cull_recent_points(const KeyFramePtr& kf);
-  void create_new_points(const KeyFramePtr& kf);
-  void fuse_with_neighbours(const KeyFramePtr& kf);
-  int fuse(KeyFrame* target, const std::vector<MapPointPtr>& points);
+  TriangulationJob triangulation_job(const KeyFramePtr& kf) const;
+  std::vector<NewPoint> triangulate(const TriangulationJob& job) const;
+  void add_new_points(const TriangulationJob& job, const std::vector<NewPoint>& fresh);
+  FusionJob fusion_job(const KeyFramePtr& kf) const;
+  FusionPlan plan_fusion(const FusionJob& job) const;
+  void apply_fusion(const KeyFramePtr& kf, const FusionJob& job, const FusionPlan& plan);
+  static bool merge(KeyFrame* target, const MapPointPtr& p, int keypoint);
   void local_bundle_adjustment(const KeyFramePtr& kf);
   void cull_keyframes(const KeyFramePtr& kf);
 
