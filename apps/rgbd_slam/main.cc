@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 
@@ -27,6 +28,12 @@ using namespace motionslam;
 namespace fs = std::filesystem;
 
 namespace {
+
+bool looks_like_number(const std::string& s) {
+  char* end = nullptr;
+  std::strtod(s.c_str(), &end);
+  return !s.empty() && end == s.c_str() + s.size();
+}
 
 // One status line: a bar on a terminal (rewritten in place), plain lines otherwise.
 class Progress {
@@ -73,6 +80,11 @@ int main(int argc, char** argv) {
     args.option("max-frames", "N", "track at most N frames (0: all)", "0");
     args.flag("deterministic", "same as --set System.Deterministic=1");
     args.flag("bench", "also time OpenCV's ORB on every frame (reference_orb in timings.json)");
+    args.option("realtime", "FACTOR",
+                "feed the frames as a camera would, at their timestamps / FACTOR (FACTOR may be "
+                "left out: 1); frames that a newer one superseded before tracking was ready are "
+                "dropped and counted (0: every frame, flat out)",
+                "0");
     args.repeated("set", "KEY=VALUE", "override a setting (repeatable)");
     args.flag("quiet", "no progress output");
     args.option("viz", "DIR",
@@ -83,7 +95,15 @@ int main(int argc, char** argv) {
     args.option("save-map", "FILE", "write the final map to FILE (binary map file)");
     args.option("load-map", "FILE", "start from the map in FILE (tracking relocalises in it)");
     args.flag("localize-only", "with --load-map: track against the map without changing it");
-    if (!args.parse(argc, argv)) return 0;
+    // --realtime takes an optional factor: without a number after it, 1.
+    std::vector<std::string> argv_s(argv, argv + argc);
+    for (size_t k = 0; k < argv_s.size(); ++k)
+      if (argv_s[k] == "--realtime" &&
+          (k + 1 == argv_s.size() || !looks_like_number(argv_s[k + 1])))
+        argv_s.insert(argv_s.begin() + static_cast<std::ptrdiff_t>(k + 1), "1");
+    std::vector<char*> argv_p;
+    for (std::string& a : argv_s) argv_p.push_back(a.data());
+    if (!args.parse(static_cast<int>(argv_p.size()), argv_p.data())) return 0;
 
     Settings settings = Settings::load(args.require("settings"));
     for (const auto& kv : args.get_all("set")) settings.set_assignment(kv);
@@ -114,6 +134,7 @@ int main(int argc, char** argv) {
     SequenceRunOptions ro;
     ro.max_frames = max_frames;
     ro.bench = args.has("bench");
+    ro.realtime = args.get_double("realtime", 0, 1e6);
     std::string mobile_csv = mobile_objects_csv_header();
     const std::string viz_dir = args.has("viz") ? args.get("viz") : "";
     const size_t viz_every = static_cast<size_t>(args.get_int("viz-every", 1, 1LL << 40));
@@ -185,6 +206,13 @@ int main(int argc, char** argv) {
       std::printf(", reference ORB %.2f ms (tracking / reference %.2f)", rep.reference_orb.median(),
                   rep.tracking.median() / rep.reference_orb.median());
     std::printf("; peak RSS %.0f MB\n", rep.peak_rss_mb);
+    if (rep.realtime > 0)
+      std::printf(
+          "realtime x%s: %zu frames dropped (a newer one had arrived), arrival to tracking "
+          "median %.2f ms, max %.2f ms\n",
+          format_number(rep.realtime).c_str(), rep.dropped,
+          rep.arrival_delay.count() ? rep.arrival_delay.median() : 0.0,
+          rep.arrival_delay.count() ? rep.arrival_delay.max() : 0.0);
     std::printf("loops closed %zu", loops.loops.size());
     for (const LoopEvent& e : loops.loops) {
       std::printf(" [frame %llu with frame %llu, moved %.3f m",

@@ -3,6 +3,10 @@
 
 #include <sys/resource.h>
 
+#include <chrono>
+#include <cmath>
+#include <thread>
+
 #include <opencv2/features2d.hpp>
 #include <opencv2/imgproc.hpp>
 #include <sstream>
@@ -30,9 +34,29 @@ SequenceRunReport run_sequence(System& slam, const TumSequence& seq,
                               s.get_int("ORBextractor.nLevels"), 31, 0, 2, cv::ORB::HARRIS_SCORE,
                               31, s.get_int("ORBextractor.iniThFAST"));
   }
+  if (!(opt.realtime >= 0) || !std::isfinite(opt.realtime))
+    throw Error("run_sequence: the realtime factor must be a finite number >= 0");
+  rep.realtime = opt.realtime;
   Stopwatch wall;
+  // Realtime: frame i arrives at (t_rgb(i) - t_rgb(0)) / factor seconds into the run.
+  const auto arrival_ms = [&](size_t i) {
+    return (seq.entry(i).t_rgb - seq.entry(0).t_rgb) * 1000.0 / opt.realtime;
+  };
   bool started = false;
   for (size_t i = 0; i < n; ++i) {
+    if (opt.realtime > 0) {
+      // The newest frame that has arrived; the ones before it are gone, as from a camera.
+      double now = wall.elapsed_ms();
+      size_t newest = i;
+      while (newest + 1 < n && arrival_ms(newest + 1) <= now) ++newest;
+      rep.dropped += newest - i;
+      i = newest;
+      if (arrival_ms(i) > now) {
+        std::this_thread::sleep_for(std::chrono::duration<double, std::milli>(arrival_ms(i) - now));
+        now = wall.elapsed_ms();
+      }
+      rep.arrival_delay.add(std::max(0.0, now - arrival_ms(i)));
+    }
     RgbdImage img;
     Stopwatch io;
     try {
@@ -49,6 +73,7 @@ SequenceRunReport run_sequence(System& slam, const TumSequence& seq,
     if (r.timings.initial_pose_ms > 0) rep.initial_pose.add(r.timings.initial_pose_ms);
     if (r.timings.local_map_ms > 0) rep.local_map_tracking.add(r.timings.local_map_ms);
     if (r.timings.keyframe_ms > 0) rep.keyframe.add(r.timings.keyframe_ms);
+    rep.map_wait.add(r.timings.map_wait_ms);
     if (r.timings.mapping_ms > 0) rep.mapping.add(r.timings.mapping_ms);
     if (r.timings.mobile_ms > 0) rep.mobile.add(r.timings.mobile_ms);
     if (r.timings.filter_ms > 0) {
@@ -103,6 +128,7 @@ std::string timings_json(const SequenceRunReport& r) {
   o << "{\n  \"unit\": \"ms\",\n  \"frames\": " << r.frames << ",\n  \"tracked\": " << r.tracked
     << ",\n  \"lost\": " << r.lost << ",\n  \"relocalizations\": " << r.relocalizations
     << ",\n  \"keyframes_inserted\": " << r.keyframes_inserted
+    << ",\n  \"realtime\": " << format_number(r.realtime) << ",\n  \"dropped\": " << r.dropped
     << ",\n  \"wall_s\": " << format_number(r.wall_s)
     << ",\n  \"peak_rss_mb\": " << format_number(r.peak_rss_mb) << ",\n";
   if (r.reference_orb.count() > 0 && r.reference_orb.median() > 0)
@@ -130,6 +156,7 @@ std::string timings_json(const SequenceRunReport& r) {
   stage(o, "local_map_tracking", r.local_map_tracking, true);
   stage(o, "keyframe", r.keyframe, true);
   stage(o, "mapping", r.mapping, true);
+  stage(o, "map_wait", r.map_wait, true);
   if (r.reference_orb.count() > 0) stage(o, "reference_orb", r.reference_orb, true);
   if (r.filter.count() > 0) {
     stage(o, "filter", r.filter, true);
@@ -138,6 +165,7 @@ std::string timings_json(const SequenceRunReport& r) {
   }
   if (r.mobile.count() > 0) stage(o, "mobile", r.mobile, true);
   if (r.planes.count() > 0) stage(o, "planes", r.planes, true);
+  if (r.arrival_delay.count() > 0) stage(o, "arrival_delay", r.arrival_delay, true);
   stage(o, "image_io", r.image_io, false);
   o << "  }\n}\n";
   return o.str();

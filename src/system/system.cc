@@ -307,7 +307,9 @@ TrackResult System::track_frame(const cv::Mat& bgr, double timestamp, const Dept
   }
   TrackOutput out;
   {
+    Stopwatch wait;
     std::lock_guard<std::mutex> lk(d.map.mutex());
+    res.timings.map_wait_ms = wait.elapsed_ms();
     MapperStatus ms;
     ms.idle = d.mapper.idle();
     ms.queued = d.mapper.queued();

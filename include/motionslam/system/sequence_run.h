@@ -19,6 +19,12 @@ struct SequenceRunOptions {
   /// Also time cv::ORB::detectAndCompute with the same nFeatures, levels and scale factor on
   /// the same grey frame (reference_orb), outside the tracking time.
   bool bench = false;
+  /// > 0: the frames arrive as from a camera, at their colour timestamps divided by this factor
+  /// (1: real time, 2: twice as fast), the first one when the run starts. The run tracks the
+  /// newest frame that has arrived when it is ready for one; frames superseded before that are
+  /// dropped (SequenceRunReport::dropped), and it sleeps while no new frame has arrived (the
+  /// mapping thread gets that time, as on a robot). 0: every frame, as fast as possible.
+  double realtime = 0;
   /// Called after every frame (frame index, total, result).
   std::function<void(size_t, size_t, const TrackResult&)> on_frame;
 };
@@ -26,8 +32,16 @@ struct SequenceRunOptions {
 struct SequenceRunReport {
   size_t frames = 0, tracked = 0, lost = 0, relocalizations = 0, keyframes_inserted = 0;
   size_t first_lost = SIZE_MAX;  ///< index of the first frame without a pose after the start
+  /// Realtime runs: frames dropped because a newer one had arrived before tracking was ready
+  /// (not tracked, no pose), and per tracked frame the time from its arrival to the start of its
+  /// tracking (ms; reading the images included).
+  size_t dropped = 0;
+  TimingStats arrival_delay;
+  double realtime = 0;  ///< the factor the run used (0: flat out)
   TimingStats orb_extraction, tracking, initial_pose, local_map_tracking, keyframe, mapping,
       reference_orb, image_io;
+  /// Per frame: how long tracking waited for the map held by local mapping or loop closing.
+  TimingStats map_wait;
   TimingStats mobile;  ///< mobile-object tracker (frames it ran on)
   /// Plane segmentation of the map, one sample per segmentation (Planes.*; either mode).
   TimingStats planes;

@@ -48,7 +48,10 @@ struct TrackTimings {
   double initial_pose_ms = 0;    ///< motion model or fallbacks (part of tracking_ms)
   double local_map_ms = 0;       ///< local-map tracking (part of tracking_ms)
   double keyframe_ms = 0;        ///< keyframe decision and creation (part of tracking_ms)
-  double mapping_ms = 0;         ///< local mapping done on the calling thread (deterministic mode)
+  /// Waiting for the map (local mapping or loop closing holding it) before tracking could start
+  /// on it (part of tracking_ms); 0 in deterministic mode, where nothing else holds it.
+  double map_wait_ms = 0;
+  double mapping_ms = 0;  ///< local mapping done on the calling thread (deterministic mode)
   /// Keypoint filters (Filters.Type), parts of tracking_ms: the filters alone (filter_ms), the
   /// detector and segmenter (inference_ms, wall time; networks or files), dense flow (flow_ms).
   double filter_ms = 0, inference_ms = 0, flow_ms = 0;
