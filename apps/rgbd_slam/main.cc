@@ -185,6 +185,7 @@ int main(int argc, char** argv) {
     slam.save_map_ply((out / "map.ply").string());
     write_text_atomically((out / "timings.json").string(), timings_json(rep));
     write_text_atomically((out / "mobile_objects.csv").string(), mobile_csv);
+    write_text_atomically((out / "mapping.csv").string(), mapping_csv(slam.mapping_steps()));
     const LoopStats loops = slam.loop_stats();
     write_text_atomically((out / "loops.json").string(), loops_json(loops));
     if (args.has("save-map")) slam.save_map(args.get("save-map"));

@@ -18,6 +18,11 @@ std::vector<KeySpec> schema_part_tracking() {
              "keyframes in the local map that each frame is tracked against"),
       number("Tracking.MaxFramesBetweenKeyFrames", K::Int, "0", 0, 100000,
              "a keyframe at least this often when tracking is weak (frames; 0: Camera.fps)"),
+      number("Tracking.RefRatio", K::Real, "0.75", 0.1, 1.0,
+             "a keyframe when the frame tracks fewer than this x the reference keyframe's "
+             "points while local mapping is busy (ORB-SLAM's RGB-D ratio)"),
+      number("Tracking.RefRatioIdle", K::Real, "0.9", 0.1, 1.0,
+             "the same while local mapping is idle (the keyframe costs no waiting mapping work)"),
       number("Tracking.ClosePointsPerKeyFrame", K::Int, "100", 0, 100000,
              "new map points from depth a keyframe creates at least (nearest first)"),
       number("Tracking.VisualOdometryPoints", K::Int, "100", 0, 100000,
@@ -40,6 +45,13 @@ std::vector<KeySpec> schema_part_tracking() {
              "1: cull keyframes whose points others see (the 90 % rule)"),
       number("Mapping.RedundantRatio", K::Real, "0.9", 0.1, 1.0,
              "fraction of a keyframe's points seen by 3 others that makes it redundant"),
+      number("Mapping.ModelledTime", K::Bool, "1", 0, 1,
+             "deterministic runs: each keyframe's mapping takes the frame time the cost model "
+             "gives it, as with a mapping thread at the sequence's frame rate (0: mapped at once, "
+             "the mapper always idle)"),
+      number("Mapping.ModelSpeed", K::Real, "1", 0.01, 100,
+             "speed of this machine against the cost model's reference machine (2: mapping "
+             "takes half the modelled time)"),
   };
 }
 

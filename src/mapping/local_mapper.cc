@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <memory>
 
 #include <pthread.h>
 
@@ -23,6 +24,7 @@ LocalMapperOptions LocalMapperOptions::from_settings(const Settings& s) {
   o.local_ba = s.get_bool("Mapping.LocalBundleAdjustment");
   o.keyframe_culling = s.get_bool("Mapping.KeyFrameCulling");
   o.redundant_ratio = s.get_real("Mapping.RedundantRatio");
+  o.cost.speed = s.get_real("Mapping.ModelSpeed");
   o.validate();
   return o;
 }
@@ -32,6 +34,14 @@ void LocalMapperOptions::validate() const {
   if (!(redundant_ratio > 0 && redundant_ratio <= 1))
     throw Error("Mapping.RedundantRatio must be in (0, 1]");
   ba.validate();
+  cost.validate();
+}
+
+void MappingCostModel::validate() const {
+  if (!(speed > 0) || !std::isfinite(speed)) throw Error("Mapping.ModelSpeed must be > 0");
+  if (!(base_ms >= 0 && triangulation_ns_per_pair >= 0 && fusion_us_per_point >= 0 &&
+        ba_us_per_observation >= 0))
+    throw Error("mapping cost model: every price must be >= 0");
 }
 
 namespace {
@@ -79,6 +89,11 @@ LocalMapper::~LocalMapper() {
 }
 
 void LocalMapper::insert(const KeyFramePtr& kf) {
+  if (modelled_) {
+    arrivals_.push_back({kf, kf->timestamp()});
+    idle_ = false;
+    return;
+  }
   {
     std::lock_guard<std::mutex> lk(queue_mutex_);
     queue_.push_back(kf);
@@ -88,7 +103,14 @@ void LocalMapper::insert(const KeyFramePtr& kf) {
   queue_cv_.notify_one();
 }
 
+void LocalMapper::use_modelled_clock() {
+  if (worker_.joinable())
+    throw Error("local mapping: the modelled clock is for runs without a thread");
+  modelled_ = true;
+}
+
 size_t LocalMapper::queued() const {
+  if (modelled_) return arrivals_.size();
   std::lock_guard<std::mutex> lk(queue_mutex_);
   return queue_.size();
 }
@@ -103,7 +125,33 @@ TimingStats LocalMapper::timings() const {
   return timings_;
 }
 
+std::vector<MappingStep> LocalMapper::steps() const {
+  std::lock_guard<std::mutex> lk(stats_mutex_);
+  return steps_;
+}
+
 void LocalMapper::process_all() {
+  if (modelled_) {
+    // Now, whatever the clock: the one under way as its arrivals so far decide, then the rest.
+    for (;;) {
+      if (!current_) {
+        if (arrivals_.empty()) break;
+        const double start = std::max(free_at_s_, arrivals_.front().second);
+        KeyFramePtr kf = arrivals_.front().first;
+        const double arrival = arrivals_.front().second;
+        arrivals_.pop_front();
+        current_ = std::make_unique<Job>(begin(kf));
+        current_->step.arrival_s = arrival;
+        current_->step.start_s = start;
+      }
+      const Schedule sch = schedule(*current_);
+      finish(*current_, &sch);
+      free_at_s_ = sch.end_s;
+      current_.reset();
+    }
+    idle_ = true;
+    return;
+  }
   for (;;) {
     KeyFramePtr kf;
     {
@@ -163,20 +211,92 @@ void LocalMapper::run() {
 // that tracking never waits for triangulation, fusion or bundle adjustment; the keyframes'
 // features (keypoints, descriptors, depths, static flags) never change and need no lock.
 void LocalMapper::process(const KeyFramePtr& kf) {
+  Job job = begin(kf);
+  finish(job, nullptr);
+}
+
+LocalMapper::Job LocalMapper::begin(const KeyFramePtr& kf) {
+  Job job;
+  job.kf = kf;
+  job.step.kf_id = kf->id();
+  job.step.frame_id = kf->frame_id();
+  std::lock_guard<std::mutex> lk(map_.mutex());
+  process_new_keyframe(kf);
+  cull_recent_points(kf);
+  job.tri = triangulation_job(kf);
+  MappingWork& w = job.step.work;
+  for (const auto& n : job.tri.neighbours)
+    w.triangulation_pairs += job.tri.first.free.size() * n.free.size();
+  w.fusion_points = count_fusion_points(kf);
+  w.ba_observations = opt_.local_ba ? count_ba_observations(kf) : 0;
+  job.step.neighbours = job.tri.neighbours.size();
+  const MappingCostModel& c = opt_.cost;
+  job.base_ms = c.base_ms / c.speed;
+  job.tri_ms =
+      1e-6 * c.triangulation_ns_per_pair * static_cast<double>(w.triangulation_pairs) / c.speed;
+  job.fuse_ms = 1e-3 * c.fusion_us_per_point * static_cast<double>(w.fusion_points) / c.speed;
+  job.ba_ms = 1e-3 * c.ba_us_per_observation * static_cast<double>(w.ba_observations) / c.speed;
+  return job;
+}
+
+// Modelled clock: whether the next keyframe has arrived by frame time t.
+bool LocalMapper::arrived_by(double t) const {
+  return !arrivals_.empty() && arrivals_.front().second <= t;
+}
+
+// Modelled clock: what a threaded mapper would do with this keyframe given the arrivals known so
+// far, and when it would be done. It checks for a waiting keyframe before each neighbour of the
+// triangulation (stopping once it has points), before fusion and before BA (skipping them), and
+// its BA stops after the iteration in which one arrives.
+LocalMapper::Schedule LocalMapper::schedule(const Job& job) const {
+  Schedule sch;
+  const double ms = 1e-3;
+  double t = job.step.start_s + job.base_ms * ms;
+  const size_t n = job.tri.neighbours.size();
+  sch.neighbours = n;
+  for (size_t k = 1; k < n; ++k)
+    if (arrived_by(t + job.tri_ms * ms * static_cast<double>(k) / static_cast<double>(n))) {
+      sch.neighbours = k;
+      break;
+    }
+  t += n > 0 ? job.tri_ms * ms * static_cast<double>(sch.neighbours) / static_cast<double>(n) : 0;
+  sch.end_s = t;
+  if (arrived_by(t)) return sch;
+  sch.fuse = true;
+  t += job.fuse_ms * ms;
+  sch.end_s = t;
+  if (!opt_.local_ba || arrived_by(t) || job.step.work.ba_observations == 0) return sch;
+  sch.ba = true;
+  const int iterations = opt_.ba.robust_iterations + opt_.ba.refine_iterations;
+  const double per_iteration = job.ba_ms * ms / iterations;
+  for (int k = 1; k < iterations; ++k)
+    if (arrived_by(t + per_iteration * k)) {
+      sch.ba_iterations = k;
+      break;
+    }
+  sch.end_s = t + per_iteration * (sch.ba_iterations < 0 ? iterations : sch.ba_iterations);
+  return sch;
+}
+
+void LocalMapper::finish(Job& job, const Schedule* modelled) {
+  Stopwatch total;
+  const KeyFramePtr& kf = job.kf;
+  MappingStep& st = job.step;
+  // Threaded (and in-order) runs ask the queue; the modelled clock its schedule.
+  const auto waiting = [&] { return queued() > 0; };
   Stopwatch sw;
-  TriangulationJob tri;
+  const std::vector<NewPoint> fresh = triangulate(job.tri, [&](size_t done, bool found) {
+    return modelled ? done < modelled->neighbours : !(waiting() && found);
+  });
   {
     std::lock_guard<std::mutex> lk(map_.mutex());
-    process_new_keyframe(kf);
-    cull_recent_points(kf);
-    tri = triangulation_job(kf);
+    add_new_points(job.tri, fresh);
   }
-  const std::vector<NewPoint> fresh = triangulate(tri);
-  {
-    std::lock_guard<std::mutex> lk(map_.mutex());
-    add_new_points(tri, fresh);
-  }
-  if (queued() == 0) {
+  st.triangulation_ms = sw.elapsed_ms();
+  st.neighbours_triangulated = modelled ? modelled->neighbours : st.neighbours;
+  if (modelled ? modelled->fuse : !waiting()) {
+    st.fused = true;
+    sw.restart();
     FusionJob fj;
     {
       std::lock_guard<std::mutex> lk(map_.mutex());
@@ -187,7 +307,14 @@ void LocalMapper::process(const KeyFramePtr& kf) {
       std::lock_guard<std::mutex> lk(map_.mutex());
       apply_fusion(kf, fj, plan);
     }
-    if (opt_.local_ba && queued() == 0) local_bundle_adjustment(kf);
+    st.fusion_ms = sw.elapsed_ms();
+    if (modelled ? modelled->ba : opt_.local_ba && !waiting()) {
+      sw.restart();
+      st.ba_iterations =
+          local_bundle_adjustment(kf, modelled ? modelled->ba_iterations : -1, &st.ba_aborted);
+      st.adjusted = st.ba_iterations > 0;
+      st.ba_ms = sw.elapsed_ms();
+    }
     if (opt_.keyframe_culling) {
       std::lock_guard<std::mutex> lk(map_.mutex());
       cull_keyframes(kf);
@@ -197,12 +324,51 @@ void LocalMapper::process(const KeyFramePtr& kf) {
     std::lock_guard<std::mutex> lk(map_.mutex());
     map_.purge_bad_points();
   }
+  st.total_ms = total.elapsed_ms();
+  if (modelled) {
+    // The priced steps, not the measured ones.
+    const double n = static_cast<double>(std::max<size_t>(st.neighbours, 1));
+    st.triangulation_ms = job.tri_ms * static_cast<double>(modelled->neighbours) / n;
+    st.fusion_ms = modelled->fuse ? job.fuse_ms : 0;
+    st.ba_ms = 0;
+    if (modelled->ba) {
+      const int iterations = opt_.ba.robust_iterations + opt_.ba.refine_iterations;
+      st.ba_ms = job.ba_ms *
+                 (modelled->ba_iterations < 0 ? 1.0 : double(modelled->ba_iterations) / iterations);
+    }
+    st.total_ms = 1e3 * (modelled->end_s - st.start_s);
+    st.end_s = modelled->end_s;
+  }
   {
     std::lock_guard<std::mutex> lk(stats_mutex_);
     ++stats_.keyframes;
-    timings_.add(sw.elapsed_ms());
+    timings_.add(st.total_ms);
+    steps_.push_back(st);
   }
   if (on_processed_) on_processed_(kf);
+}
+
+void LocalMapper::advance(double t) {
+  if (!modelled_) return;
+  for (;;) {
+    if (!current_) {
+      if (arrivals_.empty()) break;
+      const double start = std::max(free_at_s_, arrivals_.front().second);
+      if (start > t) break;
+      KeyFramePtr kf = arrivals_.front().first;
+      const double arrival = arrivals_.front().second;
+      arrivals_.pop_front();
+      current_ = std::make_unique<Job>(begin(kf));
+      current_->step.arrival_s = arrival;
+      current_->step.start_s = start;
+    }
+    const Schedule sch = schedule(*current_);
+    if (sch.end_s > t) break;  // still working at t
+    finish(*current_, &sch);
+    free_at_s_ = sch.end_s;
+    current_.reset();
+  }
+  idle_ = !current_ && arrivals_.empty() && free_at_s_ <= t;
 }
 
 // The tracker handed over the keyframe with its matches: they become observations (points it
@@ -268,7 +434,8 @@ LocalMapper::TriangulationJob LocalMapper::triangulation_job(const KeyFramePtr& 
   return job;
 }
 
-std::vector<LocalMapper::NewPoint> LocalMapper::triangulate(const TriangulationJob& job) const {
+std::vector<LocalMapper::NewPoint> LocalMapper::triangulate(
+    const TriangulationJob& job, const std::function<bool(size_t, bool)>& more) const {
   const KeyFrame& kf = *job.first.kf;
   const SE3& T1 = job.first.T_cw;
   const SE3 T1_wc = T1.inverse();
@@ -285,7 +452,7 @@ std::vector<LocalMapper::NewPoint> LocalMapper::triangulate(const TriangulationJ
   std::vector<NewPoint> out;
   std::vector<uint8_t> taken1(kf.size(), 0);  // keypoints of kf given a point already
   for (size_t nb = 0; nb < job.neighbours.size(); ++nb) {
-    if (queued() > 0 && !out.empty()) break;  // keep up with the tracker
+    if (!more(nb, !out.empty())) break;  // keep up with the tracker
     const KeyFrame& kf2 = *job.neighbours[nb].kf;
     const SE3& T2 = job.neighbours[nb].T_cw;
     const SE3 T2_wc = T2.inverse();
@@ -407,23 +574,54 @@ void LocalMapper::add_new_points(const TriangulationJob& job, const std::vector<
 // point gains an observation. fusion_job() copies the poses and points under the map's lock,
 // plan_fusion() searches without it, apply_fusion() merges under the lock again (skipping
 // whatever changed meanwhile).
+// The keyframes fusion works with: its best covisible keyframes, then theirs (five each).
+std::vector<KeyFrame*> LocalMapper::fusion_targets(const KeyFramePtr& kf) const {
+  std::vector<KeyFrame*> targets;
+  const auto add = [&](KeyFrame* k) {
+    if (k->is_bad() || k == kf.get() ||
+        std::find(targets.begin(), targets.end(), k) != targets.end())
+      return;
+    targets.push_back(k);
+  };
+  for (KeyFrame* n : kf->best_covisibles(opt_.covisible_keyframes)) add(n);
+  const size_t first_ring = targets.size();
+  for (size_t t = 0; t < first_ring; ++t)
+    for (KeyFrame* n2 : targets[t]->best_covisibles(5)) add(n2);
+  return targets;
+}
+
+size_t LocalMapper::count_fusion_points(const KeyFramePtr& kf) const {
+  const auto count = [](const KeyFrame& k) {
+    size_t n = 0;
+    for (const auto& p : k.map_points()) n += p && !p->is_bad();
+    return n;
+  };
+  const std::vector<KeyFrame*> targets = fusion_targets(kf);
+  size_t n = count(*kf) * targets.size();
+  for (KeyFrame* t : targets) n += count(*t);
+  return n;
+}
+
+// Observations of the points of the local BA window (the keyframe and its covisible ones).
+size_t LocalMapper::count_ba_observations(const KeyFramePtr& kf) const {
+  std::vector<KeyFrame*> window = kf->best_covisibles(-1);
+  window.push_back(kf.get());
+  std::vector<const MapPoint*> pts;
+  for (KeyFrame* k : window)
+    if (!k->is_bad())
+      for (const auto& p : k->map_points())
+        if (p && !p->is_bad()) pts.push_back(p.get());
+  std::sort(pts.begin(), pts.end());
+  pts.erase(std::unique(pts.begin(), pts.end()), pts.end());
+  size_t n = 0;
+  for (const MapPoint* p : pts) n += static_cast<size_t>(p->n_observations());
+  return n;
+}
+
 LocalMapper::FusionJob LocalMapper::fusion_job(const KeyFramePtr& kf) const {
   FusionJob job;
   const uint64_t tag = kf->id();
-  kf->fuse_target_for_kf = tag;
-  std::vector<KeyFrame*> targets;
-  for (KeyFrame* n : kf->best_covisibles(opt_.covisible_keyframes)) {
-    if (n->is_bad() || n->fuse_target_for_kf == tag) continue;
-    n->fuse_target_for_kf = tag;
-    targets.push_back(n);
-  }
-  const size_t first_ring = targets.size();
-  for (size_t t = 0; t < first_ring; ++t)
-    for (KeyFrame* n2 : targets[t]->best_covisibles(5)) {
-      if (n2->is_bad() || n2->fuse_target_for_kf == tag) continue;
-      n2->fuse_target_for_kf = tag;
-      targets.push_back(n2);
-    }
+  const std::vector<KeyFrame*> targets = fusion_targets(kf);
   job.kf = kf;
   job.T_cw = kf->T_cw();
   for (KeyFrame* t : targets) job.targets.push_back({t->shared_from_this(), t->T_cw(), {}});
@@ -538,14 +736,14 @@ void LocalMapper::apply_fusion(const KeyFramePtr& kf, const FusionJob& job,
 
 // Local BA: kf and its covisible keyframes move, the other keyframes that see their points stay
 // fixed. The problem is copied out under the map lock, solved without it, and written back.
-void LocalMapper::local_bundle_adjustment(const KeyFramePtr& kf) {
+int LocalMapper::local_bundle_adjustment(const KeyFramePtr& kf, int max_iterations, bool* aborted) {
   BundleProblem prob;
   std::vector<KeyFramePtr> kfs;
   std::vector<MapPointPtr> pts;
   std::vector<std::pair<KeyFrame*, int>> obs_of;  // per observation: keyframe and keypoint
   {
     std::lock_guard<std::mutex> lk(map_.mutex());
-    if (kf->is_bad()) return;
+    if (kf->is_bad()) return 0;
     const uint64_t tag = kf->id();
     std::map<uint64_t, int> pose_index;
     auto add_pose = [&](KeyFrame* k, bool fixed) {
@@ -591,10 +789,14 @@ void LocalMapper::local_bundle_adjustment(const KeyFramePtr& kf) {
   }
   // Nothing to move when every pose is fixed (e.g. only the root).
   if (std::none_of(prob.poses.begin(), prob.poses.end(), [](const auto& p) { return !p.fixed; }))
-    return;
+    return 0;
   BundleOptions bo = opt_.ba;
-  bo.abort = &abort_ba_;
+  if (modelled_)
+    bo.max_iterations = max_iterations;
+  else
+    bo.abort = &abort_ba_;
   const BundleResult r = bundle_adjust(prob, bo);
+  *aborted = r.aborted;
 
   std::lock_guard<std::mutex> lk(map_.mutex());
   size_t removed = 0;
@@ -618,6 +820,7 @@ void LocalMapper::local_bundle_adjustment(const KeyFramePtr& kf) {
   ++stats_.ba_runs;
   stats_.ba_aborted += r.aborted;
   stats_.ba_outliers_removed += removed;
+  return std::max(1, r.iterations);
 }
 
 // A covisible keyframe is redundant when at least redundant_ratio of its close points are seen

@@ -232,8 +232,15 @@ BundleResult bundle_adjust(BundleProblem& p, const BundleOptions& opt) {
     ordering.AddElementToGroup(x[i].data(), 1);
     if (p.poses[i].fixed) problem.SetParameterBlockConstant(x[i].data());
   }
+  int budget = opt.max_iterations;  // < 0: none
   auto solve = [&](int iterations) {
     if (problem.NumResidualBlocks() == 0) return;
+    if (budget >= 0 && budget < iterations) {
+      iterations = budget;
+      res.aborted = true;
+    }
+    if (iterations <= 0) return;
+    if (budget >= 0) budget -= iterations;
     ceres::Solver::Options so;
     // The reduced camera system is small (6 per free keyframe of the window) and dense.
     so.linear_solver_type = ceres::DENSE_SCHUR;

@@ -74,7 +74,6 @@ SequenceRunReport run_sequence(System& slam, const TumSequence& seq,
     if (r.timings.local_map_ms > 0) rep.local_map_tracking.add(r.timings.local_map_ms);
     if (r.timings.keyframe_ms > 0) rep.keyframe.add(r.timings.keyframe_ms);
     rep.map_wait.add(r.timings.map_wait_ms);
-    if (r.timings.mapping_ms > 0) rep.mapping.add(r.timings.mapping_ms);
     if (r.timings.mobile_ms > 0) rep.mobile.add(r.timings.mobile_ms);
     if (r.timings.filter_ms > 0) {
       rep.filter.add(r.timings.filter_ms);
@@ -102,10 +101,9 @@ SequenceRunReport run_sequence(System& slam, const TumSequence& seq,
     if (opt.on_frame) opt.on_frame(i, n, r);
   }
   slam.shutdown();
-  if (!slam.settings().get_bool("System.Deterministic")) {
-    // Threaded mapping: its per-keyframe times come from the mapper.
-    rep.mapping = slam.mapping_timings();
-  }
+  // Per keyframe, from the mapper (threaded: measured there; deterministic: measured on the
+  // calling thread, or the cost model's times with Mapping.ModelledTime).
+  rep.mapping = slam.mapping_timings();
   rep.planes = slam.plane_timings();
   rep.wall_s = wall.elapsed_ms() / 1000.0;
   rep.peak_rss_mb = peak_rss_mb();
@@ -168,6 +166,22 @@ std::string timings_json(const SequenceRunReport& r) {
   if (r.arrival_delay.count() > 0) stage(o, "arrival_delay", r.arrival_delay, true);
   stage(o, "image_io", r.image_io, false);
   o << "  }\n}\n";
+  return o.str();
+}
+
+std::string mapping_csv(const std::vector<MappingStep>& steps) {
+  std::ostringstream o;
+  o << "kf_id,frame_id,triangulation_pairs,fusion_points,ba_observations,neighbours,"
+       "neighbours_triangulated,fused,adjusted,ba_aborted,ba_iterations,triangulation_ms,"
+       "fusion_ms,ba_ms,total_ms,arrival_s,start_s,end_s\n";
+  for (const MappingStep& m : steps)
+    o << m.kf_id << ',' << m.frame_id << ',' << m.work.triangulation_pairs << ','
+      << m.work.fusion_points << ',' << m.work.ba_observations << ',' << m.neighbours << ','
+      << m.neighbours_triangulated << ',' << m.fused << ',' << m.adjusted << ',' << m.ba_aborted
+      << ',' << m.ba_iterations << ',' << format_number(m.triangulation_ms) << ','
+      << format_number(m.fusion_ms) << ',' << format_number(m.ba_ms) << ','
+      << format_number(m.total_ms) << ',' << format_number(m.arrival_s) << ','
+      << format_number(m.start_s) << ',' << format_number(m.end_s) << '\n';
   return o.str();
 }
 

@@ -69,13 +69,23 @@ struct System::Impl {
         cam(PinholeRgbd::from_settings(s)),
         orb(OrbOptions::from_settings(s)),
         deterministic(s.get_bool("System.Deterministic")),
+        modelled_mapping(deterministic && s.get_bool("Mapping.ModelledTime")),
         filters(s),
         tracker(map, cam, orb.scales(), TrackerOptions::from_settings(s)),
         mapper(map, LocalMapperOptions::from_settings(s)),
         voc(load_vocabulary(s)),
         loop(map, voc, LoopOptions::from_settings(s)) {
     mapper.set_on_processed([this](const KeyFramePtr& kf) { loop.insert(kf); });
-    loop.set_mapper_idle([this] { return mapper.idle() && mapper.queued() == 0; });
+    if (modelled_mapping) {
+      // Loop correction waits for mapping to be idle: on the modelled clock it is finished now.
+      mapper.use_modelled_clock();
+      loop.set_mapper_idle([this] {
+        mapper.process_all();
+        return true;
+      });
+    } else {
+      loop.set_mapper_idle([this] { return mapper.idle() && mapper.queued() == 0; });
+    }
     tracker.set_relocalization_candidates(
         [this](const Frame& f) { return loop.relocalization_candidates(f); });
     if (!deterministic) {
@@ -96,7 +106,8 @@ struct System::Impl {
   PinholeRgbd cam;
   OrbExtractor orb;
   bool deterministic;
-  FilterStage filters;  // keypoint filters and their perception (opened first)
+  bool modelled_mapping;  // deterministic, mapping on the cost model's clock
+  FilterStage filters;    // keypoint filters and their perception (opened first)
   Map map;
   Tracker tracker;
   LocalMapper mapper;
@@ -269,8 +280,16 @@ TrackResult System::track_frame(const cv::Mat& bgr, double timestamp, const Dept
                     bgr.rows, " but the settings say ", cam.width, "x", cam.height,
                     " (Camera.width, Camera.height)"));
 
-  Stopwatch total;
   TrackResult res;
+  // Modelled mapping: the work that has finished by this frame's time lands in the map first
+  // (on this thread, not part of the tracking time).
+  if (d.modelled_mapping) {
+    Stopwatch ms;
+    d.mapper.advance(timestamp);
+    d.loop.process_all();
+    res.timings.mapping_ms += ms.elapsed_ms();
+  }
+  Stopwatch total;
   res.frame_id = d.next_frame_id;
   res.timestamp = timestamp;
   Stopwatch sw;
@@ -327,9 +346,13 @@ TrackResult System::track_frame(const cv::Mat& bgr, double timestamp, const Dept
   res.timings.keyframe_ms = out.keyframe_ms;
   if (d.deterministic && out.new_keyframe) {
     Stopwatch ms;
-    d.mapper.process_all();
-    d.loop.process_all();
-    res.timings.mapping_ms = ms.elapsed_ms();
+    if (d.modelled_mapping) {
+      d.mapper.advance(timestamp);  // starts it when mapping is idle
+    } else {
+      d.mapper.process_all();
+      d.loop.process_all();
+    }
+    res.timings.mapping_ms += ms.elapsed_ms();
   }
   // Planes after map updates (keyframes processed): in order here in deterministic mode, else
   // posted to the planes thread, which snapshots the map itself (newest map wins).
@@ -521,6 +544,10 @@ MapPlaneWorkerStats System::plane_stats() const {
 
 TimingStats System::mapping_timings() const {
   return impl_->mapper.timings();
+}
+
+std::vector<MappingStep> System::mapping_steps() const {
+  return impl_->mapper.steps();
 }
 
 }  // namespace motionslam

@@ -40,6 +40,8 @@ TrackerOptions TrackerOptions::from_settings(const Settings& s) {
   o.max_frames = s.get_int("Tracking.MaxFramesBetweenKeyFrames");
   if (o.max_frames == 0)
     o.max_frames = std::max(1, static_cast<int>(std::lround(s.get_real("Camera.fps"))));
+  o.ref_ratio = s.get_real("Tracking.RefRatio");
+  o.ref_ratio_idle = s.get_real("Tracking.RefRatioIdle");
   o.close_points_per_keyframe = s.get_int("Tracking.ClosePointsPerKeyFrame");
   o.vo_points = s.get_int("Tracking.VisualOdometryPoints");
   o.seed = static_cast<uint64_t>(s.get_int("System.Seed"));
@@ -59,6 +61,8 @@ void TrackerOptions::validate() const {
   if (max_local_keyframes < 1) throw Error("Tracking.LocalKeyFrames must be >= 1");
   if (max_frames < 1 || min_frames < 0 || min_frames > max_frames)
     throw Error("Tracking.MaxFramesBetweenKeyFrames must be >= 1 (and >= the minimum)");
+  if (!(ref_ratio > 0 && ref_ratio <= 1) || !(ref_ratio_idle > 0 && ref_ratio_idle <= 1))
+    throw Error("Tracking.RefRatio and Tracking.RefRatioIdle must be in (0, 1]");
   if (close_points_per_keyframe < 0 || vo_points < 0)
     throw Error("Tracking.ClosePointsPerKeyFrame and Tracking.VisualOdometryPoints must be >= 0");
   pose.validate();
@@ -987,7 +991,7 @@ bool Tracker::Impl::need_keyframe(const Frame& f, const MapperStatus& m) const {
       ++untracked_close;
   }
   const bool need_close = tracked_close < 100 && untracked_close > 70;
-  const float ref_ratio = n_kfs < 2 ? 0.4f : 0.75f;
+  const double ref_ratio = n_kfs < 2 ? 0.4 : (m.idle ? opt.ref_ratio_idle : opt.ref_ratio);
   const uint64_t since = f.id() - last_kf_frame_id;
   const bool c1a = since >= static_cast<uint64_t>(opt.max_frames);
   const bool c1b = since >= static_cast<uint64_t>(opt.min_frames) && m.idle;

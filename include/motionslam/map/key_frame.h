@@ -100,7 +100,6 @@ class KeyFrame : public std::enable_shared_from_this<KeyFrame> {
   uint64_t reloc_query_frame = UINT64_MAX;
   uint64_t ba_local_for_kf = UINT64_MAX;
   uint64_t ba_fixed_for_kf = UINT64_MAX;
-  uint64_t fuse_target_for_kf = UINT64_MAX;
 
  private:
   friend struct MapFileAccess;  // map_file.cc restores saved keyframes

@@ -8,13 +8,17 @@
 /// (outer keyframes fixed, outlier observations removed) and cull keyframes whose points at
 /// least three others see at the same or a finer scale.
 ///
-/// Runs on its own thread (start()), or in order on the caller's thread (process_all()) for
-/// deterministic runs.
+/// Runs on its own thread (start()), or on the caller's thread for deterministic runs: either
+/// in order as keyframes come (process_all()), or on a modelled clock (use_modelled_clock(),
+/// advance()) that makes each keyframe's work take the frame time a cost model says it takes on
+/// the reference machine, so that a deterministic run sees mapping keep up (or fall behind)
+/// as a threaded run at the sequence's frame rate does.
 
 #include <atomic>
 #include <condition_variable>
 #include <deque>
 #include <functional>
+#include <memory>
 #include <mutex>
 #include <thread>
 
@@ -26,6 +30,40 @@ namespace motionslam {
 
 class Settings;
 
+/// The work of one keyframe's mapping, counted when it starts (what the cost model prices).
+struct MappingWork {
+  size_t triangulation_pairs = 0;  ///< free keypoints of the keyframe x those of each neighbour
+  size_t fusion_points = 0;        ///< the keyframe's points x targets + the targets' points
+  size_t ba_observations = 0;      ///< observations of the local window's points
+};
+
+/// Time of local mapping per unit of work on the reference machine (the project's 2-core
+/// development machine, idle, mapping thread beside a tracker at 30 frames/s), fitted to the
+/// steps of threaded runs on synthetic sequences (see docs/tracking). Deterministic runs with
+/// Mapping.ModelledTime price every keyframe with it.
+struct MappingCostModel {
+  double base_ms = 0.6;                    ///< per keyframe (new observations, culling, purging)
+  double triangulation_ns_per_pair = 2.5;  ///< per descriptor pair compared
+  double fusion_us_per_point = 0.55;       ///< per point projected into a keyframe
+  double ba_us_per_observation = 25.0;     ///< local BA, both passes, per observation
+  double speed =
+      1.0;  ///< Mapping.ModelSpeed: this machine against the reference (2: twice as fast)
+  void validate() const;
+};
+
+/// One keyframe's local mapping (LocalMapper::steps(); rgbd_slam's mapping.csv).
+struct MappingStep {
+  uint64_t kf_id = 0, frame_id = 0;
+  MappingWork work;
+  size_t neighbours = 0, neighbours_triangulated = 0;
+  bool fused = false, adjusted = false, ba_aborted = false;
+  int ba_iterations = 0;
+  /// Per step (ms): measured, or the cost model's in a modelled-clock run.
+  double triangulation_ms = 0, fusion_ms = 0, ba_ms = 0, total_ms = 0;
+  /// Modelled clock: frame times (s) at which it arrived, started and ended (else 0).
+  double arrival_s = 0, start_s = 0, end_s = 0;
+};
+
 struct LocalMapperOptions {
   int covisible_keyframes =
       10;                ///< neighbours for triangulation and fusion (Mapping.CovisibleKeyFrames)
@@ -33,6 +71,7 @@ struct LocalMapperOptions {
   bool keyframe_culling = true;  ///< Mapping.KeyFrameCulling
   double redundant_ratio = 0.9;  ///< Mapping.RedundantRatio
   BundleOptions ba;
+  MappingCostModel cost;  ///< Mapping.ModelSpeed (the rest is fixed)
   static LocalMapperOptions from_settings(const Settings& s);
   void validate() const;
 };
@@ -56,9 +95,17 @@ class LocalMapper {
   LocalMapper& operator=(const LocalMapper&) = delete;
 
   /// Queues a keyframe (the tracker's); a running bundle adjustment is asked to stop early.
+  /// With the modelled clock it arrives at its frame's timestamp.
   void insert(const KeyFramePtr& kf);
-  /// Processes every queued keyframe on the calling thread (deterministic mode).
+  /// Processes every queued keyframe on the calling thread now (deterministic mode; with the
+  /// modelled clock: at the end of a run, or when loop closing needs mapping idle).
   void process_all();
+  /// Deterministic runs priced by the cost model (call before the first insert(), no thread).
+  void use_modelled_clock();
+  /// Modelled clock: does the mapping work that has finished by frame time `t` (s; on the
+  /// calling thread, with the map's mutex free) and starts the next keyframe's, so that idle()
+  /// and queued() answer as a threaded mapper at the sequence's frame rate would.
+  void advance(double t);
   /// Starts the worker thread; stop() finishes the queue and joins it.
   void start();
   void stop();
@@ -70,8 +117,10 @@ class LocalMapper {
   bool idle() const { return idle_.load(); }
   size_t queued() const;
   LocalMapperStats stats() const;
-  /// Processing time per keyframe (ms).
+  /// Processing time per keyframe (ms; modelled with the modelled clock).
   TimingStats timings() const;
+  /// Every processed keyframe's work and times, in order.
+  std::vector<MappingStep> steps() const;
 
  private:
   // Triangulation and fusion read a copy of the map taken under its mutex and work without it.
@@ -106,18 +155,45 @@ class LocalMapper {
     std::vector<std::pair<int, int>> into_kf;                    // (candidate, keypoint)
   };
 
+  // A keyframe's mapping: begun (new observations, young points culled, triangulation input
+  // copied, work counted), then finished; with the modelled clock the decisions that a threaded
+  // mapper takes when the next keyframe has arrived (fewer neighbours triangulated, no fusion,
+  // no or an aborted BA) follow from the arrival times and the priced steps.
+  struct Job {
+    KeyFramePtr kf;
+    TriangulationJob tri;
+    MappingStep step;
+    // Modelled clock: the priced steps (ms) and what the arrivals so far decide.
+    double base_ms = 0, tri_ms = 0, fuse_ms = 0, ba_ms = 0;
+  };
+  struct Schedule {
+    size_t neighbours = 0;  // triangulated
+    bool fuse = false, ba = false;
+    int ba_iterations = -1;  // < 0: unlimited
+    double end_s = 0;
+  };
+  Job begin(const KeyFramePtr& kf);
+  void finish(Job& job, const Schedule* modelled);
+  Schedule schedule(const Job& job) const;
+  bool arrived_by(double t) const;
   void process(const KeyFramePtr& kf);
   void run();
   void process_new_keyframe(const KeyFramePtr& kf);
   void cull_recent_points(const KeyFramePtr& kf);
   TriangulationJob triangulation_job(const KeyFramePtr& kf) const;
-  std::vector<NewPoint> triangulate(const TriangulationJob& job) const;
+  /// Triangulates with the neighbours in order while `more(n, found)` says so (n done so far).
+  std::vector<NewPoint> triangulate(const TriangulationJob& job,
+                                    const std::function<bool(size_t, bool)>& more) const;
   void add_new_points(const TriangulationJob& job, const std::vector<NewPoint>& fresh);
   FusionJob fusion_job(const KeyFramePtr& kf) const;
   FusionPlan plan_fusion(const FusionJob& job) const;
   void apply_fusion(const KeyFramePtr& kf, const FusionJob& job, const FusionPlan& plan);
   static bool merge(KeyFrame* target, const MapPointPtr& p, int keypoint);
-  void local_bundle_adjustment(const KeyFramePtr& kf);
+  /// Returns the iterations run (0: nothing to adjust); max_iterations as BundleOptions'.
+  int local_bundle_adjustment(const KeyFramePtr& kf, int max_iterations, bool* aborted);
+  size_t count_ba_observations(const KeyFramePtr& kf) const;
+  size_t count_fusion_points(const KeyFramePtr& kf) const;
+  std::vector<KeyFrame*> fusion_targets(const KeyFramePtr& kf) const;
   void cull_keyframes(const KeyFramePtr& kf);
 
   Map& map_;
@@ -134,6 +210,13 @@ class LocalMapper {
   mutable std::mutex stats_mutex_;
   LocalMapperStats stats_;
   TimingStats timings_;
+  std::vector<MappingStep> steps_;
+  // Modelled clock: keyframes waiting with their arrival (s), the one under way, when the last
+  // ended.
+  bool modelled_ = false;
+  std::deque<std::pair<KeyFramePtr, double>> arrivals_;
+  std::unique_ptr<Job> current_;
+  double free_at_s_ = -1e300;
 };
 
 }  // namespace motionslam

@@ -44,6 +44,9 @@ struct BundleOptions {
   double chi2_stereo = 7.815;
   /// Checked between iterations: set it to stop early (a new keyframe arrived). May be null.
   const std::atomic<bool>* abort = nullptr;
+  /// >= 0: stop after this many iterations over both passes, as if aborted (the deterministic
+  /// stand-in for `abort`: mapping's cost model says when the new keyframe arrived). < 0: none.
+  int max_iterations = -1;
   void validate() const;
 };
 

@@ -64,6 +64,11 @@ SequenceRunReport run_sequence(System& slam, const TumSequence& seq,
 /// ms, plus frame counts, peak RSS and, with reference_orb, the ratio of the medians.
 std::string timings_json(const SequenceRunReport& r);
 
+/// mapping.csv: one row per keyframe local mapping processed (System::mapping_steps()): ids,
+/// the work counted when it started, what it did, each step's time (ms) and, on the modelled
+/// clock, the frame times (s) it arrived, started and ended.
+std::string mapping_csv(const std::vector<MappingStep>& steps);
+
 /// Peak resident set size of this process (MB), from getrusage.
 double peak_rss_mb();
 

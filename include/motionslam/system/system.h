@@ -28,6 +28,7 @@
 #include "motionslam/filter/keypoint_filter.h"
 #include "motionslam/io/trajectory.h"
 #include "motionslam/loop/loop_closer.h"
+#include "motionslam/mapping/local_mapper.h"
 #include "motionslam/motion/mobile_tracker.h"
 #include "motionslam/tracking/tracker.h"
 
@@ -162,8 +163,11 @@ class System {
   void set_localize_only(bool on);
   /// What loop closing did (loops closed, with the keyframes and corrections).
   LoopStats loop_stats() const;
-  /// Local-mapping time per keyframe (ms).
+  /// Local-mapping time per keyframe (ms; modelled in deterministic runs with
+  /// Mapping.ModelledTime).
   TimingStats mapping_timings() const;
+  /// Every keyframe local mapping processed: its work, what it did and the time of each step.
+  std::vector<MappingStep> mapping_steps() const;
 
   const PinholeRgbd& camera() const;
   const Settings& settings() const;

@@ -64,6 +64,10 @@ struct TrackerOptions {
   int max_local_keyframes = 80;      ///< local map size (Tracking.LocalKeyFrames)
   int max_frames = 30;  ///< keyframe at least every this many frames (default: Camera.fps)
   int min_frames = 0;   ///< no keyframe sooner than this after the last
+  /// A keyframe when the frame's inliers fall below this x the reference keyframe's tracked
+  /// points: while local mapping is busy (ORB-SLAM's 0.75 for RGB-D; Tracking.RefRatio) and
+  /// while it is idle (Tracking.RefRatioIdle), when a keyframe delays no waiting mapping work.
+  double ref_ratio = 0.75, ref_ratio_idle = 0.9;
   int close_points_per_keyframe = 100;  ///< new close points a keyframe creates at least
   int vo_points = 100;  ///< temporary points from the last frame's depth (motion model)
   uint64_t seed = 0;    ///< RANSAC seed (System.Seed)
