@@ -17,6 +17,11 @@ option(MOTIONSLAM_BUILD_TESTS "Build the gtest suite and register it with ctest"
 option(MOTIONSLAM_BUILD_BENCHMARKS "Build the Google Benchmark programs in tests/bench" ON)
 option(MOTIONSLAM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(MOTIONSLAM_UNIT_TESTS_ONLY "Build only the tests labelled unit (the sanitizer run)" OFF)
+option(MOTIONSLAM_SANITIZE_THREAD "Build with ThreadSanitizer (scripts/test.sh --tsan)" OFF)
+option(MOTIONSLAM_THREAD_TESTS_ONLY "Build only the tests labelled threads (the ThreadSanitizer run)" OFF)
+if(MOTIONSLAM_SANITIZE AND MOTIONSLAM_SANITIZE_THREAD)
+  message(FATAL_ERROR "MOTIONSLAM_SANITIZE and MOTIONSLAM_SANITIZE_THREAD exclude each other")
+endif()
 option(MOTIONSLAM_FAST_LINK "Link with gold (binutils) where the compiler accepts it: several times faster than the default linker on our ~150 executables" ON)
 option(MOTIONSLAM_TEST_PCH "Precompile the headers every test includes (gtest, Eigen, OpenCV core)" ON)
 set(MOTIONSLAM_SKIP_DIRS "" CACHE STRING

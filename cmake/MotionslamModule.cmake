@@ -15,6 +15,11 @@ set(MOTIONSLAM_WARNINGS -Wall -Wextra -Wpedantic -Wshadow=local -Wnon-virtual-dt
 set(MOTIONSLAM_SANITIZER_FLAGS -fsanitize=address,undefined -fno-sanitize=vptr,alignment,null
     -fno-omit-frame-pointer)
 
+# ThreadSanitizer build (scripts/test.sh --tsan): data races and lock-order inversions in our
+# threads (local mapping, loop closing, planes, the LCM nodes' workers); third-party libraries are
+# not instrumented (their own synchronisation is invisible to it, their data accesses too).
+set(MOTIONSLAM_TSAN_FLAGS -fsanitize=thread -fno-omit-frame-pointer)
+
 function(motionslam_add_module name)
   cmake_parse_arguments(M "" "" "SOURCES;PUBLIC;PRIVATE" ${ARGN})
   set(target motionslam_${name})
@@ -30,6 +35,10 @@ function(motionslam_add_module name)
     # PUBLIC: everything that links a module (tests, apps) is instrumented too.
     target_compile_options(${target} PUBLIC ${MOTIONSLAM_SANITIZER_FLAGS})
     target_link_options(${target} PUBLIC -fsanitize=address,undefined)
+  endif()
+  if(MOTIONSLAM_SANITIZE_THREAD)
+    target_compile_options(${target} PUBLIC ${MOTIONSLAM_TSAN_FLAGS})
+    target_link_options(${target} PUBLIC -fsanitize=thread)
   endif()
   install(TARGETS ${target} EXPORT motionslamTargets
     ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}

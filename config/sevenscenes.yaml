@@ -34,6 +34,12 @@ ORBextractor.minThFAST: 7
 
 System.Deterministic: 0
 
+# ---- Tracking and local mapping (docs/tracking/README.md; every key: src/core/settings_schema_tracking.cc) ----
+Tracking.RefRatio: 0.75      # a keyframe below this x the reference keyframe's tracked points (mapper busy)
+Tracking.RefRatioIdle: 0.9   # the same while the mapper is idle
+Mapping.ModelledTime: 1      # deterministic runs: mapping takes the cost model's frame time (0: mapper always idle)
+Mapping.ModelSpeed: 1        # this machine's speed against the cost model's reference machine
+
 # ---- Keypoint filters and perception (docs/filters/README.md) ----
 # none | semantic | bbox | bbox_reduction | flow_median | flow_rigid | epipolar | combined |
 # oracle (synthetic ground truth); several, comma-separated, form a chain.
@@ -87,6 +93,7 @@ Loop.MinKeyFrames: 10        # keyframes in the map, and since the last loop
 Loop.RansacIterations: 300   # 3D-3D RANSAC of the loop verification
 Loop.MinInliers: 20          # RANSAC inliers a candidate needs
 Loop.MinMatches: 40          # pose inliers after the projection search
+Loop.ConfirmKeyFrames: 2     # keyframes that must find the loop's points where its correction puts them
 Loop.CovisibilityEdges: 100  # essential-graph covisibility weight
 Loop.Database: "bow"         # "bow" (vocabulary) or "lsh" (FLANN LSH voting; not deterministic)
 Loop.GlobalBA: 0             # 1: global bundle adjustment after each loop's pose graph (own thread)

@@ -2,9 +2,12 @@
 # (unit, integration or slow). motionslam_add_test() is the one way to add a test.
 include(GoogleTest)
 
-# motionslam_add_test(<module> <name> [LABEL unit|integration|slow] [LIBS ...] [TIMEOUT s])
+# motionslam_add_test(<module> <name> [LABEL unit|integration|slow] [THREADS] [LIBS ...]
+#                     [TIMEOUT s])
+# THREADS: the test runs our worker threads (mapping, loop closing, planes, LCM nodes) and gets
+# the label `threads` too: the ThreadSanitizer run (scripts/test.sh --tsan) builds and runs these.
 function(motionslam_add_test module name)
-  cmake_parse_arguments(T "" "LABEL;TIMEOUT" "LIBS" ${ARGN})
+  cmake_parse_arguments(T "THREADS" "LABEL;TIMEOUT" "LIBS" ${ARGN})
   if(NOT T_LABEL)
     set(T_LABEL unit)
   endif()
@@ -13,6 +16,13 @@ function(motionslam_add_test module name)
   endif()
   if(MOTIONSLAM_UNIT_TESTS_ONLY AND NOT T_LABEL STREQUAL "unit")
     return()
+  endif()
+  if(MOTIONSLAM_THREAD_TESTS_ONLY AND NOT T_THREADS)
+    return()
+  endif()
+  set(labels ${T_LABEL})
+  if(T_THREADS)
+    list(APPEND labels threads)
   endif()
   set(target test_${module}_${name})
   add_executable(${target} ${CMAKE_CURRENT_SOURCE_DIR}/${name}_test.cc)
@@ -35,7 +45,7 @@ function(motionslam_add_test module name)
   else()
     set(cost 1)
   endif()
-  set_tests_properties(${module}/${name} PROPERTIES LABELS ${T_LABEL} TIMEOUT ${T_TIMEOUT} COST ${cost}
+  set_tests_properties(${module}/${name} PROPERTIES LABELS "${labels}" TIMEOUT ${T_TIMEOUT} COST ${cost}
     ENVIRONMENT "MOTIONSLAM_SOURCE_DIR=${PROJECT_SOURCE_DIR};MOTIONSLAM_BINARY_DIR=${PROJECT_BINARY_DIR};MOTIONSLAM_SHARED_DIR=${MOTIONSLAM_SHARED_DIR}")
 endfunction()
 

@@ -41,6 +41,9 @@ std::vector<KeySpec> schema_part_loop() {
       number("Loop.MinInliers", K::Int, "20", 3, 100000, "RANSAC inliers a loop candidate needs"),
       number("Loop.MinMatches", K::Int, "40", 3, 100000,
              "pose inliers after the projection search that accept a loop"),
+      number("Loop.ConfirmKeyFrames", K::Int, "2", 1, 100,
+             "consecutive keyframes that must find the loop's points where the first one's "
+             "correction puts them before the loop is closed (1: the verifying one alone)"),
       number("Loop.CovisibilityEdges", K::Int, "100", 1, 100000,
              "covisibility weight (shared points) of the essential graph's edges"),
       number("Loop.GlobalBA", K::Bool, "0", 0, 1,

@@ -24,7 +24,8 @@ namespace motionslam {
 
 std::string loops_json(const LoopStats& s) {
   std::string o = cat("{\n  \"keyframes\": ", s.keyframes, ",\n  \"candidates\": ", s.candidates,
-                      ",\n  \"rejected\": ", s.rejected, ",\n  \"loops\": [");
+                      ",\n  \"rejected\": ", s.rejected, ",\n  \"unconfirmed\": ", s.unconfirmed,
+                      ",\n  \"loops\": [");
   for (size_t i = 0; i < s.loops.size(); ++i) {
     const LoopEvent& e = s.loops[i];
     o += cat(
@@ -51,6 +52,7 @@ LoopOptions LoopOptions::from_settings(const Settings& s) {
   o.ransac_iterations = s.get_int("Loop.RansacIterations");
   o.min_inliers = s.get_int("Loop.MinInliers");
   o.min_matches = s.get_int("Loop.MinMatches");
+  o.confirm_keyframes = s.get_int("Loop.ConfirmKeyFrames");
   o.covisibility_edges = s.get_int("Loop.CovisibilityEdges");
   o.database = parse_place_index(s.get_string("Loop.Database"));
   if (o.database == PlaceIndex::Lsh && s.get_bool("System.Deterministic"))
@@ -71,6 +73,7 @@ void LoopOptions::validate() const {
   if (min_inliers < 3) throw Error("Loop.MinInliers must be >= 3");
   if (min_matches < min_inliers) throw Error("Loop.MinMatches must be >= Loop.MinInliers");
   if (covisibility_edges < 1) throw Error("Loop.CovisibilityEdges must be >= 1");
+  if (confirm_keyframes < 1) throw Error("Loop.ConfirmKeyFrames must be >= 1");
   if (pose_graph_iterations < 1) throw Error("loop: pose_graph_iterations must be >= 1");
   if (global_ba_iterations < 1) throw Error("Loop.GlobalBAIterations must be >= 1");
 }
@@ -81,6 +84,92 @@ constexpr double kChi2Reproj = 9.21;  // 2 dof, 99 %
 
 bool good_point(const MapPointPtr& p) {
   return p && !p->is_bad() && p->n_observations() > 0;
+}
+
+// Matches of a keyframe's keypoints to loop points, as pose observations.
+struct LoopObservations {
+  std::vector<PoseObservation> obs;
+  std::vector<int> keypoint;
+  std::vector<MapPointPtr> point;
+  void add(const KeyFrame& kf, int i, const MapPointPtr& p, const Vec3& p_w) {
+    PoseObservation o;
+    o.p_w = p_w;
+    o.uv = Eigen::Vector2d(kf.undistorted()[i].x, kf.undistorted()[i].y);
+    o.u_right = kf.u_right(i);
+    o.inv_sigma2 = kf.inv_sigma2(i);
+    obs.push_back(o);
+    keypoint.push_back(i);
+    point.push_back(p);
+  }
+};
+
+// The loop's points: the candidate's and its 10 best covisible keyframes' (under the map's lock).
+std::vector<MapPointView> loop_points_of(const KeyFrame& cand) {
+  std::vector<const KeyFrame*> group = {&cand};
+  for (KeyFrame* g : cand.best_covisibles(10)) group.push_back(g);
+  std::vector<MapPointView> out;
+  std::set<const MapPoint*> seen;
+  for (const KeyFrame* g : group)
+    for (const auto& p : g->map_points())
+      if (good_point(p) && seen.insert(p.get()).second) out.emplace_back(p);
+  return out;
+}
+
+// The loop points projected into kf from pose T_cw and matched to its static keypoints (those
+// of lo's matches that `inlier` marks are kept and their points not searched again), then kf's
+// pose optimised against all its matches: m.points (per keypoint), m.matches (inliers), m.T_cw
+// and m.loop_points. False when the optimisation fails.
+bool join_loop_points(const KeyFrame& kf, const SE3& T_cw, const std::vector<MapPointView>& loop,
+                      const std::vector<uint8_t>& inlier, LoopObservations& lo,
+                      LoopCloser::Match& m, std::vector<Vec3>& loop_positions) {
+  std::set<const MapPoint*> have;
+  std::vector<uint8_t> usable(kf.size(), 0);
+  for (size_t i = 0; i < kf.size(); ++i) usable[i] = kf.is_static(i);
+  for (size_t j = 0; j < inlier.size(); ++j)
+    if (inlier[j]) usable[lo.keypoint[j]] = 0, have.insert(lo.point[j].get());
+  m.loop_points.clear();
+  for (const MapPointView& p : loop) m.loop_points.push_back(p.point);
+  const int n_levels = static_cast<int>(kf.scales().size());
+  const double log_scale = n_levels > 1 ? std::log(kf.scales()[1]) : std::log(1.2);
+  std::vector<ProjectionQuery> q;
+  std::vector<const MapPointView*> qp;
+  for (const MapPointView& p : loop) {
+    if (have.count(p.point.get()) || p.descriptor.empty()) continue;
+    const Vec3 pc = T_cw * p.p_w;
+    if (pc.z() <= 0) continue;
+    const Eigen::Vector2d uv = kf.camera().project(pc);
+    if (!kf.in_image(static_cast<float>(uv.x()), static_cast<float>(uv.y()))) continue;
+    const double dist = pc.norm();
+    if (dist < p.min_distance || dist > p.max_distance) continue;
+    ProjectionQuery pq;
+    pq.uv = cv::Point2f(static_cast<float>(uv.x()), static_cast<float>(uv.y()));
+    pq.level = p.predict_level(dist, log_scale, n_levels);
+    pq.descriptor = p.descriptor.ptr<uint8_t>();
+    pq.radius_scale = 10.0f / 7.0f;
+    q.push_back(pq);
+    qp.push_back(&p);
+  }
+  ProjectionMatchOptions po;
+  po.max_distance = kOrbThLow;
+  po.ratio = 0.75f;
+  const ProjectionMatchResult pm =
+      match_by_projection(q, kf.grid(), kf.keypoints(), kf.descriptors(), kf.scales(), po, &usable);
+  for (size_t j = 0; j < qp.size(); ++j)
+    if (pm.keypoint[j] >= 0) lo.add(kf, pm.keypoint[j], qp[j]->point, qp[j]->p_w);
+  if (lo.obs.size() < 3) return false;
+  const PoseOptimizationResult pr = optimize_pose(T_cw, lo.obs, kf.camera());
+  if (!pr.converged || !pr.T_cw.is_finite()) return false;
+  m.points.assign(kf.size(), nullptr);
+  loop_positions.assign(kf.size(), Vec3::Zero());
+  m.matches = 0;
+  for (size_t j = 0; j < lo.obs.size(); ++j)
+    if (pr.inlier[j]) {
+      m.points[lo.keypoint[j]] = lo.point[j];
+      loop_positions[lo.keypoint[j]] = lo.obs[j].p_w;
+      ++m.matches;
+    }
+  m.T_cw = pr.T_cw;
+  return true;
 }
 
 // Squared pixel error of camera point pc at keypoint i of kf, whitened by its level.
@@ -101,6 +190,41 @@ bool fit_rigid(const std::vector<Vec3>& a, const std::vector<Vec3>& b, const std
   if (!M.allFinite()) return false;
   T = SE3::from_matrix(M);
   return T.is_finite();
+}
+
+// The loop's correction seen two ways: from the keyframe's pose against the loop's points
+// (S_pose = T_new^-1 T_old, the current map's world into the loop's) and from the 3-D pairs of
+// the keyframe's own points and the loop points matched at the same keypoints (S_pts, a rigid
+// fit). Both move the matched points alike; but where the matches constrain the pose weakly (a
+// far, narrow, noisy view: depth says little at 3 m) the pose can put the camera far from where
+// the point pairs, seen from all sides, put it, and that camera is what the pose graph then
+// moves the map by. Consistent: the two agree at the keyframe's centre within three times the
+// pairs' residual RMS after the fit (at least 1 % of their median depth, the depth sensor's
+// scale). Fewer than 10 pairs cannot tell and count as inconsistent.
+bool correction_consistent(const SE3& T_old, const SE3& T_new, const std::vector<Vec3>& own,
+                           const std::vector<uint8_t>& has_own,
+                           const std::vector<Vec3>& loop_positions, const LoopCloser::Match& m) {
+  std::vector<Vec3> a, b;  // loop (target) and own (source) of each pair
+  std::vector<double> depth;
+  for (size_t i = 0; i < m.points.size(); ++i) {
+    if (!m.points[i] || !has_own[i]) continue;
+    a.push_back(loop_positions[i]);
+    b.push_back(own[i]);
+    depth.push_back((T_old * own[i]).z());
+  }
+  if (a.size() < 10) return false;
+  std::vector<int> all(a.size());
+  for (size_t k = 0; k < all.size(); ++k) all[k] = static_cast<int>(k);
+  SE3 S_pts;
+  if (!fit_rigid(a, b, all, S_pts)) return false;
+  double ss = 0;
+  for (size_t k = 0; k < a.size(); ++k) ss += (S_pts * b[k] - a[k]).squaredNorm();
+  const double rms = std::sqrt(ss / static_cast<double>(a.size()));
+  std::nth_element(depth.begin(), depth.begin() + depth.size() / 2, depth.end());
+  const double tolerance = std::max(3 * rms, 0.01 * depth[depth.size() / 2]);
+  const Vec3 centre = T_old.inverse().translation();
+  const SE3 S_pose = T_new.inverse() * T_old;
+  return (S_pose * centre - S_pts * centre).norm() <= tolerance;
 }
 
 // Angle of a rotation (deg).
@@ -235,6 +359,26 @@ void LoopCloser::process(const KeyFramePtr& kf) {
     db_.add(kf, bow);
     db_.purge_bad();  // under the map's lock: culling writes the flags it reads
   }
+  // A loop verified by an earlier keyframe: this one confirms it, or it is dropped.
+  if (pending_) {
+    Match m;
+    const bool confirmed = confirm(kf, *pending_, m);
+    {
+      std::lock_guard<std::mutex> slk(stats_mutex_);
+      if (!confirmed) ++stats_.unconfirmed;
+    }
+    if (confirmed) {
+      if (++pending_->confirmations >= opt_.confirm_keyframes) {
+        pending_.reset();
+        correct(kf, m);
+        groups_.clear();
+      } else {
+        pending_->correction = kf_pose_now(kf).inverse() * m.T_cw;
+      }
+      return;
+    }
+    pending_.reset();
+  }
   for (const KeyFramePtr& cand : cands) {
     // The points and poses are copied under the map's lock; the verification (matching, RANSAC,
     // pose optimisation, projection search) runs without it.
@@ -253,10 +397,20 @@ void LoopCloser::process(const KeyFramePtr& kf) {
       if (!ok) ++stats_.rejected;
     }
     if (!ok) continue;
-    correct(kf, m);
-    groups_.clear();
+    if (opt_.confirm_keyframes <= 1) {
+      correct(kf, m);
+      groups_.clear();
+    } else {
+      pending_ = std::make_unique<PendingLoop>(
+          PendingLoop{m.loop_kf, in.kf_T_cw.inverse() * m.T_cw, m.ransac_inliers, 1});
+    }
     break;
   }
+}
+
+SE3 LoopCloser::kf_pose_now(const KeyFramePtr& kf) const {
+  std::lock_guard<std::mutex> lk(map_.mutex());
+  return kf->T_cw();
 }
 
 // Candidates whose covisibility group agrees with those of the previous keyframes.
@@ -326,12 +480,7 @@ LoopCloser::VerifyInput LoopCloser::verify_input(const KeyFramePtr& kf,
   for (const MapPointPtr& p : in.kf_points) in.kf_positions.push_back(p ? p->position() : Vec3());
   for (const MapPointPtr& p : in.cand_points)
     in.cand_positions.push_back(p ? p->position() : Vec3());
-  std::vector<KeyFrame*> group = cand->best_covisibles(10);
-  group.insert(group.begin(), cand.get());
-  std::set<const MapPoint*> seen;
-  for (KeyFrame* g : group)
-    for (const auto& p : g->map_points())
-      if (good_point(p) && seen.insert(p.get()).second) in.loop_points.emplace_back(p);
+  in.loop_points = loop_points_of(*cand);
   return in;
 }
 
@@ -399,68 +548,48 @@ bool LoopCloser::verify(const VerifyInput& in, Match& m) const {
   m.ransac_inliers = static_cast<int>(best.size());
 
   // The keyframe's pose against the candidate's points.
-  std::vector<PoseObservation> obs;
-  std::vector<int> obs_kp;
-  std::vector<MapPointPtr> obs_pt;
-  auto add_obs = [&](int i, const MapPointPtr& p, const Vec3& p_w) {
-    PoseObservation o;
-    o.p_w = p_w;
-    o.uv = Eigen::Vector2d(kf->undistorted()[i].x, kf->undistorted()[i].y);
-    o.u_right = kf->u_right(i);
-    o.inv_sigma2 = kf->inv_sigma2(i);
-    obs.push_back(o);
-    obs_kp.push_back(i);
-    obs_pt.push_back(p);
-  };
-  for (int k : best) add_obs(qi[k], in.cand_points[ti[k]], in.cand_positions[ti[k]]);
-  PoseOptimizationResult pr = optimize_pose(best_T * in.cand_T_cw, obs, kf->camera());
+  LoopObservations lo;
+  for (int k : best) lo.add(*kf, qi[k], in.cand_points[ti[k]], in.cand_positions[ti[k]]);
+  const PoseOptimizationResult pr = optimize_pose(best_T * in.cand_T_cw, lo.obs, kf->camera());
   if (!pr.converged || pr.n_inliers < opt_.min_inliers || !pr.T_cw.is_finite()) return false;
-
-  // Projection search of the loop's points (candidate and its neighbours).
-  std::set<const MapPoint*> have;
-  std::vector<uint8_t> usable(kf->size(), 0);
-  for (size_t i = 0; i < kf->size(); ++i) usable[i] = kf->is_static(i);
-  for (size_t j = 0; j < obs.size(); ++j)
-    if (pr.inlier[j]) usable[obs_kp[j]] = 0, have.insert(obs_pt[j].get());
-  m.loop_points.clear();
-  for (const MapPointView& p : in.loop_points) m.loop_points.push_back(p.point);
-  const int n_levels = static_cast<int>(kf->scales().size());
-  const double log_scale = n_levels > 1 ? std::log(kf->scales()[1]) : std::log(1.2);
-  std::vector<ProjectionQuery> q;
-  std::vector<const MapPointView*> qp;
-  for (const MapPointView& p : in.loop_points) {
-    if (have.count(p.point.get()) || p.descriptor.empty()) continue;
-    const Vec3 pc = pr.T_cw * p.p_w;
-    if (pc.z() <= 0) continue;
-    const Eigen::Vector2d uv = kf->camera().project(pc);
-    if (!kf->in_image(static_cast<float>(uv.x()), static_cast<float>(uv.y()))) continue;
-    const double dist = pc.norm();
-    if (dist < p.min_distance || dist > p.max_distance) continue;
-    ProjectionQuery pq;
-    pq.uv = cv::Point2f(static_cast<float>(uv.x()), static_cast<float>(uv.y()));
-    pq.level = p.predict_level(dist, log_scale, n_levels);
-    pq.descriptor = p.descriptor.ptr<uint8_t>();
-    pq.radius_scale = 10.0f / 7.0f;
-    q.push_back(pq);
-    qp.push_back(&p);
-  }
-  ProjectionMatchOptions po;
-  po.max_distance = kOrbThLow;
-  po.ratio = 0.75f;
-  const ProjectionMatchResult pm = match_by_projection(
-      q, kf->grid(), kf->keypoints(), kf->descriptors(), kf->scales(), po, &usable);
-  for (size_t j = 0; j < qp.size(); ++j)
-    if (pm.keypoint[j] >= 0) add_obs(pm.keypoint[j], qp[j]->point, qp[j]->p_w);
-  pr = optimize_pose(pr.T_cw, obs, kf->camera());
-  if (!pr.converged || !pr.T_cw.is_finite()) return false;
-  m.points.assign(kf->size(), nullptr);
-  int good = 0;
-  for (size_t j = 0; j < obs.size(); ++j)
-    if (pr.inlier[j]) m.points[obs_kp[j]] = obs_pt[j], ++good;
-  m.matches = good;
-  if (good < opt_.min_matches) return false;
+  std::vector<Vec3> loop_positions;
+  if (!join_loop_points(*kf, pr.T_cw, in.loop_points, pr.inlier, lo, m, loop_positions))
+    return false;
+  std::vector<uint8_t> has_own(kf->size());
+  for (size_t i = 0; i < kf->size(); ++i) has_own[i] = in.kf_points[i] != nullptr;
+  if (!correction_consistent(in.kf_T_cw, m.T_cw, in.kf_positions, has_own, loop_positions, m))
+    return false;
+  if (m.matches < opt_.min_matches) return false;
   m.loop_kf = cand;
-  m.T_cw = pr.T_cw;
+  return true;
+}
+
+// A loop verified by one keyframe is accepted once the next keyframes find the loop's points
+// where the same correction puts them (Loop.ConfirmKeyFrames): their pose, corrected as the
+// verifying keyframe's was, is the start of a projection search of the loop's points and a pose
+// optimisation that must keep Loop.MinMatches inliers. A transform that fits one keyframe's
+// matches by chance (repeated texture, a weak candidate) does not carry to the next keyframe.
+bool LoopCloser::confirm(const KeyFramePtr& kf, const PendingLoop& pending, Match& m) const {
+  SE3 T_cw;
+  std::vector<MapPointView> loop_points;
+  std::vector<Vec3> own(kf->size(), Vec3::Zero());
+  std::vector<uint8_t> has_own(kf->size(), 0);
+  {
+    std::lock_guard<std::mutex> lk(map_.mutex());
+    if (kf->is_bad() || pending.loop_kf->is_bad()) return false;
+    T_cw = kf->T_cw();
+    loop_points = loop_points_of(*pending.loop_kf);
+    for (size_t i = 0; i < kf->size(); ++i)
+      if (good_point(kf->map_point(i))) own[i] = kf->map_point(i)->position(), has_own[i] = 1;
+  }
+  LoopObservations lo;
+  std::vector<Vec3> loop_positions;
+  if (!join_loop_points(*kf, T_cw * pending.correction, loop_points, {}, lo, m, loop_positions))
+    return false;
+  if (m.matches < opt_.min_matches) return false;
+  if (!correction_consistent(T_cw, m.T_cw, own, has_own, loop_positions, m)) return false;
+  m.loop_kf = pending.loop_kf;
+  m.ransac_inliers = pending.ransac_inliers;
   return true;
 }
 

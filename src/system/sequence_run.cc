@@ -89,6 +89,8 @@ SequenceRunReport run_sequence(System& slam, const TumSequence& seq,
     }
     if (r.state == TrackingState::Relocalized) ++rep.relocalizations;
     if (r.new_keyframe) ++rep.keyframes_inserted;
+    rep.moving_cluster_frames += r.moving_cluster;
+    rep.moving_match_frames += r.moving_matches > 0;
     if (ref_orb) {
       cv::Mat gray;
       cv::cvtColor(img.color, gray, cv::COLOR_BGR2GRAY);
@@ -127,6 +129,8 @@ std::string timings_json(const SequenceRunReport& r) {
     << ",\n  \"lost\": " << r.lost << ",\n  \"relocalizations\": " << r.relocalizations
     << ",\n  \"keyframes_inserted\": " << r.keyframes_inserted
     << ",\n  \"realtime\": " << format_number(r.realtime) << ",\n  \"dropped\": " << r.dropped
+    << ",\n  \"moving_cluster_frames\": " << r.moving_cluster_frames
+    << ",\n  \"moving_match_frames\": " << r.moving_match_frames
     << ",\n  \"wall_s\": " << format_number(r.wall_s)
     << ",\n  \"peak_rss_mb\": " << format_number(r.peak_rss_mb) << ",\n";
   if (r.reference_orb.count() > 0 && r.reference_orb.median() > 0)

@@ -367,6 +367,8 @@ TrackResult System::track_frame(const cv::Mat& bgr, double timestamp, const Dept
   if (out.has_pose) res.T_wc = out.T_cw.inverse();
   res.matches = out.matches;
   res.new_keyframe = static_cast<bool>(out.new_keyframe);
+  res.moving_cluster = out.moving_cluster;
+  res.moving_matches = out.moving_matches;
   res.keypoints = frame->keypoints();
   res.verdicts.assign(frame->size(), KeypointVerdict::Unmatched);
   for (size_t i = 0; i < frame->size(); ++i) {

@@ -861,8 +861,11 @@ bool Tracker::Impl::test_moving_cluster(Frame& f) {
     }
     const double misfit = median_of(grp_B);
     const double own = std::max(median_of(grp_A), median_of(rest_B));
+    // The rest's pose must also carry more evidence than the group it accuses: where the group
+    // holds most of the matches, one frame cannot tell which of the two moved (a drifted map
+    // disagrees with itself as a moving object does), and the majority stays the scene.
     if (misfit < mo.misfit_chi2 || misfit < mo.misfit_ratio * own ||
-        B.n_inliers < 0.95 * rest_fit_A)
+        B.n_inliers < 0.95 * rest_fit_A || B.n_inliers <= static_cast<int>(grp.size()))
       continue;
 
     // Moving: flag the group's real points, drop its temporary ones, take the rest's pose.

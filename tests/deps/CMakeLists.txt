@@ -3,8 +3,10 @@
 # lcm: LCM and the generated types; perception: OpenCV contrib and dnn).
 motionslam_add_test(deps ceres LABEL unit LIBS Ceres::ceres)
 motionslam_add_test(deps pcl LABEL unit LIBS ${PCL_LIBRARIES})
-target_include_directories(test_deps_pcl SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
-target_compile_definitions(test_deps_pcl PRIVATE ${PCL_DEFINITIONS})
+if(TARGET test_deps_pcl)  # not in the ThreadSanitizer build (threads tests only)
+  target_include_directories(test_deps_pcl SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+  target_compile_definitions(test_deps_pcl PRIVATE ${PCL_DEFINITIONS})
+endif()
 motionslam_add_test(deps flann LABEL unit LIBS flann::flann_cpp)
 motionslam_add_test(deps lcm LABEL unit LIBS motionslam::lcmtypes PkgConfig::LCM)
 motionslam_add_test(deps opencv LABEL unit

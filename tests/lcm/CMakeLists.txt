@@ -2,14 +2,14 @@
 # and simulated-MBot nodes in-process over memq://, and one multi-process run inside a private
 # network namespace (integration; skipped where unshare is not allowed).
 if(TARGET motionslam::lcm)
-  motionslam_add_test(lcm node LABEL unit LIBS motionslam::lcm)
-  motionslam_add_test(lcm follower_node LABEL unit LIBS motionslam::lcm)
-  motionslam_add_test(lcm mbot_sim_node LABEL unit LIBS motionslam::lcm opencv_imgcodecs)
-  motionslam_add_test(lcm camera_driver_node LABEL unit LIBS motionslam::lcm opencv_imgcodecs
+  motionslam_add_test(lcm node LABEL unit THREADS LIBS motionslam::lcm)
+  motionslam_add_test(lcm follower_node LABEL unit THREADS LIBS motionslam::lcm)
+  motionslam_add_test(lcm mbot_sim_node LABEL unit THREADS LIBS motionslam::lcm opencv_imgcodecs)
+  motionslam_add_test(lcm camera_driver_node LABEL unit THREADS LIBS motionslam::lcm opencv_imgcodecs
                       opencv_imgproc)
   if(TARGET motionslam::lcm_slam)
-    motionslam_add_test(lcm slam_node LABEL unit LIBS motionslam::lcm_slam opencv_imgcodecs)
-    motionslam_add_test(lcm plane_node LABEL unit LIBS motionslam::lcm_slam)
+    motionslam_add_test(lcm slam_node LABEL unit THREADS LIBS motionslam::lcm_slam opencv_imgcodecs)
+    motionslam_add_test(lcm plane_node LABEL unit THREADS LIBS motionslam::lcm_slam)
     # A listener for the pipeline test: counts and latencies (not a test by itself).
     add_executable(lcm_pipeline_probe pipeline_probe.cc)
     target_link_libraries(lcm_pipeline_probe PRIVATE motionslam::lcm)

@@ -4,7 +4,7 @@ if(TARGET motionslam::plane)
   motionslam_add_test(plane map_planes LABEL unit LIBS motionslam::plane motionslam::core)
   # The System's plane stage on rendered frames (three short deterministic runs).
   if(TARGET motionslam::system AND TARGET motionslam::sim)
-    motionslam_add_test(plane system_planes LABEL integration
+    motionslam_add_test(plane system_planes LABEL integration THREADS
       LIBS motionslam::system motionslam::plane motionslam::sim)
   endif()
   if(TARGET motionslam::sim)

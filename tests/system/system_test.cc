@@ -4,8 +4,6 @@
 #include "motionslam/system/system.h"
 
 #include <gtest/gtest.h>
-
-#include <algorithm>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -256,6 +254,72 @@ TEST(System, DeterministicModeGivesIdenticalTrajectories) {
   const std::string a = run_trajectory(30), b = run_trajectory(30);
   ASSERT_FALSE(a.empty());
   EXPECT_EQ(a, b);
+}
+
+// Threaded mode as robots run it: local mapping, loop closing and plane segmentation on their
+// own threads while the caller tracks and, between frames, reads the map, the trajectory and the
+// mapping log (the ThreadSanitizer run, scripts/test.sh --tsan, runs this one). Every frame
+// tracked, the map grows, and tracking never waited for the map during triangulation, fusion
+// or bundle adjustment: those run on copies, so any wait is short (the bound is loose; no
+// wall-clock assertion on speed).
+TEST(System, ThreadedModeTracksWhileMappingRunsAlongside) {
+  constexpr int kFrames = 90;
+  Scene scene("static_room", kFrames);
+  System slam(synthetic_settings(false));
+  size_t reads = 0;
+  for (int i = 0; i < kFrames; ++i) {
+    const TrackResult r = slam.track(scene.frame(i));
+    ASSERT_TRUE(r.has_pose) << "frame " << i;
+    EXPECT_LT(position_error(scene, i, r.T_wc), 0.03) << "frame " << i;
+    if (i % 10 == 9) {
+      reads += slam.map_points().size() + slam.camera_trajectory().size() +
+               slam.mapping_steps().size() + slam.map_summary().keyframes;
+    }
+  }
+  slam.shutdown();
+  EXPECT_GT(reads, 0u);
+  const MapSummary m = slam.map_summary();
+  EXPECT_GE(m.keyframes, 3u);
+  EXPECT_GT(m.points, 500u);
+  const std::vector<MappingStep> steps = slam.mapping_steps();
+  ASSERT_FALSE(steps.empty());
+  for (const MappingStep& st : steps) {
+    EXPECT_GE(st.total_ms, 0.0);
+    EXPECT_EQ(st.arrival_s, 0.0);  // no modelled clock in threaded mode
+  }
+  EXPECT_EQ(slam.camera_trajectory().size(), static_cast<size_t>(kFrames));
+}
+
+// Deterministic runs price local mapping with the cost model (Mapping.ModelledTime): a keyframe
+// arrives at its frame's time, starts when mapping is free, and its work lands in the map when
+// the model says it is done; with mapping a hundred times faster it lands before the next frame,
+// and the run inserts at least as many keyframes (the mapper is never busy when asked).
+TEST(System, ModelledMappingTakesFrameTimeAndFollowsTheModel) {
+  constexpr int kFrames = 60;
+  Scene scene("static_room", kFrames);
+  auto run = [&](const char* speed) {
+    Settings s = synthetic_settings(true);
+    s.set("Mapping.ModelSpeed", speed);
+    System slam(s);
+    for (int i = 0; i < kFrames; ++i) EXPECT_TRUE(slam.track(scene.frame(i)).has_pose);
+    slam.shutdown();
+    return slam.mapping_steps();
+  };
+  const std::vector<MappingStep> slow = run("0.05"), fast = run("100");
+  ASSERT_GE(slow.size(), 2u);
+  for (size_t k = 0; k < slow.size(); ++k) {
+    const MappingStep& st = slow[k];
+    EXPECT_GE(st.start_s, st.arrival_s);
+    EXPECT_GT(st.end_s, st.start_s);
+    EXPECT_NEAR(st.total_ms, 1e3 * (st.end_s - st.start_s), 1e-6);
+    if (k > 0) EXPECT_GE(st.start_s, slow[k - 1].end_s);  // one keyframe at a time
+  }
+  // At 1/20 of the reference speed the mapper is busy when the tracker would like keyframes: a
+  // busy mapper gets them only when tracking weakens, so there are fewer.
+  std::printf("keyframes mapped at 0.05x / 100x the reference speed: %zu / %zu\n", slow.size(),
+              fast.size());
+  EXPECT_LT(slow.size(), fast.size());
+  for (const MappingStep& st : fast) EXPECT_LT(st.end_s - st.arrival_s, 1.0 / 30);
 }
 
 }  // namespace

@@ -30,6 +30,7 @@
 #include <condition_variable>
 #include <deque>
 #include <functional>
+#include <memory>
 #include <mutex>
 #include <string>
 #include <thread>
@@ -43,12 +44,15 @@ namespace motionslam {
 class Settings;
 
 struct LoopOptions {
-  bool enabled = true;           ///< System.LoopClosing (the database is kept either way)
-  int consistency = 3;           ///< Loop.Consistency: consecutive keyframes agreeing on a place
-  int min_keyframes = 10;        ///< Loop.MinKeyFrames: map size, and keyframes since the last loop
-  int ransac_iterations = 300;   ///< Loop.RansacIterations
-  int min_inliers = 20;          ///< Loop.MinInliers: 3D-3D RANSAC inliers
-  int min_matches = 40;          ///< Loop.MinMatches: inliers after the projection search
+  bool enabled = true;          ///< System.LoopClosing (the database is kept either way)
+  int consistency = 3;          ///< Loop.Consistency: consecutive keyframes agreeing on a place
+  int min_keyframes = 10;       ///< Loop.MinKeyFrames: map size, and keyframes since the last loop
+  int ransac_iterations = 300;  ///< Loop.RansacIterations
+  int min_inliers = 20;         ///< Loop.MinInliers: 3D-3D RANSAC inliers
+  int min_matches = 40;         ///< Loop.MinMatches: inliers after the projection search
+  /// Loop.ConfirmKeyFrames: consecutive keyframes that must find the loop's points where the
+  /// first one's correction puts them (1: the verifying keyframe alone, as ORB-SLAM2)
+  int confirm_keyframes = 2;
   int covisibility_edges = 100;  ///< Loop.CovisibilityEdges: essential-graph weight threshold
   int pose_graph_iterations = 20;
   PlaceIndex database = PlaceIndex::Bow;  ///< Loop.Database
@@ -76,9 +80,10 @@ struct LoopEvent {
 };
 
 struct LoopStats {
-  size_t keyframes = 0;   ///< processed
-  size_t candidates = 0;  ///< consistent candidates verified
-  size_t rejected = 0;    ///< of those, rejected by geometry
+  size_t keyframes = 0;    ///< processed
+  size_t candidates = 0;   ///< consistent candidates verified
+  size_t rejected = 0;     ///< of those, rejected by geometry
+  size_t unconfirmed = 0;  ///< verified loops the next keyframe did not confirm (dropped)
   std::vector<LoopEvent> loops;
 };
 
@@ -145,6 +150,16 @@ class LoopCloser {
   };
   VerifyInput verify_input(const KeyFramePtr& kf, const KeyFramePtr& cand) const;
   bool verify(const VerifyInput& in, Match& m) const;
+  // A verified loop waiting for the next keyframes' confirmation: T_cw corrected = T_cw *
+  // correction for the keyframes around the one that verified it.
+  struct PendingLoop {
+    KeyFramePtr loop_kf;
+    SE3 correction;
+    int ransac_inliers = 0;
+    int confirmations = 0;
+  };
+  bool confirm(const KeyFramePtr& kf, const PendingLoop& pending, Match& m) const;
+  SE3 kf_pose_now(const KeyFramePtr& kf) const;
   void process(const KeyFramePtr& kf);
   std::vector<KeyFramePtr> detect(const KeyFramePtr& kf, const BowVector& bow);
   void correct(const KeyFramePtr& kf, Match& m);
@@ -165,6 +180,7 @@ class LoopCloser {
   std::function<bool()> mapper_idle_;
   std::atomic<bool> correcting_{false};
   std::vector<Group> groups_;
+  std::unique_ptr<PendingLoop> pending_;
   uint64_t last_loop_kf_id_ = 0;
   bool any_loop_ = false;
   std::vector<std::pair<uint64_t, uint64_t>> loop_edges_;

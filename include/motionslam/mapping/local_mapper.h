@@ -46,8 +46,8 @@ struct MappingCostModel {
   double triangulation_ns_per_pair = 2.5;  ///< per descriptor pair compared
   double fusion_us_per_point = 0.55;       ///< per point projected into a keyframe
   double ba_us_per_observation = 25.0;     ///< local BA, both passes, per observation
-  double speed =
-      1.0;  ///< Mapping.ModelSpeed: this machine against the reference (2: twice as fast)
+  /// Mapping.ModelSpeed: this machine against the reference (2: twice as fast)
+  double speed = 1.0;
   void validate() const;
 };
 
@@ -65,8 +65,8 @@ struct MappingStep {
 };
 
 struct LocalMapperOptions {
-  int covisible_keyframes =
-      10;                ///< neighbours for triangulation and fusion (Mapping.CovisibleKeyFrames)
+  /// Mapping.CovisibleKeyFrames: neighbours for triangulation and fusion
+  int covisible_keyframes = 10;
   bool local_ba = true;  ///< Mapping.LocalBundleAdjustment
   bool keyframe_culling = true;  ///< Mapping.KeyFrameCulling
   double redundant_ratio = 0.9;  ///< Mapping.RedundantRatio

@@ -36,6 +36,9 @@ struct SequenceRunReport {
   /// (not tracked, no pose), and per tracked frame the time from its arrival to the start of its
   /// tracking (ms; reading the images included).
   size_t dropped = 0;
+  /// Frames in which the moving-foreground test found a moving group, and frames with matches
+  /// to points it had flagged moving.
+  size_t moving_cluster_frames = 0, moving_match_frames = 0;
   TimingStats arrival_delay;
   double realtime = 0;  ///< the factor the run used (0: flat out)
   TimingStats orb_extraction, tracking, initial_pose, local_map_tracking, keyframe, mapping,

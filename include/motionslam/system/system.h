@@ -73,6 +73,10 @@ struct TrackResult {
   SE3 T_wc;         ///< camera-to-world at tracking time (valid when has_pose)
   int matches = 0;  ///< map-point inliers
   bool new_keyframe = false;
+  /// The moving-foreground test (Tracking.MovingCluster) found a moving group in this frame: its
+  /// matches are position outliers and the pose comes from the rest of the scene.
+  bool moving_cluster = false;
+  int moving_matches = 0;  ///< matches to map points flagged moving (all position outliers)
   std::vector<cv::KeyPoint> keypoints;    ///< level-0 pixels, as detected
   std::vector<KeypointVerdict> verdicts;  ///< one per keypoint
   /// One per keypoint: the filter that marked it dynamic (verdict Dynamic), else None. The
