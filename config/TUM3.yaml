@@ -55,6 +55,8 @@ Filters.Combined.OcclusionPx: 32       # combined: outside boxes, not within thi
 # Models: relative paths resolve against Perception.ModelDir; the environment variable
 # MOTIONSLAM_MODELS overrides it (e.g. MOTIONSLAM_MODELS=../shared/models).
 Perception.ModelDir: "models"
+Perception.Async: 1           # networks on their own thread, results carried by the flow (inline if deterministic)
+Perception.MaxAgeS: 0.5       # a result inferred on an older frame than this is not used (s)
 # none | darknet | onnx | file | sim
 Perception.Detector.Type: "darknet"
 Perception.Detector.Model: "yolo-fastest/yolo-fastest-1.1-xl.weights"

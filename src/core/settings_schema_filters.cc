@@ -83,6 +83,12 @@ std::vector<KeySpec> schema_part_filters() {
              "run detector and segmenter every k-th frame (the others reuse the last output)"),
       number("Perception.Threaded", K::Bool, "1", 0, 1,
              "1: the segmenter runs beside the detector on a second thread"),
+      number("Perception.Async", K::Bool, "1", 0, 1,
+             "1: the networks (darknet, onnx) run on their own thread and never hold up "
+             "tracking; each frame takes the newest result, carried to it by the optical flow "
+             "(inline with System.Deterministic: 1)"),
+      number("Perception.MaxAgeS", K::Real, "0.5", 0, 100,
+             "with Perception.Async: a result inferred on a frame older than this is not used (s)"),
       text("Perception.Detector.Type", "none", {"none", "darknet", "onnx", "file", "sim"},
            "object detector"),
       text("Perception.Detector.Model", "", {}, "darknet .weights or .onnx file"),

@@ -26,6 +26,8 @@ FilterStageResult FilterStage::run(const cv::Mat& bgr, const cv::Mat& gray,
   const double perception_ms = wall.elapsed_ms();
   r.flow_ms = r.seen.flow_ms;
   r.inference_ms = perception_ms - r.flow_ms;
+  r.inference_worker_ms = r.seen.worker_ms;
+  r.inference_age_ms = r.seen.age_s >= 0 ? 1e3 * r.seen.age_s : -1;
   FilterInput in;
   in.keypoints = &keypoints;
   in.undistorted = &undistorted;
@@ -41,6 +43,7 @@ FilterStageResult FilterStage::run(const cv::Mat& bgr, const cv::Mat& gray,
   Stopwatch sw;
   filter_->apply(in, r.verdicts);
   r.filter_ms = sw.elapsed_ms();
+  for (uint8_t s : r.verdicts.is_static) r.removed += s == 0;
   prev_gray_ = gray;
   return r;
 }

@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <deque>
 #include <filesystem>
 #include <fstream>
 #include <future>
@@ -12,9 +13,11 @@
 
 #include <opencv2/imgcodecs.hpp>
 
+#include "inference_worker.h"
 #include "motionslam/core/error.h"
 #include "motionslam/core/text.h"
 #include "motionslam/core/timing.h"
+#include "motionslam/perception/carry.h"
 #include "sources.h"
 
 namespace motionslam {
@@ -32,6 +35,8 @@ PerceptionOptions PerceptionOptions::from_settings(const Settings& s) {
   o.data_dir = s.get_string("Perception.DataDir");
   o.every_nth = s.get_int("Perception.EveryNth");
   o.threaded = s.get_bool("Perception.Threaded");
+  o.async = s.get_bool("Perception.Async") && !s.get_bool("System.Deterministic");
+  o.max_age_s = s.get_real("Perception.MaxAgeS");
   o.detector_type = s.get_string("Perception.Detector.Type");
   o.detector_model = s.get_string("Perception.Detector.Model");
   o.detector_config = s.get_string("Perception.Detector.Config");
@@ -60,6 +65,7 @@ PerceptionOptions PerceptionOptions::from_settings(const Settings& s) {
 
 void PerceptionOptions::validate() const {
   if (every_nth < 1) throw Error("Perception.EveryNth must be >= 1");
+  if (!(max_age_s >= 0)) throw Error("Perception.MaxAgeS must be >= 0");
   if (detector_input < 32 || detector_input % 32 != 0)
     throw Error(cat("Perception.Detector.InputSize: ", detector_input,
                     " must be a multiple of 32 and >= 32"));
@@ -138,6 +144,32 @@ cv::Mat GroundTruthMasks::moving_mask(double t) const {
 
 // ---- pipeline ----
 
+namespace {
+bool is_network(const std::string& type) {
+  return type == "darknet" || type == "onnx";
+}
+// Flow fields kept to carry a result inferred on an older frame (16 frames: 0.53 s at 30 Hz,
+// beyond Perception.MaxAgeS's default; 2.5 MB each at 640 x 480).
+constexpr size_t kCarryFrames = 16;
+}  // namespace
+
+// The inference thread and the newest result, carried to the frame `at`.
+struct Perception::Async {
+  perception_detail::InferenceWorker worker;
+  std::deque<std::pair<uint64_t, cv::Mat>> flows;  // frame -> its flow to the frame before
+  bool valid = false;
+  uint64_t at = 0;
+  double t = 0;  // timestamp of the frame it was inferred on
+  std::vector<Detection2D> detections;
+  cv::Mat segmentation;
+  Async(ObjectDetector* d, SemanticSegmenter* s, bool parallel) : worker(d, s, parallel) {}
+  const cv::Mat* flow_of(uint64_t frame) const {
+    for (const auto& [f, m] : flows)
+      if (f == frame) return &m;
+    return nullptr;
+  }
+};
+
 Perception::Perception(const PerceptionOptions& o, const PerceptionNeeds& needs)
     : opt_(o), needs_(needs) {
   if (needs.detector) {
@@ -168,54 +200,120 @@ Perception::Perception(const PerceptionOptions& o, const PerceptionNeeds& needs)
           "Perception.DataDir (rgbd_slam sets it to --sequence)");
     gt_ = std::make_unique<GroundTruthMasks>(o.data_dir);
   }
+  // Files and the simulator cost nothing: only networks go to the inference thread.
+  const bool networks =
+      (detector_ && is_network(o.detector_type)) || (segmenter_ && is_network(o.segmenter_type));
+  if (o.async && networks) {
+    async_ = std::make_unique<Async>(detector_.get(), segmenter_.get(), o.threaded);
+    if (!flow_) {
+      PerceptionOptions fo = o;
+      fo.flow_type = "dis_ultrafast";
+      carry_flow_ = make_dense_flow(fo);
+    }
+  }
 }
 
 Perception::~Perception() = default;
 
+void Perception::wait_for_inference() {
+  if (async_) async_->worker.drain();
+}
+
 PerceptionResult Perception::run(const cv::Mat& bgr, const cv::Mat& gray, const cv::Mat& prev_gray,
                                  double t) {
   PerceptionResult r;
-  const bool infer = frame_++ % static_cast<uint64_t>(opt_.every_nth) == 0;
+  cv::Mat flow;
+  if (DenseFlow* source = flow_ ? flow_.get() : carry_flow_.get(); source && !prev_gray.empty()) {
+    Stopwatch sw;
+    flow = source->flow(gray, prev_gray, t);
+    r.flow_ms = sw.elapsed_ms();
+  }
+  if (flow_) r.flow = flow;
+  if (async_)
+    run_async(bgr, t, flow, r);
+  else if (detector_ || segmenter_)
+    run_inline(bgr, t, r);
+  ++frame_;
+  if (gt_) r.gt_moving = gt_->moving_mask(t);
+  return r;
+}
+
+void Perception::set_segment_classes(PerceptionResult& r) const {
+  r.segment_classes = segmenter_->classes();
+  r.segment_dynamic.assign(256, 0);
+  for (int id : opt_.dynamic_class_ids) r.segment_dynamic[id] = 1;
+  for (size_t c = 0; c < r.segment_classes.size() && c < 256; ++c)
+    for (const auto& d : opt_.dynamic_classes)
+      if (r.segment_classes[c] == d) r.segment_dynamic[c] = 1;
+}
+
+void Perception::run_inline(const cv::Mat& bgr, double t, PerceptionResult& r) {
+  const bool infer = frame_ % static_cast<uint64_t>(opt_.every_nth) == 0;
   if (!infer) {  // reuse the last detections and segmentation
     r.detections = last_.detections;
     r.segmentation = last_.segmentation;
     r.segment_classes = last_.segment_classes;
     r.segment_dynamic = last_.segment_dynamic;
-  } else {
-    auto segment = [&]() {
-      Stopwatch sw;
-      cv::Mat m = segmenter_->segment(bgr, t);
-      r.segmenter_ms = sw.elapsed_ms();
-      return m;
-    };
-    std::future<cv::Mat> seg;
-    if (segmenter_ && detector_ && opt_.threaded) seg = std::async(std::launch::async, segment);
-    if (detector_) {
-      Stopwatch sw;
-      r.detections = detector_->detect(bgr, t);
-      r.detector_ms = sw.elapsed_ms();
-    }
-    if (seg.valid())
-      r.segmentation = seg.get();
-    else if (segmenter_)
-      r.segmentation = segment();
-    if (segmenter_) {
-      r.segment_classes = segmenter_->classes();
-      r.segment_dynamic.assign(256, 0);
-      for (int id : opt_.dynamic_class_ids) r.segment_dynamic[id] = 1;
-      for (size_t c = 0; c < r.segment_classes.size() && c < 256; ++c)
-        for (const auto& d : opt_.dynamic_classes)
-          if (r.segment_classes[c] == d) r.segment_dynamic[c] = 1;
-    }
-    last_ = r;
+    r.age_s = t - last_t_;
+    return;
   }
-  if (flow_ && !prev_gray.empty()) {
+  auto segment = [&]() {
     Stopwatch sw;
-    r.flow = flow_->flow(gray, prev_gray, t);
-    r.flow_ms = sw.elapsed_ms();
+    cv::Mat m = segmenter_->segment(bgr, t);
+    r.segmenter_ms = sw.elapsed_ms();
+    return m;
+  };
+  std::future<cv::Mat> seg;
+  if (segmenter_ && detector_ && opt_.threaded) seg = std::async(std::launch::async, segment);
+  if (detector_) {
+    Stopwatch sw;
+    r.detections = detector_->detect(bgr, t);
+    r.detector_ms = sw.elapsed_ms();
   }
-  if (gt_) r.gt_moving = gt_->moving_mask(t);
-  return r;
+  if (seg.valid())
+    r.segmentation = seg.get();
+  else if (segmenter_)
+    r.segmentation = segment();
+  if (segmenter_) set_segment_classes(r);
+  r.age_s = 0;
+  r.fresh = true;
+  last_ = r;
+  last_t_ = t;
+}
+
+// The frame goes to the inference thread (replacing one still waiting there); the newest result
+// that has come back is carried from its frame to this one through the flow fields of the frames
+// between (a missing flow, as after a lost frame, ends it) and used while it is no older than
+// Perception.MaxAgeS.
+void Perception::run_async(const cv::Mat& bgr, double t, const cv::Mat& flow, PerceptionResult& r) {
+  Async& a = *async_;
+  a.worker.submit(frame_, t, bgr);
+  a.flows.emplace_back(frame_, flow);
+  while (a.flows.size() > kCarryFrames) a.flows.pop_front();
+  if (auto res = a.worker.take()) {
+    a.valid = true;
+    a.at = res->frame;
+    a.t = res->t;
+    a.detections = std::move(res->detections);
+    a.segmentation = std::move(res->segmentation);
+    r.fresh = true;
+    r.worker_ms = res->detector_ms + res->segmenter_ms;
+  }
+  while (a.valid && a.at < frame_) {
+    const cv::Mat* f = a.flow_of(a.at + 1);
+    if (!f || f->empty()) {
+      a.valid = false;
+      break;
+    }
+    a.detections = carry_detections(a.detections, *f);
+    if (!a.segmentation.empty()) a.segmentation = carry_labels(a.segmentation, *f);
+    ++a.at;
+  }
+  if (!a.valid || t - a.t > opt_.max_age_s) return;
+  r.detections = a.detections;
+  r.segmentation = a.segmentation;
+  if (segmenter_) set_segment_classes(r);
+  r.age_s = t - a.t;
 }
 
 }  // namespace motionslam

@@ -79,6 +79,15 @@ SequenceRunReport run_sequence(System& slam, const TumSequence& seq,
       rep.filter.add(r.timings.filter_ms);
       rep.inference.add(r.timings.inference_ms);
       rep.flow.add(r.timings.flow_ms);
+      rep.filter_removed.add(static_cast<double>(r.timings.filter_removed));
+      if (r.timings.inference_worker_ms > 0) {
+        ++rep.inference_results;
+        rep.inference_worker.add(r.timings.inference_worker_ms);
+      }
+      if (r.timings.inference_age_ms >= 0)
+        rep.inference_age.add(r.timings.inference_age_ms);
+      else
+        ++rep.frames_without_inference;
     }
     if (r.has_pose) {
       ++rep.tracked;
@@ -145,6 +154,13 @@ std::string timings_json(const SequenceRunReport& r) {
       << format_number(r.inference.median() / r.orb_extraction.median()) << ",\n"
       << "  \"flow_over_orb_extraction\": "
       << format_number(r.flow.median() / r.orb_extraction.median()) << ",\n";
+  if (r.filter.count() > 0)
+    o << "  \"inference_results\": " << r.inference_results << ",\n  \"inference_rate_hz\": "
+      << format_number(r.wall_s > 0 ? static_cast<double>(r.inference_results) / r.wall_s : 0)
+      << ",\n  \"frames_without_inference\": " << r.frames_without_inference << ",\n"
+      << "  \"filter_removed_keypoints\": {\"median\": " << format_number(r.filter_removed.median())
+      << ", \"mean\": " << format_number(r.filter_removed.mean())
+      << ", \"max\": " << format_number(r.filter_removed.max()) << "},\n";
   if (r.mobile.count() > 0 && r.orb_extraction.median() > 0)
     o << "  \"mobile_over_orb_extraction\": "
       << format_number(r.mobile.median() / r.orb_extraction.median()) << ",\n";
@@ -164,6 +180,8 @@ std::string timings_json(const SequenceRunReport& r) {
     stage(o, "filter", r.filter, true);
     stage(o, "inference", r.inference, true);
     stage(o, "flow", r.flow, true);
+    if (r.inference_worker.count() > 0) stage(o, "inference_worker", r.inference_worker, true);
+    if (r.inference_age.count() > 0) stage(o, "inference_age", r.inference_age, true);
   }
   if (r.mobile.count() > 0) stage(o, "mobile", r.mobile, true);
   if (r.planes.count() > 0) stage(o, "planes", r.planes, true);

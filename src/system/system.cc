@@ -306,6 +306,9 @@ TrackResult System::track_frame(const cv::Mat& bgr, double timestamp, const Dept
     res.timings.filter_ms = filtered.filter_ms;
     res.timings.inference_ms = filtered.inference_ms;
     res.timings.flow_ms = filtered.flow_ms;
+    res.timings.inference_worker_ms = filtered.inference_worker_ms;
+    res.timings.inference_age_ms = filtered.inference_age_ms;
+    res.timings.filter_removed = filtered.removed;
   }
   d.last_stamp = timestamp;
   ++d.next_frame_id;

@@ -212,8 +212,9 @@ TEST(LcmPlaneNode, BurstOfAThousandRequests) {
     // Bounded: the burst is 22 MB encoded and memq itself may queue all of it before the node's
     // thread takes it; a node that kept every request decoded would add another ~100 MB (vectors
     // of 3 floats). 48 MB allows the transport's queue but not a backlog in the node.
-#if defined(__SANITIZE_ADDRESS__)
-  // AddressSanitizer keeps freed memory in quarantine (256 MB): resident memory says nothing.
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+  // AddressSanitizer keeps freed memory in quarantine (256 MB), ThreadSanitizer frees late and
+  // adds shadow memory: resident memory says nothing.
   (void)before;
   (void)after;
 #else

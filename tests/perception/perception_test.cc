@@ -9,8 +9,10 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "motionslam/core/error.h"
 #include "motionslam/filter/keypoint_filter.h"
 #include "motionslam/io/flow_file.h"
+#include "motionslam/perception/carry.h"
 #include "test_support.h"
 
 using namespace motionslam;
@@ -171,6 +173,7 @@ TEST(Perception, RealNetworksFindThePeopleInTumWalkingXyz) {
   if (!data.ok()) GTEST_SKIP() << "../shared/data/tum_walking_xyz_2frames is absent";
   Settings s = Settings::load(source_dir() + "/config/TUM3.yaml");
   s.set("Perception.ModelDir", data.shared + "/models");
+  s.set("Perception.Async", "0");  // each frame's own inference
   Perception p(options_of(s), {true, true, false, false});
   for (const auto& f : data.frames) {
     const cv::Mat bgr = cv::imread(f.string(), cv::IMREAD_COLOR);
@@ -220,4 +223,89 @@ TEST(Perception, GroundTruthMasksAreTheMovingObjects) {
   EXPECT_EQ(m.at<uint8_t>(2, 2), 255);
   EXPECT_EQ(m.at<uint8_t>(12, 12), 0);  // object 2 stands still
   EXPECT_NE(error_of([&] { gt.moving_mask(6.0); }), "");
+}
+
+// Carrying: the flow says where each pixel was in the earlier frame, so an object the earlier
+// frame's labels and boxes show moves with it.
+TEST(Perception, CarriedLabelsAndBoxesFollowTheFlow) {
+  cv::Mat labels = cv::Mat::zeros(60, 80, CV_8UC1);
+  labels(cv::Rect(20, 10, 15, 12)).setTo(15);
+  // Every pixel was 3 px left and 2 px lower in the earlier frame: the scene moved by (+3, -2).
+  cv::Mat flow(labels.size(), CV_32FC2, cv::Scalar(-3.0f, 2.0f));
+  const cv::Mat carried = carry_labels(labels, flow);
+  cv::Mat expected = cv::Mat::zeros(labels.size(), CV_8UC1);
+  expected(cv::Rect(23, 8, 15, 12)).setTo(15);
+  EXPECT_EQ(cv::countNonZero(carried != expected), 0);
+  // What came from outside the image is background.
+  const cv::Mat edge = carry_labels(cv::Mat(labels.size(), CV_8UC1, cv::Scalar(7)), flow);
+  EXPECT_EQ(edge.at<uint8_t>(30, 0), 0);   // came from u = -3
+  EXPECT_EQ(edge.at<uint8_t>(59, 40), 0);  // from v = 61
+  EXPECT_EQ(edge.at<uint8_t>(30, 40), 7);
+
+  Detection2D d;
+  d.class_name = "person";
+  d.box = cv::Rect(20, 10, 15, 12);
+  Detection2D gone = d;
+  gone.box = cv::Rect(0, 0, 2, 2);
+  cv::Mat away(labels.size(), CV_32FC2, cv::Scalar(40.0f, 0.0f));  // moved 40 px left
+  const auto boxes = carry_detections({d}, flow);
+  ASSERT_EQ(boxes.size(), 1u);
+  EXPECT_EQ(boxes[0].box, cv::Rect(23, 8, 15, 12));
+  EXPECT_EQ(boxes[0].class_name, "person");
+  EXPECT_TRUE(carry_detections({gone}, away).empty());
+  EXPECT_THROW(carry_labels(labels, cv::Mat(labels.size(), CV_32FC1)), Error);
+}
+
+// Perception.Async: the networks run on their own thread; a frame takes the newest result that
+// has come back, carried to it by the flow, while it is no older than Perception.MaxAgeS.
+TEST(Perception, AsyncInferenceRunsBesideTheCallerAndCarriesItsResult) {
+  RealData data;
+  if (!data.ok()) GTEST_SKIP() << "../shared/data/tum_walking_xyz_2frames is absent";
+  Settings s = Settings::load(source_dir() + "/config/TUM3.yaml");
+  s.set("Perception.ModelDir", data.shared + "/models");
+  const cv::Mat bgr = cv::imread(data.frames[0].string(), cv::IMREAD_COLOR);
+  cv::Mat gray;
+  cv::cvtColor(bgr, gray, cv::COLOR_BGR2GRAY);
+  const cv::Mat truth = data.person_mask(data.frames[0]);
+  {
+    Perception p(options_of(s), {true, true, false, false});
+    ASSERT_TRUE(p.asynchronous());
+    const PerceptionResult r0 = p.run(bgr, gray, cv::Mat(), 10.0);
+    EXPECT_EQ(r0.detector_ms, 0);  // nothing inferred on this thread
+    EXPECT_EQ(r0.segmenter_ms, 0);
+    p.wait_for_inference();
+    // The next frame (the same image: zero flow) gets frame 0's result, 1/30 s old.
+    const PerceptionResult r1 = p.run(bgr, gray, gray, 10.0 + 1.0 / 30);
+    EXPECT_TRUE(r1.fresh);
+    EXPECT_GT(r1.worker_ms, 0);
+    EXPECT_EQ(r1.detector_ms, 0);
+    EXPECT_NEAR(r1.age_s, 1.0 / 30, 1e-9);
+    int people = 0;
+    for (const auto& d : r1.detections) people += d.dynamic && d.class_name == "person";
+    EXPECT_GE(people, 1);
+    EXPECT_GE(iou(bbox_reduction_mask(r1, bgr.size(), 2), truth), 0.6);
+    // Without the flow to this frame (a frame was lost) the result cannot be carried here.
+    p.wait_for_inference();
+    const PerceptionResult r2 = p.run(bgr, gray, cv::Mat(), 10.0 + 2.0 / 30);
+    EXPECT_EQ(r2.age_s, -1);
+    EXPECT_TRUE(r2.detections.empty());
+    EXPECT_TRUE(r2.segmentation.empty());
+  }
+  {
+    s.set("Perception.MaxAgeS", "0.05");
+    Perception p(options_of(s), {true, true, false, false});
+    p.run(bgr, gray, cv::Mat(), 10.0);
+    p.wait_for_inference();
+    const PerceptionResult late = p.run(bgr, gray, gray, 10.1);  // 0.1 s > MaxAgeS
+    EXPECT_TRUE(late.fresh);
+    EXPECT_EQ(late.age_s, -1);
+    EXPECT_TRUE(late.detections.empty());
+  }
+  // Deterministic runs infer inline, on every frame.
+  s.set("System.Deterministic", "1");
+  Perception inline_p(options_of(s), {true, false, false, false});
+  EXPECT_FALSE(inline_p.asynchronous());
+  const PerceptionResult r = inline_p.run(bgr, gray, cv::Mat(), 0.0);
+  EXPECT_EQ(r.age_s, 0);
+  EXPECT_GT(r.detector_ms, 0);
 }

@@ -312,7 +312,9 @@ TEST(System, ModelledMappingTakesFrameTimeAndFollowsTheModel) {
     EXPECT_GE(st.start_s, st.arrival_s);
     EXPECT_GT(st.end_s, st.start_s);
     EXPECT_NEAR(st.total_ms, 1e3 * (st.end_s - st.start_s), 1e-6);
-    if (k > 0) EXPECT_GE(st.start_s, slow[k - 1].end_s);  // one keyframe at a time
+    if (k > 0) {
+      EXPECT_GE(st.start_s, slow[k - 1].end_s);  // one keyframe at a time
+    }
   }
   // At 1/20 of the reference speed the mapper is busy when the tracker would like keyframes: a
   // busy mapper gets them only when tracking weakens, so there are fewer.

@@ -18,6 +18,10 @@ struct FilterStageResult {
   double filter_ms = 0;     ///< the filters themselves (no inference, no dense flow)
   double inference_ms = 0;  ///< detector + segmenter (networks or files), wall time
   double flow_ms = 0;       ///< dense optical flow
+  /// Perception.Async: inference time of the result that arrived with this frame (0: none), and
+  /// the age of the result the frame used (ms; -1: none).
+  double inference_worker_ms = 0, inference_age_ms = -1;
+  size_t removed = 0;  ///< keypoints the filters marked dynamic
 };
 
 class FilterStage {

@@ -35,7 +35,14 @@ struct PerceptionResult {
   std::vector<uint8_t> segment_dynamic;      ///< per class index: 1 = potentially dynamic
   cv::Mat flow;       ///< CV_32FC2, from this frame to the previous one, at this frame's pixels
   cv::Mat gt_moving;  ///< CV_8UC1, 255 on objects moving at this time (synthetic truth)
-  double detector_ms = 0, segmenter_ms = 0, flow_ms = 0;  ///< inference / computation time
+  /// Inference / computation time on the caller's thread (ms). With Perception.Async the
+  /// networks run elsewhere: detector_ms and segmenter_ms are 0 and worker_ms is the inference
+  /// time of the result that arrived with this frame (0: none arrived).
+  double detector_ms = 0, segmenter_ms = 0, flow_ms = 0, worker_ms = 0;
+  /// Age (s) of the frame the detections and segmentation were inferred on (0: this frame; -1:
+  /// none, or the newest was older than Perception.MaxAgeS or could not be carried here).
+  double age_s = -1;
+  bool fresh = false;  ///< a new inference result arrived with this frame
 };
 
 class ObjectDetector {
@@ -74,6 +81,10 @@ struct PerceptionOptions {
   std::string data_dir;   ///< Perception.DataDir: folder of file/sim sources (the sequence)
   int every_nth = 1;      ///< run the detector and segmenter every k-th frame
   bool threaded = true;   ///< run segmentation beside detection on a second thread
+  /// Perception.Async: the networks (darknet, onnx sources) run on their own thread; each frame
+  /// takes the newest result, carried to it by the optical flow. Off with System.Deterministic.
+  bool async = true;
+  double max_age_s = 0.5;  ///< Perception.MaxAgeS: an older result is not used (s)
 
   std::string detector_type = "none";  ///< none | darknet | onnx | file | sim
   std::string detector_model, detector_config, detector_classes, detector_file;
@@ -128,21 +139,35 @@ class Perception {
  public:
   Perception(const PerceptionOptions& o, const PerceptionNeeds& needs);
   ~Perception();
-  /// Runs what is needed on one frame. `prev_gray` empty: no flow this frame.
+  /// Runs what is needed on one frame. `prev_gray` empty: no flow this frame (and, with async
+  /// inference, older results cannot be carried to it). Consecutive calls are consecutive frames.
   PerceptionResult run(const cv::Mat& bgr, const cv::Mat& gray, const cv::Mat& prev_gray,
                        double timestamp);
   /// Whether run() reads `bgr` (a detector or segmenter is open); else its grey serves.
   bool needs_color() const { return detector_ || segmenter_; }
+  /// Whether the networks run on their own thread (Perception.Async with a darknet or onnx
+  /// source, not deterministic).
+  bool asynchronous() const { return static_cast<bool>(async_); }
+  /// Waits until the inference thread has finished every frame handed to it (tests).
+  void wait_for_inference();
 
  private:
+  struct Async;
+  void run_inline(const cv::Mat& bgr, double t, PerceptionResult& r);
+  void run_async(const cv::Mat& bgr, double t, const cv::Mat& flow, PerceptionResult& r);
+  void set_segment_classes(PerceptionResult& r) const;
+
   PerceptionOptions opt_;
   PerceptionNeeds needs_;
   std::unique_ptr<ObjectDetector> detector_;
   std::unique_ptr<SemanticSegmenter> segmenter_;
   std::unique_ptr<DenseFlow> flow_;
+  std::unique_ptr<DenseFlow> carry_flow_;  // async without a flow source: flow to carry results
   std::unique_ptr<GroundTruthMasks> gt_;
+  std::unique_ptr<Async> async_;
   uint64_t frame_ = 0;
   PerceptionResult last_;  // for every_nth > 1
+  double last_t_ = 0;
 };
 
 }  // namespace motionslam

@@ -50,9 +50,14 @@ struct SequenceRunReport {
   TimingStats planes;
   /// Keypoint filters (frames with a filter only): filters, detector + segmenter, dense flow.
   TimingStats filter, inference, flow;
-  double wall_s = 0;       ///< whole run
-  double peak_rss_mb = 0;  ///< of the process, at the end of the run
-  std::string error;       ///< non-empty when the run stopped at a bad frame
+  /// Perception.Async: per result, the inference thread's time; per frame with a result, its
+  /// age (ms); frames that had none (or only one older than Perception.MaxAgeS).
+  TimingStats inference_worker, inference_age;
+  size_t inference_results = 0, frames_without_inference = 0;
+  TimingStats filter_removed;  ///< keypoints the filters marked dynamic, per frame
+  double wall_s = 0;           ///< whole run
+  double peak_rss_mb = 0;      ///< of the process, at the end of the run
+  std::string error;           ///< non-empty when the run stopped at a bad frame
 };
 
 /// Tracks the frames of `seq` (stopping at the first frame that cannot be read: report.error).

@@ -1,0 +1,109 @@
+// Copyright (c) 2026, the motionslam developers. BSD-3-Clause.
+#include "inference_worker.h"
+
+#include <pthread.h>
+
+#include <exception>
+#include <future>
+#include <utility>
+
+#include "motionslam/core/error.h"
+#include "motionslam/core/text.h"
+#include "motionslam/core/timing.h"
+
+namespace motionslam::perception_detail {
+
+InferenceWorker::InferenceWorker(ObjectDetector* detector, SemanticSegmenter* segmenter,
+                                 bool parallel)
+    : detector_(detector), segmenter_(segmenter), parallel_(parallel) {
+  thread_ = std::thread([this] { loop(); });
+}
+
+InferenceWorker::~InferenceWorker() {
+  {
+    std::lock_guard<std::mutex> lk(mutex_);
+    stop_ = true;
+  }
+  wake_.notify_all();
+  thread_.join();
+}
+
+void InferenceWorker::submit(uint64_t frame, double t, const cv::Mat& bgr) {
+  Job job{frame, t, bgr.clone()};
+  {
+    std::lock_guard<std::mutex> lk(mutex_);
+    pending_ = std::move(job);
+  }
+  wake_.notify_one();
+}
+
+std::optional<InferenceResult> InferenceWorker::take() {
+  std::lock_guard<std::mutex> lk(mutex_);
+  if (!error_.empty()) {
+    const std::string e = std::move(error_);
+    error_.clear();
+    throw Error(e);
+  }
+  if (!latest_) return std::nullopt;
+  std::optional<InferenceResult> r = std::move(latest_);
+  latest_.reset();
+  return r;
+}
+
+void InferenceWorker::drain() {
+  std::unique_lock<std::mutex> lk(mutex_);
+  done_.wait(lk, [this] { return !pending_ && !busy_; });
+}
+
+void InferenceWorker::loop() {
+  pthread_setname_np(pthread_self(), "ms-infer");  // visible in top, perf and gdb
+  std::unique_lock<std::mutex> lk(mutex_);
+  for (;;) {
+    wake_.wait(lk, [this] { return stop_ || pending_; });
+    if (stop_) return;
+    Job job = std::move(*pending_);
+    pending_.reset();
+    busy_ = true;
+    lk.unlock();
+    InferenceResult r;
+    std::string error;
+    try {
+      r = infer(job);
+    } catch (const std::exception& e) {
+      error = cat("inference (frame at t=", format_number(job.t), "): ", e.what());
+    }
+    lk.lock();
+    busy_ = false;
+    if (error.empty())
+      latest_ = std::move(r);
+    else
+      error_ = std::move(error);
+    done_.notify_all();
+  }
+}
+
+InferenceResult InferenceWorker::infer(const Job& job) {
+  InferenceResult r;
+  r.frame = job.frame;
+  r.t = job.t;
+  auto segment = [&]() {
+    Stopwatch sw;
+    cv::Mat m = segmenter_->segment(job.bgr, job.t);
+    r.segmenter_ms = sw.elapsed_ms();
+    return m;
+  };
+  std::future<cv::Mat> seg;
+  if (segmenter_ && detector_ && parallel_) seg = std::async(std::launch::async, segment);
+  if (detector_) {
+    Stopwatch sw;
+    r.detections = detector_->detect(job.bgr, job.t);
+    r.detector_ms = sw.elapsed_ms();
+  }
+  if (seg.valid())
+    r.segmentation = seg.get();
+  else if (segmenter_)
+    r.segmentation = segment();
+  return r;
+}
+
+}  // namespace motionslam::perception_detail
