@@ -52,6 +52,10 @@ Filters.Combined.DepthMarginM: 0.4     # combined: a geometric verdict alone in 
                                        # within this depth of the person (m)
 Filters.Combined.OcclusionPx: 32       # combined: outside boxes, not within this of a nearer dynamic
                                        # keypoint (flow bleeding over an occlusion edge; px)
+Filters.Floor.CellFraction: 0.25       # a filter never starves tracking: per cell of an 8x6 grid this
+                                       # fraction stays static (marginal geometric verdicts taken back)
+Filters.Floor.MarginalScore: 2         # marginal: residual below this x the test's threshold
+Filters.Floor.MinStatic: 150           # and at least this many keypoints per frame stay static
 # Models: relative paths resolve against Perception.ModelDir; the environment variable
 # MOTIONSLAM_MODELS overrides it (e.g. MOTIONSLAM_MODELS=../shared/models).
 Perception.ModelDir: "models"

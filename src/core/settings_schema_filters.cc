@@ -70,6 +70,14 @@ std::vector<KeySpec> schema_part_filters() {
       number("Filters.Combined.DepthMarginM", K::Real, "0.4", 0, 100,
              "combined: a geometric verdict alone in a dynamic box counts within this depth of "
              "the box's object (median depth of its bbox_reduction keypoints) (m; 0 = always)"),
+      number("Filters.Floor.CellFraction", K::Real, "0.25", 0, 1,
+             "in each cell of an 8 x 6 grid at least this fraction of the keypoints stays static "
+             "(marginal geometric verdicts taken back, weakest first; 0: none)"),
+      number("Filters.Floor.MarginalScore", K::Real, "2", 1, 1000,
+             "a geometric verdict whose residual is below this times its threshold is marginal"),
+      number("Filters.Floor.MinStatic", K::Int, "150", 0, 100000,
+             "at least this many keypoints of a frame stay static (any geometric verdict taken "
+             "back, weakest first; detector and segmenter verdicts never)"),
       number("Filters.Combined.OcclusionPx", K::Real, "32", 0, 1000,
              "combined: outside dynamic boxes, a geometric verdict within this distance of a "
              "bbox_reduction keypoint more than DepthMarginM nearer is flow bleeding across an "

@@ -21,6 +21,7 @@ std::vector<uint8_t> reduced_box_hits(const FilterInput& in, int threshold_px,
 /// Geometric test results: per keypoint 1 = moves, 0 = static, -1 = no evidence.
 struct GeometricResult {
   std::vector<int8_t> moves;
+  std::vector<float> score;  ///< residual over the threshold (moves: > 1)
 };
 
 /// flow_rigid: needs seen->flow and depth.

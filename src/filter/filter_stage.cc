@@ -5,7 +5,8 @@
 
 namespace motionslam {
 
-FilterStage::FilterStage(const Settings& s) : filter_(make_keypoint_filter(s)) {
+FilterStage::FilterStage(const Settings& s)
+    : filter_(make_keypoint_filter(s)), floor_(FilterFloorOptions::from_settings(s)) {
   if (filter_)
     perception_ =
         std::make_unique<Perception>(PerceptionOptions::from_settings(s), filter_->needs());
@@ -42,6 +43,7 @@ FilterStageResult FilterStage::run(const cv::Mat& bgr, const cv::Mat& gray,
   r.verdicts.reset(keypoints.size());
   Stopwatch sw;
   filter_->apply(in, r.verdicts);
+  r.restored = apply_filter_floor(floor_, keypoints, cam.width, cam.height, r.verdicts);
   r.filter_ms = sw.elapsed_ms();
   for (uint8_t s : r.verdicts.is_static) r.removed += s == 0;
   prev_gray_ = gray;

@@ -32,6 +32,7 @@ GeometricResult RigidFlowTest::run(const FilterInput& in) const {
   const size_t n = in.keypoints->size();
   GeometricResult g;
   g.moves.assign(n, -1);
+  g.score.assign(n, 0.f);
   const cv::Mat& flow = in.seen->flow;
   if (flow.empty()) return g;
   const PinholeRgbd& cam = *in.camera;
@@ -113,10 +114,10 @@ GeometricResult RigidFlowTest::run(const FilterInput& in) const {
     // The static point's predicted image motion (this frame -> the previous one).
     const cv::Point2f& u = (*in.undistorted)[idx[k]];
     const double moved_px = std::hypot(q.x() - u.x, q.y() - u.y);
-    g.moves[idx[k]] =
-        r > o_.rigid_threshold_px + o_.rigid_depth_sigmas * sigma_px + o_.rigid_relative * moved_px
-            ? 1
-            : 0;
+    const double threshold =
+        o_.rigid_threshold_px + o_.rigid_depth_sigmas * sigma_px + o_.rigid_relative * moved_px;
+    g.moves[idx[k]] = r > threshold ? 1 : 0;
+    g.score[idx[k]] = static_cast<float>(r / std::max(threshold, 1e-9));
   }
   return g;
 }
@@ -125,6 +126,7 @@ GeometricResult EpipolarTest::run(const FilterInput& in) {
   const size_t n = in.keypoints->size();
   GeometricResult g;
   g.moves.assign(n, -1);
+  g.score.assign(n, 0.f);
   std::vector<cv::Mat> pyr;
   const cv::Size win(o_.lk_window, o_.lk_window);
   // Two levels more than LkLevels are built: without a motion prediction (the first frames,
@@ -190,6 +192,7 @@ GeometricResult EpipolarTest::run(const FilterInput& in) {
     // |m'^T F m| / |(F m)_{1,2}|.
     const double d = std::abs(l[0] * b[k].x + l[1] * b[k].y + l[2]) / norm;
     g.moves[idx[k]] = d > o_.epi_threshold_px ? 1 : 0;
+    g.score[idx[k]] = static_cast<float>(d / std::max(o_.epi_threshold_px, 1e-9));
   }
   return g;
 }
@@ -238,8 +241,10 @@ void object_vote(const FilterInput& in, const GeometricResult& g, const FilterOp
       ++known;
       moving += g.moves[i];
     }
+    // A member the test saw move keeps its own score; the others are marked on the region's
+    // word alone, at the threshold (the weakest verdict).
     if (moving >= o.vote_min_points && moving >= o.vote_fraction * known)
-      for (int i : r) out.mark(i, FilterId::ObjectVote);
+      for (int i : r) out.mark(i, FilterId::ObjectVote, g.moves[i] == 1 ? g.score[i] : 1.f);
   }
 }
 

@@ -220,8 +220,9 @@ class FlowMedianFilter : public KeypointFilter {
       for (size_t i = 0; i < in.keypoints->size(); ++i) {
         if (!d.box.contains((*in.keypoints)[i].pt)) continue;
         const cv::Vec2f f = flow.at<cv::Vec2f>(pixel_of((*in.keypoints)[i], flow.size()));
-        if (std::abs(f[0] - mu) > delta_ || std::abs(f[1] - mv) > delta_)
-          out.mark(i, FilterId::FlowMedian);
+        const double off = std::max(std::abs(f[0] - mu), std::abs(f[1] - mv));
+        if (off > delta_)
+          out.mark(i, FilterId::FlowMedian, static_cast<float>(off / std::max(delta_, 1e-9)));
       }
     }
   }
@@ -238,7 +239,7 @@ class FlowRigidFilter : public KeypointFilter {
   void apply(const FilterInput& in, FilterVerdicts& out) override {
     const auto g = test_.run(in);
     for (size_t i = 0; i < g.moves.size(); ++i)
-      if (g.moves[i] == 1) out.mark(i, FilterId::FlowRigid);
+      if (g.moves[i] == 1) out.mark(i, FilterId::FlowRigid, g.score[i]);
   }
 
  private:
@@ -255,7 +256,7 @@ class EpipolarFilter : public KeypointFilter {
   void apply(const FilterInput& in, FilterVerdicts& out) override {
     const auto g = test_.run(in);
     for (size_t i = 0; i < g.moves.size(); ++i)
-      if (g.moves[i] == 1) out.mark(i, FilterId::Epipolar);
+      if (g.moves[i] == 1) out.mark(i, FilterId::Epipolar, g.score[i]);
     filter_detail::object_vote(in, g, o_, out);
   }
 
@@ -332,7 +333,7 @@ class CombinedFilter : public KeypointFilter {
             margin <= 0 || (z > 0 && object_z[d] > 0 && std::abs(z - object_z[d]) <= margin);
       }
       if (in_box) {
-        if (at_object) out.mark(i, by);
+        if (at_object) out.mark(i, by, g.score[i]);
         continue;
       }
       // Elsewhere: coherent support from other moving keypoints, and no nearer dynamic object
@@ -351,7 +352,7 @@ class CombinedFilter : public KeypointFilter {
         const double dx = kps[i].pt.x - kps[j].pt.x, dy = kps[i].pt.y - kps[j].pt.y;
         support += dx * dx + dy * dy <= r2;
       }
-      if (support >= o_.cluster_min_points) out.mark(i, by);
+      if (support >= o_.cluster_min_points) out.mark(i, by, g.score[i]);
     }
   }
 

@@ -80,6 +80,8 @@ SequenceRunReport run_sequence(System& slam, const TumSequence& seq,
       rep.inference.add(r.timings.inference_ms);
       rep.flow.add(r.timings.flow_ms);
       rep.filter_removed.add(static_cast<double>(r.timings.filter_removed));
+      rep.floor_frames += r.timings.filter_restored > 0;
+      rep.floor_restored += r.timings.filter_restored;
       if (r.timings.inference_worker_ms > 0) {
         ++rep.inference_results;
         rep.inference_worker.add(r.timings.inference_worker_ms);
@@ -160,7 +162,9 @@ std::string timings_json(const SequenceRunReport& r) {
       << ",\n  \"frames_without_inference\": " << r.frames_without_inference << ",\n"
       << "  \"filter_removed_keypoints\": {\"median\": " << format_number(r.filter_removed.median())
       << ", \"mean\": " << format_number(r.filter_removed.mean())
-      << ", \"max\": " << format_number(r.filter_removed.max()) << "},\n";
+      << ", \"max\": " << format_number(r.filter_removed.max()) << "},\n"
+      << "  \"floor_frames\": " << r.floor_frames << ",\n  \"floor_restored\": " << r.floor_restored
+      << ",\n";
   if (r.mobile.count() > 0 && r.orb_extraction.median() > 0)
     o << "  \"mobile_over_orb_extraction\": "
       << format_number(r.mobile.median() / r.orb_extraction.median()) << ",\n";

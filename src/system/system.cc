@@ -309,6 +309,7 @@ TrackResult System::track_frame(const cv::Mat& bgr, double timestamp, const Dept
     res.timings.inference_worker_ms = filtered.inference_worker_ms;
     res.timings.inference_age_ms = filtered.inference_age_ms;
     res.timings.filter_removed = filtered.removed;
+    res.timings.filter_restored = filtered.restored;
   }
   d.last_stamp = timestamp;
   ++d.next_frame_id;

@@ -3,8 +3,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <opencv2/imgproc.hpp>
 
+#include "motionslam/core/error.h"
 #include "test_support.h"
 
 using namespace motionslam;
@@ -459,4 +462,41 @@ TEST(KeypointFilter, KeypointScoreLeavesTheSilhouetteBandOut) {
   EXPECT_EQ(s.tn, 1u);
   EXPECT_DOUBLE_EQ(s.precision(), 0.5);
   EXPECT_DOUBLE_EQ(s.recall(), 0.5);
+}
+
+// The floor: marginal geometric verdicts go back to static where a cell would be left without
+// enough static keypoints, any geometric verdict where the frame would be; network verdicts never.
+TEST(FilterFloor, KeepsEnoughStaticKeypointsWithoutUndoingTheNetworks) {
+  // 48 cells of 80 x 80 px on 640 x 480; 10 keypoints per cell.
+  std::vector<cv::KeyPoint> kps;
+  for (int cy = 0; cy < 6; ++cy)
+    for (int cx = 0; cx < 8; ++cx)
+      for (int k = 0; k < 10; ++k)
+        kps.emplace_back(cv::Point2f(80.f * cx + 5.f + 7.f * k, 80.f * cy + 40.f), 7.f);
+  FilterVerdicts v;
+  v.reset(kps.size());
+  // Cell 0: all ten marked by the geometric test, scores 1.1 .. 2.0 (marginal) and 5 (strong).
+  for (int k = 0; k < 10; ++k) v.mark(k, FilterId::FlowRigid, k < 5 ? 1.1f + 0.2f * k : 5.f);
+  // Cell 1: all ten inside a person mask.
+  for (int k = 10; k < 20; ++k) v.mark(k, FilterId::Semantic);
+  FilterFloorOptions o;
+  o.min_static = 0;
+  FilterVerdicts a = v;
+  EXPECT_EQ(apply_filter_floor(o, kps, 640, 480, a), 3u);         // ceil(0.25 * 10) in cell 0
+  for (int k = 0; k < 3; ++k) EXPECT_EQ(a.is_static[k], 1) << k;  // the weakest three
+  for (int k = 3; k < 20; ++k) EXPECT_EQ(a.is_static[k], 0) << k;
+  EXPECT_EQ(a.source[0], FilterId::None);
+  // The frame floor: 480 keypoints, 20 dynamic; asking for 465 static takes back 5 more, but
+  // never the person's.
+  o.cell_fraction = 0;
+  o.min_static = 465;
+  FilterVerdicts b = v;
+  EXPECT_EQ(apply_filter_floor(o, kps, 640, 480, b), 5u);
+  EXPECT_EQ(std::count(b.is_static.begin(), b.is_static.end(), 1), 465);
+  o.min_static = 480;
+  FilterVerdicts c = v;
+  EXPECT_EQ(apply_filter_floor(o, kps, 640, 480, c), 10u);  // cell 0 only
+  for (int k = 10; k < 20; ++k) EXPECT_EQ(c.is_static[k], 0) << k;
+  o.cell_fraction = 1.5;
+  EXPECT_THROW(o.validate(), Error);
 }

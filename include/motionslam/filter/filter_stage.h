@@ -21,7 +21,8 @@ struct FilterStageResult {
   /// Perception.Async: inference time of the result that arrived with this frame (0: none), and
   /// the age of the result the frame used (ms; -1: none).
   double inference_worker_ms = 0, inference_age_ms = -1;
-  size_t removed = 0;  ///< keypoints the filters marked dynamic
+  size_t removed = 0;   ///< keypoints left dynamic (after the floor)
+  size_t restored = 0;  ///< dynamic verdicts the floor took back (Filters.Floor.*)
 };
 
 class FilterStage {
@@ -47,6 +48,7 @@ class FilterStage {
 
  private:
   std::unique_ptr<KeypointFilter> filter_;
+  FilterFloorOptions floor_;
   std::unique_ptr<Perception> perception_;
   cv::Mat prev_gray_;
   // Poses of the last two frames, when both were tracked and consecutive.

@@ -21,7 +21,9 @@
 ///   oracle          the synthetic ground truth (pixels of objects that move)
 /// Pixels: the keypoints as detected (distorted image), u right, v down.
 
+#include <algorithm>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -65,16 +67,40 @@ struct FilterInput {
 struct FilterVerdicts {
   std::vector<uint8_t> is_static;
   std::vector<FilterId> source;
+  /// Confidence of a dynamic verdict: a geometric test's residual over its threshold (>= 1;
+  /// 1: at the threshold), infinity for verdicts from a detector or segmenter (the object is
+  /// there) and the oracle. The floor (FilterFloorOptions) takes back the weakest first.
+  std::vector<float> score;
   void reset(size_t n) {
     is_static.assign(n, 1);
     source.assign(n, FilterId::None);
+    score.assign(n, 0.f);
   }
-  /// Marks keypoint i dynamic; the first filter to do so is recorded.
-  void mark(size_t i, FilterId by) {
+  /// Marks keypoint i dynamic; the first filter to do so is recorded, the strongest score kept.
+  void mark(size_t i, FilterId by, float confidence = std::numeric_limits<float>::infinity()) {
     is_static[i] = 0;
     if (source[i] == FilterId::None) source[i] = by;
+    score[i] = std::max(score[i], confidence);
   }
 };
+
+/// The floor that keeps a filter from starving the tracker (Filters.Floor.*): in each cell of an
+/// 8 x 6 grid at least `cell_fraction` of the cell's keypoints stay static, taking back marginal
+/// geometric verdicts (score below `marginal_score`), weakest first; and in the frame at least
+/// `min_static` keypoints stay static, taking back any geometric verdict, weakest first. Verdicts
+/// of a detector or segmenter are never taken back.
+struct FilterFloorOptions {
+  double cell_fraction = 0.25;  ///< Filters.Floor.CellFraction (0: no cell floor)
+  double marginal_score = 2.0;  ///< Filters.Floor.MarginalScore
+  int min_static = 150;         ///< Filters.Floor.MinStatic (0: no frame floor)
+  static FilterFloorOptions from_settings(const Settings& s);
+  void validate() const;
+};
+
+/// Applies the floor to `v` (keypoints as detected, image of width x height); returns how many
+/// verdicts it took back.
+size_t apply_filter_floor(const FilterFloorOptions& o, const std::vector<cv::KeyPoint>& keypoints,
+                          int width, int height, FilterVerdicts& v);
 
 struct FilterOptions {
   std::vector<std::string> types{"none"};

@@ -55,9 +55,11 @@ struct SequenceRunReport {
   TimingStats inference_worker, inference_age;
   size_t inference_results = 0, frames_without_inference = 0;
   TimingStats filter_removed;  ///< keypoints the filters marked dynamic, per frame
-  double wall_s = 0;           ///< whole run
-  double peak_rss_mb = 0;      ///< of the process, at the end of the run
-  std::string error;           ///< non-empty when the run stopped at a bad frame
+  size_t floor_frames = 0,
+         floor_restored = 0;  ///< frames where the floor took verdicts back; how many
+  double wall_s = 0;          ///< whole run
+  double peak_rss_mb = 0;     ///< of the process, at the end of the run
+  std::string error;          ///< non-empty when the run stopped at a bad frame
 };
 
 /// Tracks the frames of `seq` (stopping at the first frame that cannot be read: report.error).

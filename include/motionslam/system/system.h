@@ -59,8 +59,9 @@ struct TrackTimings {
   /// Perception.Async: the inference thread's time for the result that arrived with this frame
   /// (0: none), and the age of the result this frame used (ms; -1: none or too old).
   double inference_worker_ms = 0, inference_age_ms = -1;
-  size_t filter_removed = 0;  ///< keypoints the filters marked dynamic
-  double mobile_ms = 0;       ///< mobile-object tracker (MobileObjects.*), after tracking_ms
+  size_t filter_removed = 0;   ///< keypoints the filters marked dynamic (after the floor)
+  size_t filter_restored = 0;  ///< verdicts the floor took back (Filters.Floor.*)
+  double mobile_ms = 0;        ///< mobile-object tracker (MobileObjects.*), after tracking_ms
   /// Plane segmentation of the map on the calling thread (Planes.*, deterministic mode, after a
   /// map update), after tracking_ms; with a thread it runs there (System::plane_timings).
   double plane_ms = 0;
