@@ -1,6 +1,6 @@
 motionslam_add_module(sim
-  SOURCES yaml_tree.cc scenario.cc texture.cc polyline.cc world.cc renderer.cc perception_sim.cc
-          async_writer.cc sequence_writer.cc
+  SOURCES yaml_tree.cc scenario.cc texture.cc polyline.cc cutout.cc background.cc world.cc
+          renderer.cc perception_sim.cc async_writer.cc sequence_writer.cc
   PUBLIC motionslam::core motionslam::io opencv_core
   PRIVATE opencv_imgproc opencv_imgcodecs Threads::Threads)
 # Where scenario names are looked up (sim::scenario_search_dirs).

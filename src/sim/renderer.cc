@@ -3,8 +3,10 @@
 // near plane and projected; per face, 1/z and texel/z are affine in the pixel coordinates (u, v),
 // so one pass fills a z-buffer of 1/z and the face id over row spans of the projected convex
 // polygon, and a second pass shades each pixel once: texel = (texel/z) / (1/z), bilinear from the
-// mip level that fits the pixel's footprint, times the face's flat shading. The sensor model then
-// turns the exact depth into Kinect-like readings.
+// mip level that fits the pixel's footprint, times the face's flat shading. Cut-outs of real
+// people are upright billboards that face the camera: each pixel's ray meets the billboard's
+// plane, and the cut-out's pixel there gives the colour and a depth relief behind or before the
+// plane. The sensor model then turns the exact depth into Kinect-like readings.
 #include "motionslam/sim/renderer.h"
 
 #include <algorithm>
@@ -126,6 +128,9 @@ struct Renderer::Impl {
   std::vector<Face> faces;
   std::vector<PosedPart> parts;
   std::vector<uint16_t> accum;  // motion blur
+  std::vector<detail::PosedCutout> cutouts;
+  std::vector<cv::Vec3b> bb_color;    // colour of billboard pixels (fid <= -2)
+  std::vector<uint8_t> bb_instance;   // instance of billboard slot k (fid = -2 - k)
 
   Impl(const PinholeRgbd& c, const SensorSpec& s, uint64_t sd) : cam(c), sensor(s), seed(sd) {
     cam.validate();
@@ -133,6 +138,7 @@ struct Renderer::Impl {
     H = cam.height;
     zbuf.resize(static_cast<size_t>(W) * H);
     fid.resize(zbuf.size());
+    bb_color.resize(zbuf.size());
     graze.resize(zbuf.size());
     rnorm.resize(zbuf.size());
     inv_rnorm.resize(zbuf.size());
@@ -288,6 +294,75 @@ struct Renderer::Impl {
         raster(poly, static_cast<int>(faces.size()) - 1);
       }
     }
+    w.posed_cutouts(t, cutouts);
+    bb_instance.clear();
+    for (const auto& pc : cutouts) billboard(pc, T_wc, T_cw);
+  }
+
+  // Pixel bounds [u0, u1] x [v0, v1] of the billboard rectangle (world corners), the whole image
+  // when a corner is behind the near plane; false when it is entirely outside the image.
+  bool bounds(const SE3& T_cw, const Vec3 (&corner)[4], int& u0, int& v0, int& u1, int& v1) const {
+    double umin = 1e300, umax = -1e300, vmin = 1e300, vmax = -1e300;
+    for (const Vec3& c : corner) {
+      const Vec3 p = T_cw * c;
+      if (p.z() <= kNear) {
+        umin = vmin = 0, umax = W - 1, vmax = H - 1;
+        break;
+      }
+      const double u = cam.fx * p.x() / p.z() + cam.cx, v = cam.fy * p.y() / p.z() + cam.cy;
+      umin = std::min(umin, u), umax = std::max(umax, u);
+      vmin = std::min(vmin, v), vmax = std::max(vmax, v);
+    }
+    u0 = static_cast<int>(std::max(0.0, std::floor(umin)));
+    v0 = static_cast<int>(std::max(0.0, std::floor(vmin)));
+    u1 = static_cast<int>(std::min(W - 1.0, std::ceil(umax)));
+    v1 = static_cast<int>(std::min(H - 1.0, std::ceil(vmax)));
+    return u0 <= u1 && v0 <= v1;
+  }
+
+  // One cut-out into the z-buffer: an upright billboard through its bottom centre that faces the
+  // camera (normal n, horizontal); colour and relief from its pixel where the ray meets the plane.
+  void billboard(const detail::PosedCutout& pc, const SE3& T_wc, const SE3& T_cw) {
+    const detail::Cutout& k = *pc.cutout;
+    const Vec3 O = pc.T_wo.translation(), C = T_wc.translation();
+    Vec3 n(C.x() - O.x(), C.y() - O.y(), 0);
+    if (n.norm() < 1e-6) return;  // the camera right above it: seen edge-on
+    n.normalize();
+    const Vec3 r = Vec3::UnitZ().cross(n);  // the viewer's right
+    const Vec3 corner[4] = {O + r * k.left_m, O + r * k.right_m,
+                            O + r * k.left_m + Vec3(0, 0, k.height_m),
+                            O + r * k.right_m + Vec3(0, 0, k.height_m)};
+    int u0, v0, u1, v1;
+    if (!bounds(T_cw, corner, u0, v0, u1, v1)) return;
+    const Mat3 R_cw = T_cw.rotation_matrix();
+    const Vec3 Oc = T_cw * O, nc = R_cw * n, rc = R_cw * r, zc = R_cw * Vec3::UnitZ();
+    const double plane = nc.dot(Oc);
+    const int slot = static_cast<int>(bb_instance.size());
+    bb_instance.push_back(pc.instance);
+    for (int v = v0; v <= v1; ++v) {
+      const double y = (v - cam.cy) / cam.fy;
+      for (int u = u0; u <= u1; ++u) {
+        const double x = (u - cam.cx) / cam.fx;
+        const double den = nc.x() * x + nc.y() * y + nc.z();
+        if (std::abs(den) < 1e-12) continue;
+        const double lam = plane / den;  // depth of the plane along this ray
+        if (lam <= kNear) continue;
+        const Vec3 d(lam * x - Oc.x(), lam * y - Oc.y(), lam - Oc.z());
+        const int col = fast_floor(static_cast<float>(k.u_axis + d.dot(rc) / k.m_per_px_x));
+        const int row = fast_floor(static_cast<float>(k.v_bottom - d.dot(zc) / k.m_per_px_y));
+        if (col < 0 || row < 0 || col >= k.color.cols || row >= k.color.rows) continue;
+        const float relief = k.relief_m.at<float>(row, col);
+        if (std::isnan(relief)) continue;
+        const double z = lam - relief * nc.z();  // relief is along -n, away from the camera
+        if (z <= kNear) continue;
+        const size_t i = static_cast<size_t>(v) * W + u;
+        const float iz = static_cast<float>(1.0 / z);
+        if (iz <= zbuf[i]) continue;
+        zbuf[i] = iz;
+        fid[i] = -2 - slot;
+        bb_color[i] = k.color.at<cv::Vec3b>(row, col);
+      }
+    }
   }
 
   // Shades every pixel: colour (and, when `full`, exact depth, grazing flags and instances).
@@ -308,10 +383,18 @@ struct Renderer::Impl {
         const int32_t f = frow[x];
         int end = x + 1;
         while (end < W && frow[end] == f) ++end;
-        if (f < 0) {
+        if (f == -1) {
           for (; x < end; ++x) {
             crow[x] = cv::Vec3b(0, 0, 0);
             if (full) drow[x] = 0, irow[x] = 0, gz[x] = 1;
+          }
+          continue;
+        }
+        if (f < -1) {  // a billboard: real colour, no shading, always a reading
+          const uint8_t instance = bb_instance[static_cast<size_t>(-2 - f)];
+          for (; x < end; ++x) {
+            crow[x] = bb_color[base + x];
+            if (full) drow[x] = 1.0f / zbuf[base + x], irow[x] = instance, gz[x] = 0;
           }
           continue;
         }

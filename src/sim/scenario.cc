@@ -134,14 +134,46 @@ void visit(V& v, CameraPathSpec& p) {
 }
 
 template <class V>
+void visit(V& v, BackgroundSpec& b) {
+  v.text("sequence", b.sequence);
+  v.integer("first", b.first, 0, 1000000);
+  v.integer("still_frame", b.still_frame, -1, 1000000);
+  v.real("depth_factor", b.depth_factor, 1, 65535);
+  v.vec3("up", b.up, -1e3, 1e3);
+  v.real("camera_height_m", b.camera_height_m, -1, 5);
+}
+
+template <class V>
+void visit(V& v, CutoutSpec& c) {
+  v.text("image", c.image);
+  v.text("depth", c.depth);
+  v.text("mask", c.mask);
+  v.integer("mask_value", c.mask_value, 0, 255);
+  v.integer("component", c.component, 0, 100);
+  v.real("fx", c.fx, 1, 1e5);
+  v.real("fy", c.fy, 1, 1e5);
+  v.real("cx", c.cx, -1e5, 1e5);
+  v.real("cy", c.cy, -1e5, 1e5);
+  v.real("depth_factor", c.depth_factor, 1, 65535);
+  v.real("max_relief_m", c.max_relief_m, 0.05, 2);
+  v.real("scale", c.scale, 0.2, 5);
+}
+
+std::string default_class(const std::string& kind) {
+  if (kind == "person" || kind == "cutout") return "person";
+  return kind == "box" ? "box" : "chair";
+}
+
+template <class V>
 void visit(V& v, ObjectSpec& o) {
-  v.choice("kind", o.kind, {"person", "box", "pushed_box"}, /*required=*/true);
-  if (o.class_name.empty())
-    o.class_name = o.kind == "person" ? "person" : o.kind == "box" ? "box" : "chair";
+  v.choice("kind", o.kind, {"person", "box", "pushed_box", "cutout"}, /*required=*/true);
+  if (o.class_name.empty()) o.class_name = default_class(o.kind);
   v.text("class", o.class_name);
   v.seed("texture_seed", o.texture_seed);
   if (o.kind == "person") {
     v.real("height_m", o.height_m, 0.5, 2.5);
+  } else if (o.kind == "cutout") {
+    v.section("cutout", o.cutout);
   } else {
     v.vec3("size", o.size, 0.02, 20);
   }
@@ -207,6 +239,7 @@ void visit(V& v, Scenario& s) {
   v.section("sensor", s.sensor);
   v.section("room", s.room);
   v.section("camera_path", s.camera_path);
+  v.section("background", s.background, /*write=*/s.background.enabled());
   v.list("objects", s.objects);
   v.section("perception", s.perception);
 }
@@ -293,7 +326,7 @@ class Parser {
     }
   }
   template <class T>
-  void section(const char* key, T& sub) {
+  void section(const char* key, T& sub, bool = true) {
     const YNode* n = get(key);
     if (!n || n->type == YNode::Type::Null) return;
     if (!n->is_map()) throw fail(key, cat("expected a map of keys, got ", n->describe()));
@@ -407,7 +440,7 @@ class Checker {
     for (size_t i = 0; i < v.size(); ++i) vec2(cat(key, "[", i, "]").c_str(), v[i], lo, hi);
   }
   template <class T>
-  void section(const char* key, T& sub) {
+  void section(const char* key, T& sub, bool = true) {
     paths_.push_back(path_of(key));
     visit(*this, sub);
     paths_.pop_back();
@@ -454,8 +487,10 @@ class Writer {
     for (size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + pair(v[i]);
     line(key, s + "]");
   }
+  // `write` false leaves an unused section out (a scenario without a background).
   template <class T>
-  void section(const char* key, T& sub) {
+  void section(const char* key, T& sub, bool write = true) {
+    if (!write) return;
     line(key, "");
     ++depth_;
     visit(*this, sub);
@@ -510,8 +545,40 @@ bool inside_room(const RoomSpec& r, const Vec3& p) {
          p.z() < r.size.z();
 }
 
+// Relative file paths of the scenario made absolute from `base` (the scenario file's folder).
+void resolve_paths(Scenario& s, const std::filesystem::path& base) {
+  auto fix = [&](std::string& p) {
+    if (!p.empty() && std::filesystem::path(p).is_relative())
+      p = (base / p).lexically_normal().string();
+  };
+  fix(s.background.sequence);
+  for (auto& o : s.objects) {
+    fix(o.cutout.image);
+    fix(o.cutout.depth);
+    fix(o.cutout.mask);
+  }
+}
+
+// A background changes two things before the keys are read: the camera defaults (7-Scenes) and
+// the camera path, which the background's ground truth replaces.
+void prepare_for_background(const YNode& root, const std::string& origin, Scenario& s) {
+  const YNode* bg = root.find("background");
+  if (!bg || bg->type == YNode::Type::Null) return;
+  s.camera = sevenscenes_camera();
+  if (root.find("camera_path"))
+    throw Error::at(origin, 0,
+                    "key camera_path: not used with a background (the camera follows the "
+                    "background's ground truth, or background.still_frame); leave it out");
+  const YNode* seq = bg->is_map() ? bg->find("sequence") : nullptr;
+  if (bg->is_map() && (!seq || seq->type == YNode::Type::Null))
+    throw Error::at(origin, 0,
+                    "key background.sequence: is required (the folder of a TUM-layout sequence "
+                    "with groundtruth.txt)");
+}
+
 Scenario parse_tree(YNode root, const std::string& origin,
-                    const std::vector<std::string>& overrides, const std::string& default_name) {
+                    const std::vector<std::string>& overrides, const std::string& default_name,
+                    const std::string& base_dir) {
   for (const auto& o : overrides) {
     const auto eq = o.find('=');
     if (eq == std::string::npos || eq == 0)
@@ -522,9 +589,11 @@ Scenario parse_tree(YNode root, const std::string& origin,
   }
   Scenario s;
   s.name = default_name;
+  prepare_for_background(root, origin, s);
   Parser p(root, origin);
   visit(p, s);
   p.finish();
+  if (!base_dir.empty()) resolve_paths(s, base_dir);
   try {
     s.validate();
   } catch (const Error& e) {
@@ -585,9 +654,25 @@ void Scenario::validate() {
                                            "waypoints (it is a ",
                                            t.kind, " with motion ", t.motion, ")"));
   }
+  if (background.enabled()) {
+    if (sensor.motion_blur_samples > 1)
+      throw fail("sensor.motion_blur_samples",
+                 "must be 1 with a background (the real images carry their own blur)");
+    if (background.still_frame >= 0 && background.first != 0)
+      throw fail("background.first",
+                 "is not used with background.still_frame (give one of the two)");
+  }
   for (size_t i = 0; i < objects.size(); ++i) {
     const ObjectSpec& o = objects[i];
     const std::string base = cat("objects[", i, "]");
+    if (o.kind == "cutout") {
+      for (const auto& [key, file] :
+           {std::pair<const char*, const std::string*>{"image", &o.cutout.image},
+            {"depth", &o.cutout.depth},
+            {"mask", &o.cutout.mask}})
+        if (file->empty())
+          throw fail(cat(base, ".cutout.", key), "is required (the path of an image file)");
+    }
     if (o.class_name.empty()) throw fail(base + ".class", "must not be empty");
     if (o.class_name.find_first_of(" \t") != std::string::npos)
       throw fail(base + ".class", cat("'", o.class_name, "' must be one word (no spaces)"));
@@ -604,6 +689,19 @@ void Scenario::validate() {
                    cat("object ", by, " must be a person with motion waypoints"));
     }
   }
+}
+
+CameraSpec sevenscenes_camera() {
+  CameraSpec c;
+  c.fx = c.fy = 585.0;
+  c.cx = 320.0;
+  c.cy = 240.0;
+  c.width = 640;
+  c.height = 480;
+  c.bf = 40.0;
+  c.th_depth = 40.0;
+  c.depth_factor = 1000.0;
+  return c;
 }
 
 PinholeRgbd Scenario::pinhole() const {
@@ -623,13 +721,14 @@ PinholeRgbd Scenario::pinhole() const {
 }
 
 Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides) {
+  const std::filesystem::path base = std::filesystem::absolute(path).parent_path();
   return parse_tree(detail::read_yaml_file(path), path, overrides,
-                    std::filesystem::path(path).stem().string());
+                    std::filesystem::path(path).stem().string(), base.string());
 }
 
 Scenario parse_scenario(const std::string& yaml_text, const std::string& origin,
                         const std::vector<std::string>& overrides) {
-  return parse_tree(detail::parse_yaml_text(yaml_text, origin), origin, overrides, "unnamed");
+  return parse_tree(detail::parse_yaml_text(yaml_text, origin), origin, overrides, "unnamed", "");
 }
 
 std::string scenario_to_yaml(const Scenario& s) {

@@ -19,6 +19,7 @@
 #include "motionslam/core/text.h"
 #include "motionslam/core/timing.h"
 #include "motionslam/io/trajectory.h"
+#include "motionslam/sim/background.h"
 #include "motionslam/sim/perception_sim.h"
 #include "motionslam/sim/renderer.h"
 #include "motionslam/sim/world.h"
@@ -136,6 +137,29 @@ std::string json_number(double v) {
   return buf;
 }
 
+// Renders frame i (time t, camera T_wc) and, with a background, composites it into the real
+// frame.
+void make_frame(const World& world, Renderer& renderer, int i, double t, const SE3& T_wc,
+                RenderedFrame& frame) {
+  const Scenario& s = world.scenario();
+  if (s.sensor.motion_blur_samples > 1) {
+    const SE3 T_start = world.camera_pose(t - s.sensor.exposure_s);
+    renderer.render(world, t, T_wc, static_cast<uint64_t>(i), frame, &T_start);
+  } else {
+    renderer.render(world, t, T_wc, static_cast<uint64_t>(i), frame);
+  }
+  if (const Background* bg = world.background()) {
+    const RgbdImage real = bg->load(i);
+    composite_over(real.color, real.depth_m, frame);
+  }
+}
+
+// "tx ty tz qx qy qz qw" of a pose, full precision.
+std::string pose_text(const SE3& T) {
+  const std::string p = format_tum_pose(0.0, T);
+  return p.substr(p.find(' ') + 1);
+}
+
 }  // namespace
 
 std::string frame_timestamp_text(const Scenario& s, int i) {
@@ -166,9 +190,19 @@ std::string SequenceSummary::to_json() const {
     os << (i ? ",\n    " : "\n    ") << "{\"id\": " << o.id << ", \"kind\": " << json_string(o.kind)
        << ", \"class\": " << json_string(o.class_name)
        << ", \"mean_speed_mps\": " << json_number(o.mean_speed_mps)
-       << ", \"max_speed_mps\": " << json_number(o.max_speed_mps) << "}";
+       << ", \"max_speed_mps\": " << json_number(o.max_speed_mps)
+       << ", \"visible_frame_fraction\": " << json_number(o.visible_frame_fraction)
+       << ", \"mean_visible_pixels\": " << json_number(o.mean_visible_pixels) << "}";
   }
-  os << (objects.empty() ? "],\n" : "\n  ],\n")
+  os << (objects.empty() ? "],\n" : "\n  ],\n");
+  if (!background.sequence.empty())
+    os << "  \"background\": {\"sequence\": " << json_string(background.sequence)
+       << ", \"first_index\": " << background.first_index
+       << ", \"last_index\": " << background.last_index << ", \"T_bw\": \"" << background.T_bw
+       << "\", \"camera_height_m\": " << json_number(background.camera_height_m)
+       << ", \"floor_seen\": " << (background.floor_seen ? "true" : "false")
+       << ", \"up_estimated\": " << (background.up_estimated ? "true" : "false") << "},\n";
+  os
      << "  \"dynamic_pixel_fraction\": " << frac(dynamic_pixel_fraction) << ",\n"
      << "  \"person_pixel_fraction\": " << frac(person_pixel_fraction) << ",\n"
      << "  \"render_ms\": " << json_number(render_ms) << ",\n"
@@ -187,7 +221,9 @@ std::string SequenceSummary::to_text() const {
      << " m, max rotation " << fixed(camera_max_rotation_deg, 1) << " deg\n";
   for (const auto& o : objects)
     os << "object " << o.id << ": " << o.kind << " (" << o.class_name << "), mean speed "
-       << fixed(o.mean_speed_mps, 3) << " m/s, max " << fixed(o.max_speed_mps, 3) << " m/s\n";
+       << fixed(o.mean_speed_mps, 3) << " m/s, max " << fixed(o.max_speed_mps, 3)
+       << " m/s, visible in " << fixed(100 * o.visible_frame_fraction, 1) << " % of the frames ("
+       << fixed(o.mean_visible_pixels, 0) << " pixels where visible)\n";
   os << "dynamic pixels: mean " << fixed(100 * dynamic_pixel_fraction.mean, 1) << " %, min "
      << fixed(100 * dynamic_pixel_fraction.min, 1) << " %, max "
      << fixed(100 * dynamic_pixel_fraction.max, 1) << " % (people: mean "
@@ -231,7 +267,7 @@ SequenceSummary write_sequence(const Scenario& scenario_in, const std::string& o
 
   std::vector<bool> is_person(static_cast<size_t>(world.num_objects()) + 1, false);
   for (int id = 1; id <= world.num_objects(); ++id)
-    is_person[id] = s.objects[id - 1].kind == "person";
+    is_person[id] = s.objects[id - 1].class_name == "person";
   std::vector<double> speed_sum(is_person.size(), 0), speed_max(is_person.size(), 0);
   std::vector<double> dyn, ppl;
   TimingStats render_ms;
@@ -239,18 +275,20 @@ SequenceSummary write_sequence(const Scenario& scenario_in, const std::string& o
   SE3 T_first, T_prev;
   const double pixels = static_cast<double>(s.camera.width) * s.camera.height;
 
+  // With a background, every pose is written in its world frame (groundtruth.txt is its ground
+  // truth); T_out maps the scenario's world there.
+  const Background* bg = world.background();
+  const SE3 T_out = bg ? bg->T_bw() : SE3();
+  const Mat3 R_out = T_out.rotation_matrix();
+  std::vector<int> visible_frames(is_person.size(), 0);
+  std::vector<double> visible_px(is_person.size(), 0);
   for (int i = 0; i < s.frames; ++i) {
-    const std::string ts = frame_timestamp_text(s, i);
+    const std::string ts = bg ? bg->stamp_text(i) : frame_timestamp_text(s, i);
     const double t = world.frame_time(i);
     const SE3 T_wc = world.camera_pose(t);
     frame = RenderedFrame();  // fresh images: the writer threads still hold the previous ones
     const double cpu0 = thread_cpu_ms();
-    if (s.sensor.motion_blur_samples > 1) {
-      const SE3 T_start = world.camera_pose(t - s.sensor.exposure_s);
-      renderer.render(world, t, T_wc, static_cast<uint64_t>(i), frame, &T_start);
-    } else {
-      renderer.render(world, t, T_wc, static_cast<uint64_t>(i), frame);
-    }
+    make_frame(world, renderer, i, t, T_wc, frame);
     render_ms.add(thread_cpu_ms() - cpu0);
 
     const auto boxes = instance_boxes(frame.instances);
@@ -266,23 +304,25 @@ SequenceSummary write_sequence(const Scenario& scenario_in, const std::string& o
     rgb_txt << ts << " rgb/" << ts << ".png\n";
     depth_txt << ts << " depth/" << ts << ".png\n";
     assoc_txt << ts << " rgb/" << ts << ".png " << ts << " depth/" << ts << ".png\n";
-    const std::string pose = format_tum_pose(0.0, T_wc);
-    gt_txt << ts << pose.substr(pose.find(' ')) << "\n";
+    gt_txt << ts << " " << pose_text(bg ? bg->T_bc(i) : T_wc) << "\n";
     double dyn_px = 0, ppl_px = 0;
     for (const auto& b : boxes) {
       boxes_txt << ts << " " << b.id << " " << b.u0 << " " << b.v0 << " " << b.u1 << " " << b.v1
                 << " " << b.visible_pixels << "\n";
       dyn_px += b.visible_pixels;
       if (is_person[b.id]) ppl_px += b.visible_pixels;
+      ++visible_frames[b.id];
+      visible_px[b.id] += b.visible_pixels;
     }
     dyn.push_back(dyn_px / pixels);
     ppl.push_back(ppl_px / pixels);
     for (const auto& o : world.object_states(t)) {
-      const auto& q = o.T_wo.rotation();
-      const auto& p = o.T_wo.translation();
+      const SE3 T_o = T_out * o.T_wo;
+      const auto& q = T_o.rotation();
+      const auto& p = T_o.translation();
+      const Vec3 vel = R_out * o.velocity_w;
       objects_txt << ts << " " << o.id;
-      for (double v : {p.x(), p.y(), p.z(), q.x(), q.y(), q.z(), q.w(), o.velocity_w.x(),
-                       o.velocity_w.y(), o.velocity_w.z()})
+      for (double v : {p.x(), p.y(), p.z(), q.x(), q.y(), q.z(), q.w(), vel.x(), vel.y(), vel.z()})
         objects_txt << " " << format_number(v);
       objects_txt << "\n";
       const double sp = o.velocity_w.norm();
@@ -326,9 +366,19 @@ SequenceSummary write_sequence(const Scenario& scenario_in, const std::string& o
   sum.fps = s.fps;
   sum.duration_s = world.frame_time(s.frames - 1);
   sum.camera_path = s.camera_path.type;
+  if (bg) {
+    sum.camera_path = bg->source_index(0) == bg->source_index(s.frames - 1) && s.frames > 1
+                          ? "background_still"
+                          : "background";
+    sum.background = {s.background.sequence, bg->source_index(0), bg->source_index(s.frames - 1),
+                      pose_text(bg->T_bw()), bg->camera_height_m(), bg->floor_seen(),
+                      bg->up_estimated()};
+  }
   for (int id = 1; id <= world.num_objects(); ++id)
     sum.objects.push_back({id, s.objects[id - 1].kind, s.objects[id - 1].class_name,
-                           speed_sum[id] / s.frames, speed_max[id]});
+                           speed_sum[id] / s.frames, speed_max[id],
+                           static_cast<double>(visible_frames[id]) / s.frames,
+                           visible_frames[id] ? visible_px[id] / visible_frames[id] : 0.0});
   sum.dynamic_pixel_fraction = fraction_of(dyn);
   sum.person_pixel_fraction = fraction_of(ppl);
   sum.render_ms = render_ms.mean();

@@ -247,7 +247,7 @@ ObjectState WorldImpl::state(const SimObject& o, double t) const {
       st.velocity_w = s.velocity;
       st.yaw_rate = s.yaw_rate_dps * kDeg;
     }
-    if (s.velocity.head<2>().norm() > 1e-9 && s.kind == "person")
+    if (s.velocity.head<2>().norm() > 1e-9 && (s.kind == "person" || s.kind == "cutout"))
       yaw = std::atan2(s.velocity.y(), s.velocity.x());
   } else if (s.motion == "waypoints") {
     const double d = travelled(o, t);
@@ -283,7 +283,19 @@ ObjectState WorldImpl::state(const SimObject& o, double t) const {
   return st;
 }
 
+SE3 WorldImpl::background_pose(double t) const {
+  const Background& b = *background;
+  const int n = b.frames();
+  int k = 0;  // last frame at or before t
+  while (k + 1 < n && b.time_s(k + 1) <= t) ++k;
+  if (k + 1 >= n || t <= b.time_s(k)) return b.T_wc(k);
+  const double a = (t - b.time_s(k)) / (b.time_s(k + 1) - b.time_s(k));
+  const SE3 T0 = b.T_wc(k);
+  return T0 * SE3::exp((T0.inverse() * b.T_wc(k + 1)).log() * a);
+}
+
 SE3 WorldImpl::camera_pose(double t) const {
+  if (background) return background_pose(t);
   const CameraPathSpec& c = scenario.camera_path;
   const double tau = 2 * M_PI;
   auto pitched = [&](const Vec3& fwd_h, double pitch_deg) {
@@ -363,6 +375,7 @@ void WorldImpl::posed_parts(double t, std::vector<PosedPart>& out) const {
   out.clear();
   out.push_back({&static_part, SE3()});
   for (const auto& o : objects) {
+    if (o.cutout) continue;
     const ObjectState st = state(o, t);
     if (o.spec.kind != "person") {
       out.push_back({&o.parts[0], st.T_wo});
@@ -383,6 +396,12 @@ void WorldImpl::posed_parts(double t, std::vector<PosedPart>& out) const {
     for (size_t i = 0; i < o.parts.size(); ++i)
       out.push_back({&o.parts[i], st.T_wo * SE3(rot_y(angles[i]), o.joints[i])});
   }
+}
+
+void WorldImpl::posed_cutouts(double t, std::vector<PosedCutout>& out) const {
+  out.clear();
+  for (const auto& o : objects)
+    if (o.cutout) out.push_back({o.cutout.get(), state(o, t).T_wo, static_cast<uint8_t>(o.id)});
 }
 
 }  // namespace detail
@@ -407,7 +426,11 @@ World::World(Scenario scenario) : impl_(std::make_unique<detail::WorldImpl>()) {
   w.scenario = std::move(scenario);
   const Scenario& s = w.scenario;
   w.light_w = w.light_w.normalized();
-  detail::build_room(w);
+  if (s.background.enabled()) {
+    w.background = std::make_shared<const Background>(s);
+  } else {
+    detail::build_room(w);
+  }
 
   for (size_t i = 0; i < s.objects.size(); ++i) {
     detail::SimObject o;
@@ -421,6 +444,9 @@ World::World(Scenario scenario) : impl_(std::make_unique<detail::WorldImpl>()) {
       o.path = Polyline(o.spec.waypoints, Polyline::repeat_of(o.spec.repeat));
     if (o.spec.kind == "person") {
       detail::build_person(o, seed);
+    } else if (o.spec.kind == "cutout") {
+      o.cutout = std::make_shared<const detail::Cutout>(
+          detail::load_cutout(o.spec.cutout, cat("objects[", i, "].cutout")));
     } else {
       detail::build_box(o, seed);
     }
@@ -470,7 +496,7 @@ World::World(Scenario scenario) : impl_(std::make_unique<detail::WorldImpl>()) {
 
   // The camera must stay inside the room.
   const Vec3 half = s.room.size / 2;
-  for (int i = 0; i < s.frames; ++i) {
+  for (int i = 0; i < s.frames && !w.background; ++i) {
     const Vec3 p = w.camera_pose(frame_time(i)).translation();
     if (std::abs(p.x()) >= half.x() || std::abs(p.y()) >= half.y() || p.z() <= 0 ||
         p.z() >= s.room.size.z())
@@ -507,7 +533,13 @@ SE3 World::camera_pose(double t) const {
   return impl_->camera_pose(t);
 }
 
+const Background* World::background() const {
+  return impl_->background.get();
+}
+
 double World::frame_time(int i) const {
+  if (impl_->background && i >= 0 && i < impl_->background->frames())
+    return impl_->background->time_s(i);
   return static_cast<double>(std::llround(i * 1e6 / impl_->scenario.fps)) / 1e6;
 }
 

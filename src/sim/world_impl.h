@@ -6,6 +6,8 @@
 #include <memory>
 #include <vector>
 
+#include "cutout.h"
+#include "motionslam/sim/background.h"
 #include "motionslam/sim/world.h"
 #include "polyline.h"
 #include "scene.h"
@@ -28,6 +30,14 @@ struct SimObject {
   std::vector<std::unique_ptr<Texture>> textures;
   std::vector<Part> parts;   // person: torso neck head arm_l arm_r leg_l leg_r; box: one
   std::vector<Vec3> joints;  // person: where each part hangs from, body frame
+  std::shared_ptr<const Cutout> cutout;  // cutout: drawn as a billboard, no parts
+};
+
+/// A cut-out placed at one time (its billboard turns to face each camera).
+struct PosedCutout {
+  const Cutout* cutout = nullptr;
+  SE3 T_wo;  // bottom centre, z up
+  uint8_t instance = 0;
 };
 
 struct WorldImpl {
@@ -38,13 +48,18 @@ struct WorldImpl {
   Polyline camera_path;  // robot
   Mat3 camera_base_R = Mat3::Identity();
   Vec3 light_w{0.35, 0.55, 0.76};  // unit direction towards the light
+  std::shared_ptr<const Background> background;  // a real background: the camera path
 
   /// Distance travelled by object i at t (waypoints, linear; 0 otherwise).
   double travelled(const SimObject& o, double t) const;
   ObjectState state(const SimObject& o, double t) const;
   SE3 camera_pose(double t) const;
+  /// The background's camera at time t (frame poses, interpolated between frames).
+  SE3 background_pose(double t) const;
   /// Every part placed at time t: the static scene first, then the objects in id order.
   void posed_parts(double t, std::vector<PosedPart>& out) const;
+  /// Every cut-out placed at time t, in id order.
+  void posed_cutouts(double t, std::vector<PosedCutout>& out) const;
 };
 
 }  // namespace motionslam::sim::detail

@@ -59,9 +59,32 @@
 ///   follow:     target: int (object id, a person on waypoints; required), distance_m [0.3, 10]
 ///               (1.5), height_m (0.2), pitch_deg (0): a ground robot that drives along the
 ///               person's path `distance_m` behind and looks at the person
+/// background:    a real static RGB-D sequence behind the objects instead of the synthetic room
+///   sequence: path                   TUM-layout folder with groundtruth.txt (T_wc) (required in
+///                                    the section); relative paths start at the scenario file's
+///                                    folder. The camera follows its ground truth; its colour and
+///                                    depth are kept, and each object pixel is z-tested against
+///                                    the real depth (nearer, or no real reading: the object's
+///                                    colour, sensor depth and id; else the real pixel, id 0)
+///   first: int [0, 1e6]              index of the first frame used, associations order (0);
+///                                    frames first .. first + frames - 1 must exist
+///   still_frame: int [-1, 1e6]       >= 0: this one frame for every output frame, a still camera
+///                                    (like TUM walking_static); -1: the moving camera (-1)
+///   depth_factor: real [1, 65535]    raw depth units per metre of the background (1000, 7-Scenes)
+///   up: [x, y, z]                    world up in the background's world frame; [0, 0, 0] =
+///                                    estimated from the floor, table and counter tops (0, 0, 0)
+///   camera_height_m: real [-1, 5]    mean camera centre above the scenario floor (z = 0); -1 =
+///                                    estimated from the lowest horizontal surface seen (-1)
+///   The scenario's world: x along the cameras' mean viewing direction (level), y to its left, z
+///   up, origin on the floor below the mean camera centre (the still frame's centre when still),
+///   so object positions read as "x m in front of the camera". The room is not rendered (only
+///   room.texture_seed is used), camera_path must be left out, the camera block defaults to
+///   7-Scenes (fx = fy = 585, cx = 320, cy = 240, 640 x 480, depth_factor 1000) and must match
+///   the background's image size; timestamps are the background's (still: t0 + i / fps).
 /// objects:       list of moving objects; ids 1..N in file order (instance mask values)
-///   kind: person|box|pushed_box (required)
-///   class: text                      semantic class, one word (default person / box / chair)
+///   kind: person|box|pushed_box|cutout (required)
+///   class: text                      semantic class, one word (default person / box / chair /
+///                                    person)
 ///   texture_seed: int                texture of this object (0 = from room.texture_seed and id)
 ///   height_m: real [0.5, 2.5]        person height (1.75)
 ///   size: [sx, sy, sz] [0.02, 20]    box extent in its own frame, x forward (0.5, 0.4, 0.6)
@@ -76,6 +99,18 @@
 ///                elevation_m (0): crosses the camera's initial view at right angles, at
 ///                `distance_m` in front of the initial camera centre, on the optical axis at
 ///                cross_time_s
+///   cutout only: `cutout:` a person cut out of a real RGB-D image with its mask, drawn as an
+///                upright billboard that faces the camera, with the real colour and the person's
+///                real depth relief, moving like a person (motion keys as above)
+///     image, depth, mask: path       colour, uint16 depth and uint8 mask files (required);
+///                                    relative to the scenario file's folder
+///     mask_value: int [0, 255] (0)   mask pixels of this value belong to people
+///     component: int [0, 100] (0)    which connected region of them, largest first
+///     fx, fy, cx, cy: real           source camera (535.4, 539.2, 320.1, 247.6: TUM fr3)
+///     depth_factor: real [1, 65535]  raw depth units per metre of `depth` (5000, TUM)
+///     max_relief_m: real [0.05, 2]   mask pixels farther than this from the region's median
+///                                    depth are background, not person (0.4)
+///     scale: real [0.2, 5] (1)       size factor (1 = the person's real size)
 ///   pushed_box only: pushed_by (id of a person on waypoints, required), push_distance_m
 ///                [0, 100] (1.5), contact_m [0, 2] (0.35): static until the person comes within
 ///                contact_m of its footprint, then moves with the person for push_distance_m
@@ -163,9 +198,32 @@ struct CameraPathSpec {
   double pitch_deg = 0;  ///< loop, robot, follow: + looks up (deg)
 };
 
+/// A real RGB-D sequence behind the objects (see the file comment).
+struct BackgroundSpec {
+  std::string sequence;          ///< folder; "" = no background (the synthetic room)
+  int first = 0;                 ///< first frame used (index in associations order)
+  int still_frame = -1;          ///< >= 0: this frame for every output frame (still camera)
+  double depth_factor = 1000.0;  ///< raw depth units per metre
+  Vec3 up{0, 0, 0};              ///< world up in the background's frame; zero = estimated
+  double camera_height_m = -1;   ///< m above the floor; -1 = estimated
+
+  bool enabled() const { return !sequence.empty(); }
+};
+
+/// A person cut out of a real RGB-D image (see the file comment).
+struct CutoutSpec {
+  std::string image, depth, mask;  ///< files
+  int mask_value = 0;
+  int component = 0;                                      ///< largest region first
+  double fx = 535.4, fy = 539.2, cx = 320.1, cy = 247.6;  ///< pixels, source camera
+  double depth_factor = 5000.0;
+  double max_relief_m = 0.4;  ///< m
+  double scale = 1.0;
+};
+
 /// One moving object (see the file comment).
 struct ObjectSpec {
-  std::string kind;        ///< person | box | pushed_box
+  std::string kind;        ///< person | box | pushed_box | cutout
   std::string class_name;  ///< "" = by kind: person, box, chair
   uint64_t texture_seed = 0;
   double height_m = 1.75;                   ///< person
@@ -187,6 +245,7 @@ struct ObjectSpec {
   int pushed_by = 0;                        ///< pushed_box
   double push_distance_m = 1.5;             ///< pushed_box
   double contact_m = 0.35;                  ///< pushed_box
+  CutoutSpec cutout;                        ///< cutout
 };
 
 /// Noise of the simulated detector and segmenter.
@@ -212,6 +271,7 @@ struct Scenario {
   SensorSpec sensor;
   RoomSpec room;
   CameraPathSpec camera_path;
+  BackgroundSpec background;
   std::vector<ObjectSpec> objects;
   PerceptionSpec perception;
 
@@ -222,11 +282,17 @@ struct Scenario {
   PinholeRgbd pinhole() const;
 };
 
+/// The camera of 7-Scenes (fx = fy = 585, cx = 320, cy = 240, 640 x 480, depth factor 1000):
+/// the camera defaults of a scenario with a background.
+CameraSpec sevenscenes_camera();
+
 /// Parses a scenario file. `overrides` are "key.path=value" assignments applied to the file's
-/// tree before parsing (e.g. "objects.0.speed_mps=0.05", "camera_path.type=still"). The result
-/// is validated. Throws Error naming the file (or the override) and the key.
+/// tree before parsing (e.g. "objects.0.speed_mps=0.05", "camera_path.type=still"). Relative
+/// paths (background.sequence, objects[i].cutout.*) are made absolute from the file's folder.
+/// The result is validated. Throws Error naming the file (or the override) and the key.
 Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides = {});
-/// As load_scenario, from YAML text; `origin` names the text in errors.
+/// As load_scenario, from YAML text; `origin` names the text in errors; relative paths are
+/// left as they are (relative to the current folder).
 Scenario parse_scenario(const std::string& yaml_text, const std::string& origin,
                         const std::vector<std::string>& overrides = {});
 /// The scenario with every value spelled out, as YAML that parse_scenario reads back to the same

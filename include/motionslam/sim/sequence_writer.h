@@ -22,6 +22,16 @@ struct SequenceSummary {
     int id = 0;
     std::string kind, class_name;
     double mean_speed_mps = 0, max_speed_mps = 0;
+    double visible_frame_fraction = 0;  ///< frames where at least one pixel of it is seen
+    double mean_visible_pixels = 0;     ///< over those frames
+  };
+  /// The real background of a composite (empty sequence: none).
+  struct BackgroundInfo {
+    std::string sequence;
+    int first_index = 0, last_index = 0;  ///< background frames used (equal: still)
+    std::string T_bw;                     ///< "tx ty tz qx qy qz qw": scenario world in its frame
+    double camera_height_m = 0;
+    bool floor_seen = false, up_estimated = false;
   };
   struct Fraction {
     double mean = 0, min = 0, max = 0;
@@ -30,10 +40,11 @@ struct SequenceSummary {
   int frames = 0;
   double fps = 0;
   double duration_s = 0;               ///< last timestamp minus first
-  std::string camera_path;             ///< camera path type
+  std::string camera_path;             ///< camera path type, or background / background_still
   double camera_path_length_m = 0;     ///< sum of frame-to-frame camera translations
   double camera_max_rotation_deg = 0;  ///< largest rotation from the first camera pose
   std::vector<Object> objects;
+  BackgroundInfo background;
   Fraction dynamic_pixel_fraction;  ///< pixels of any moving object / all pixels, per frame
   Fraction person_pixel_fraction;   ///< pixels of people / all pixels, per frame
   double render_ms = 0;             ///< mean rendering CPU time per frame (ms), no file writes
@@ -59,6 +70,10 @@ std::string frame_timestamp_text(const Scenario& s, int i);
 ///   ty tz qx qy qz qw vx vy vz", body pose in the world and linear velocity),
 ///   perception/classes.txt, perception/detections.txt ("timestamp class confidence u0 v0 u1 v1"),
 ///   perception/segmentation/<ts>.png (uint8 class index), summary.json.
+/// With a background (scenario.h) the objects are composited into its real frames (z-tested
+/// against the real depth; masks and boxes hold only what is seen), the timestamps are the
+/// background's, and every pose (groundtruth.txt, gt/objects.txt) is in the background's world
+/// frame: groundtruth.txt is its ground truth; summary.json gives T_bw of the scenario's world.
 /// `out_dir` may be missing, empty, or an earlier sequence (its files are replaced; anything
 /// else in it is an error). Throws Error naming the path for an unwritable folder or a failed
 /// write; what was written by then has no summary.json.

@@ -2,9 +2,12 @@
 #pragma once
 /// \file
 /// A synthetic world: a textured room with furniture, moving objects (people walking, boxes,
-/// a box pushed by a person) and the scenario's camera path, all queryable at any time t
-/// (seconds since the first frame). World frame: z up, floor at z = 0, metres. Render it with
-/// sim::Renderer (renderer.h); nothing here touches files.
+/// a box pushed by a person, people cut out of real images) and the scenario's camera path, all
+/// queryable at any time t (seconds since the first frame). World frame: z up, floor at z = 0,
+/// metres. With a background (scenario.h) there is no room: the camera path is the background's
+/// ground truth (sim::Background), and the objects are composited into its real frames. Render
+/// it with sim::Renderer (renderer.h). Files are read only for what the scenario names (the
+/// background's lists and ground truth, cut-out images), all in the constructor.
 
 #include <memory>
 #include <string>
@@ -32,11 +35,14 @@ struct ObjectState {
   bool moving = false;       ///< speed or yaw rate non-zero
 };
 
+class Background;
+
 class World {
  public:
   /// Builds the room, furniture, textures and objects of a scenario (validated here; the
-  /// camera path must stay inside the room over the scenario's frames). Throws Error naming the
-  /// key. Takes about 0.1-0.3 s (textures); then everything is const and thread-safe.
+  /// camera path must stay inside the room over the scenario's frames), or opens its background
+  /// and cut-outs. Throws Error naming the key (and the file). Takes about 0.1-0.3 s (textures;
+  /// a background: reading a few of its depth images); then everything is const and thread-safe.
   explicit World(Scenario scenario);
   ~World();
   World(World&&) noexcept;
@@ -51,8 +57,11 @@ class World {
   std::vector<ObjectState> object_states(double t) const;
   /// T_wc of the scenario's camera path at time t (camera frame: x right, y down, z forward).
   SE3 camera_pose(double t) const;
-  /// Time of frame i (s since frame 0): i / fps rounded to whole microseconds, as written.
+  /// Time of frame i (s since frame 0): i / fps rounded to whole microseconds, as written; with
+  /// a moving background, its timestamp minus the first one's.
   double frame_time(int i) const;
+  /// The real background, or nullptr (a synthetic room).
+  const Background* background() const;
 
   /// Internal geometry, for the renderer.
   const detail::WorldImpl& impl() const { return *impl_; }
