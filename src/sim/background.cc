@@ -8,7 +8,6 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <sstream>
 
 #include "motionslam/core/error.h"
 #include "motionslam/core/text.h"
@@ -169,18 +168,20 @@ void Background::estimate_up_and_floor(const Scenario& s) {
   int support = 0;
   if (b.up.norm() > 1e-9) {
     up_b_ = b.up.normalized();
+    up_source_ = "given";
   } else {
     const Vec3 u = dominant_normal(normals, up_b_, &support);
     // Horizontal surfaces must be a real part of what is seen, and near the cameras' up.
     if (support >= 200 && u.dot(up_b_) > std::cos(30 * M_PI / 180.0)) {
       up_b_ = u;
-      up_estimated_ = true;
+      up_source_ = "surfaces";
     }
   }
   // The floor: the lowest height where at least 2 % of the up-facing points lie (5 cm bins).
   camera_height_m_ = kDefaultCameraHeight;
   if (b.camera_height_m > 0) {
     camera_height_m_ = b.camera_height_m;
+    floor_source_ = "given";
   } else {
     const double c10 = std::cos(10 * M_PI / 180.0);
     std::vector<int> bins(100, 0);
@@ -196,7 +197,7 @@ void Background::estimate_up_and_floor(const Scenario& s) {
     for (int k = static_cast<int>(bins.size()) - 1; k >= 0 && total >= 200; --k) {
       if (bins[static_cast<size_t>(k)] < 0.02 * total) continue;
       const double h = (k + 0.5) * 0.05;
-      if (h >= 0.8) camera_height_m_ = h, floor_seen_ = true;  // else a table, not the floor
+      if (h >= 0.8) camera_height_m_ = h, floor_source_ = "seen";  // else a table, not a floor
       break;
     }
   }
@@ -224,21 +225,6 @@ RgbdImage Background::load(int i) const {
                       cat("image is ", m->cols, "x", m->rows, " but camera.width x camera.height",
                           " is ", width_, "x", height_, " (key background.sequence)"));
   return im;
-}
-
-std::string Background::describe() const {
-  std::ostringstream os;
-  const SE3 T_wb = T_bw_.inverse();
-  const Vec3 c = T_wb * T_bc_.front().translation();
-  os << "background " << dir_ << ": frames " << index_.front() << ".." << index_.back()
-     << (index_.front() == index_.back() && frames() > 1 ? " (still)" : "") << "\n"
-     << "  up (background frame) " << format_number(up_b_.x()) << " " << format_number(up_b_.y())
-     << " " << format_number(up_b_.z()) << (up_estimated_ ? " (from horizontal surfaces)" : "")
-     << "; mean camera " << format_number(camera_height_m_) << " m above the floor"
-     << (floor_seen_ ? " (floor seen)" : "") << "\n"
-     << "  first camera centre in the scenario world " << format_number(c.x()) << " "
-     << format_number(c.y()) << " " << format_number(c.z()) << "\n";
-  return os.str();
 }
 
 void composite_over(const cv::Mat& color, const cv::Mat& depth_m, RenderedFrame& f) {

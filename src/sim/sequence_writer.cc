@@ -200,8 +200,8 @@ std::string SequenceSummary::to_json() const {
        << ", \"first_index\": " << background.first_index
        << ", \"last_index\": " << background.last_index << ", \"T_bw\": \"" << background.T_bw
        << "\", \"camera_height_m\": " << json_number(background.camera_height_m)
-       << ", \"floor_seen\": " << (background.floor_seen ? "true" : "false")
-       << ", \"up_estimated\": " << (background.up_estimated ? "true" : "false") << "},\n";
+       << ", \"up\": " << json_string(background.up)
+       << ", \"floor\": " << json_string(background.floor) << "},\n";
   os
      << "  \"dynamic_pixel_fraction\": " << frac(dynamic_pixel_fraction) << ",\n"
      << "  \"person_pixel_fraction\": " << frac(person_pixel_fraction) << ",\n"
@@ -219,6 +219,11 @@ std::string SequenceSummary::to_text() const {
      << " fps, " << fixed(duration_s, 2) << " s\n"
      << "camera (" << camera_path << "): path " << fixed(camera_path_length_m, 3)
      << " m, max rotation " << fixed(camera_max_rotation_deg, 1) << " deg\n";
+  if (!background.sequence.empty())
+    os << "background " << background.sequence << ", frames " << background.first_index << ".."
+       << background.last_index << "; up from " << background.up << ", floor "
+       << fixed(background.camera_height_m, 2) << " m below the mean camera (" << background.floor
+       << "); T_bw " << background.T_bw << "\n";
   for (const auto& o : objects)
     os << "object " << o.id << ": " << o.kind << " (" << o.class_name << "), mean speed "
        << fixed(o.mean_speed_mps, 3) << " m/s, max " << fixed(o.max_speed_mps, 3)
@@ -371,8 +376,8 @@ SequenceSummary write_sequence(const Scenario& scenario_in, const std::string& o
                           ? "background_still"
                           : "background";
     sum.background = {s.background.sequence, bg->source_index(0), bg->source_index(s.frames - 1),
-                      pose_text(bg->T_bw()), bg->camera_height_m(), bg->floor_seen(),
-                      bg->up_estimated()};
+                      pose_text(bg->T_bw()), bg->camera_height_m(), bg->up_source(),
+                      bg->floor_source()};
   }
   for (int id = 1; id <= world.num_objects(); ++id)
     sum.objects.push_back({id, s.objects[id - 1].kind, s.objects[id - 1].class_name,

@@ -43,19 +43,19 @@ class Background {
   /// Pose of output frame i in the scenario's world.
   SE3 T_wc(int i) const { return T_bw_.inverse() * T_bc(i); }
 
-  /// Unit up direction in the background's frame, and whether it was estimated.
+  /// Unit up direction in the background's frame, and where it came from: "given",
+  /// "surfaces" (normals of horizontal surfaces) or "cameras" (the mean image up, when too few
+  /// horizontal surfaces are seen).
   const Vec3& up_b() const { return up_b_; }
-  bool up_estimated() const { return up_estimated_; }
-  /// Height of the mean camera centre above the floor (m), and whether it was estimated from a
-  /// floor seen in the depth (false: given, or 1.4 m when no floor was found).
+  const std::string& up_source() const { return up_source_; }
+  /// Height of the mean camera centre above the floor (m), and where it came from: "given",
+  /// "seen" (the lowest horizontal surface seen, at least 0.8 m below) or "assumed" (1.4 m).
   double camera_height_m() const { return camera_height_m_; }
-  bool floor_seen() const { return floor_seen_; }
+  const std::string& floor_source() const { return floor_source_; }
 
   /// Colour (BGR) and depth (m, 0 = no reading) of output frame i. Throws Error naming the file
   /// for an unreadable image or one of another size than the camera's.
   RgbdImage load(int i) const;
-  /// A few lines for people: the sequence, frames, up, floor and where the cameras look.
-  std::string describe() const;
 
  private:
   void estimate_up_and_floor(const Scenario& s);
@@ -69,7 +69,7 @@ class Background {
   std::vector<SE3> T_bc_;
   SE3 T_bw_;
   Vec3 up_b_{0, 0, 1};
-  bool up_estimated_ = false, floor_seen_ = false;
+  std::string up_source_ = "cameras", floor_source_ = "assumed";
   double camera_height_m_ = 1.4;
 };
 
