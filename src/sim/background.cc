@@ -47,7 +47,8 @@ SE3 pose_at(const Trajectory& gt, double t, const std::string& gt_file) {
 }
 
 // Points of one depth image on a 4-pixel grid with the normal of the surface there (camera
-// frame), where the neighbours 3 pixels right and down have depth and no jump.
+// frame), where the neighbours 12 pixels right and down have depth and no jump (a wide base:
+// Kinect depth is quantised in rows, and short bases tilt the normals).
 struct SurfacePoint {
   Vec3 p, n;
 };
@@ -58,7 +59,7 @@ std::vector<SurfacePoint> surface_points(const cv::Mat& depth_m, const CameraSpe
     const double z = depth_m.at<float>(v, u);
     return Vec3((u - c.cx) / c.fx * z, (v - c.cy) / c.fy * z, z);
   };
-  constexpr int kStep = 4, kGap = 3;
+  constexpr int kStep = 4, kGap = 12;
   for (int v = 0; v + kGap < depth_m.rows; v += kStep)
     for (int u = 0; u + kGap < depth_m.cols; u += kStep) {
       const float z = depth_m.at<float>(v, u), zr = depth_m.at<float>(v, u + kGap),
@@ -75,9 +76,12 @@ std::vector<SurfacePoint> surface_points(const cv::Mat& depth_m, const CameraSpe
   return out;
 }
 
-// The direction that most normals lie close to, starting from `u0` (mean shift on the sphere).
+// The direction that most normals lie close to, starting from `u` (mean shift on the sphere,
+// narrowing from 40 degrees: wide enough to reach horizontal surfaces from the image up of a
+// camera tilted 30 degrees, narrow enough to leave vertical ones out).
 Vec3 dominant_normal(const std::vector<Vec3>& normals, Vec3 u, int* support) {
-  for (const double deg : {25.0, 15.0, 10.0, 10.0, 10.0}) {
+  *support = 0;
+  for (const double deg : {40.0, 25.0, 15.0, 10.0, 10.0}) {
     const double c = std::cos(deg * M_PI / 180.0);
     Vec3 sum = Vec3::Zero();
     int n = 0;
@@ -88,6 +92,68 @@ Vec3 dominant_normal(const std::vector<Vec3>& normals, Vec3 u, int* support) {
     *support = n;
   }
   return u;
+}
+
+}  // namespace
+
+namespace detail {
+// Up and the floor of the whole background sequence (both are properties of its world, so every
+// segment and every still frame of one recording gets the same): surface points of up to 30
+// frames spread over it, in its world frame.
+struct Ground {
+  Vec3 up{0, 0, 1};
+  bool up_from_surfaces = false;
+  double floor_level = 0;  // floor height along `up` (m), when seen
+  bool floor_seen = false;
+};
+}  // namespace detail
+
+namespace {
+using detail::Ground;
+
+Ground estimate_ground(const TumSequence& seq, const Trajectory& gt, const std::string& gt_file,
+                       const CameraSpec& cam, double depth_factor) {
+  std::vector<Vec3> normals, points;
+  Vec3 mean_down = Vec3::Zero(), mean_c = Vec3::Zero();
+  const size_t n = seq.size(), samples = std::min<size_t>(30, n);
+  for (size_t j = 0; j < samples; ++j) {
+    const SequenceEntry& e = seq.entry(j * n / samples);
+    const SE3 T = pose_at(gt, e.t_rgb, gt_file);
+    mean_down += T.rotation_matrix().col(1);
+    mean_c += T.translation();
+    for (const auto& sp : surface_points(read_depth_image(e.depth_path, depth_factor), cam)) {
+      normals.push_back(T.rotation() * sp.n);
+      points.push_back(T * sp.p);
+    }
+  }
+  mean_c /= static_cast<double>(samples);
+  Ground g;
+  g.up = -mean_down.normalized();
+  int support = 0;
+  const Vec3 u = dominant_normal(normals, g.up, &support);
+  if (support >= 200 && u.dot(g.up) > std::cos(45 * M_PI / 180.0)) {
+    g.up = u;
+    g.up_from_surfaces = true;
+  }
+  // The floor: the lowest height where at least 0.3 % of the up-facing points lie (5 cm bins), at
+  // least 0.8 m below the mean camera (anything higher is a table).
+  const double c10 = std::cos(10 * M_PI / 180.0);
+  std::vector<int> bins(100, 0);
+  int total = 0;
+  for (size_t k = 0; k < normals.size(); ++k) {
+    if (normals[k].dot(g.up) < c10) continue;
+    const int bin = static_cast<int>(std::floor((mean_c - points[k]).dot(g.up) / 0.05));
+    if (bin < 0 || bin >= static_cast<int>(bins.size())) continue;
+    ++bins[static_cast<size_t>(bin)];
+    ++total;
+  }
+  for (int k = static_cast<int>(bins.size()) - 1; k >= 0 && total >= 200; --k) {
+    if (bins[static_cast<size_t>(k)] < 0.003 * total) continue;
+    const double below = (k + 0.5) * 0.05;
+    if (below >= 0.8) g.floor_level = mean_c.dot(g.up) - below, g.floor_seen = true;
+    break;
+  }
+  return g;
 }
 
 }  // namespace
@@ -139,67 +205,27 @@ Background::Background(const Scenario& s) {
     }
   }
   load(0);  // size and format of the first frame, before anything is written
-  estimate_up_and_floor(s);
+  set_world(b, estimate_ground(seq, gt, gt_file, s.camera, b.depth_factor));
 }
 
-void Background::estimate_up_and_floor(const Scenario& s) {
-  const BackgroundSpec& b = s.background;
-  Vec3 mean_down = Vec3::Zero(), mean_fwd = Vec3::Zero(), mean_c = Vec3::Zero();
+void Background::set_world(const BackgroundSpec& b, const Ground& g) {
+  Vec3 mean_fwd = Vec3::Zero(), mean_c = Vec3::Zero();
   for (const SE3& T : T_bc_) {
-    const Mat3 R = T.rotation_matrix();
-    mean_down += R.col(1);
-    mean_fwd += R.col(2);
+    mean_fwd += T.rotation_matrix().col(2);
     mean_c += T.translation();
   }
   mean_c /= static_cast<double>(T_bc_.size());
-  // Surface points of a few frames, in the background's world frame.
-  std::vector<Vec3> normals, points;
-  const int step = std::max(1, frames() / 20);
-  const int count = index_.front() == index_.back() ? 1 : frames();
-  for (int i = 0; i < count; i += step) {
-    const RgbdImage im = load(i);
-    const SE3& T = T_bc_[static_cast<size_t>(i)];
-    for (const auto& sp : surface_points(im.depth_m, s.camera)) {
-      normals.push_back(T.rotation() * sp.n);
-      points.push_back(T * sp.p);
-    }
-  }
-  up_b_ = -mean_down.normalized();
-  int support = 0;
-  if (b.up.norm() > 1e-9) {
-    up_b_ = b.up.normalized();
-    up_source_ = "given";
-  } else {
-    const Vec3 u = dominant_normal(normals, up_b_, &support);
-    // Horizontal surfaces must be a real part of what is seen, and near the cameras' up.
-    if (support >= 200 && u.dot(up_b_) > std::cos(30 * M_PI / 180.0)) {
-      up_b_ = u;
-      up_source_ = "surfaces";
-    }
-  }
-  // The floor: the lowest height where at least 2 % of the up-facing points lie (5 cm bins).
+  up_b_ = g.up;
+  up_source_ = g.up_from_surfaces ? "surfaces" : "cameras";
+  if (b.up.norm() > 1e-9) up_b_ = b.up.normalized(), up_source_ = "given";
   camera_height_m_ = kDefaultCameraHeight;
+  floor_source_ = "assumed";
   if (b.camera_height_m > 0) {
     camera_height_m_ = b.camera_height_m;
     floor_source_ = "given";
-  } else {
-    const double c10 = std::cos(10 * M_PI / 180.0);
-    std::vector<int> bins(100, 0);
-    int total = 0;
-    for (size_t k = 0; k < normals.size(); ++k) {
-      if (normals[k].dot(up_b_) < c10) continue;
-      const double below = (mean_c - points[k]).dot(up_b_);
-      const int bin = static_cast<int>(std::floor(below / 0.05));
-      if (bin < 0 || bin >= static_cast<int>(bins.size())) continue;
-      ++bins[static_cast<size_t>(bin)];
-      ++total;
-    }
-    for (int k = static_cast<int>(bins.size()) - 1; k >= 0 && total >= 200; --k) {
-      if (bins[static_cast<size_t>(k)] < 0.02 * total) continue;
-      const double h = (k + 0.5) * 0.05;
-      if (h >= 0.8) camera_height_m_ = h, floor_source_ = "seen";  // else a table, not a floor
-      break;
-    }
+  } else if (g.floor_seen && up_source_ != "given") {
+    camera_height_m_ = mean_c.dot(up_b_) - g.floor_level;
+    floor_source_ = "seen";
   }
   Vec3 f = mean_fwd - mean_fwd.dot(up_b_) * up_b_;
   if (f.norm() < 1e-6) f = Vec3(up_b_.unitOrthogonal());

@@ -20,6 +20,10 @@
 
 namespace motionslam::sim {
 
+namespace detail {
+struct Ground;
+}
+
 class Background {
  public:
   /// Opens the background of `s` (s.background.enabled()): reads its lists and groundtruth.txt,
@@ -49,7 +53,9 @@ class Background {
   const Vec3& up_b() const { return up_b_; }
   const std::string& up_source() const { return up_source_; }
   /// Height of the mean camera centre above the floor (m), and where it came from: "given",
-  /// "seen" (the lowest horizontal surface seen, at least 0.8 m below) or "assumed" (1.4 m).
+  /// "seen" (the lowest horizontal surface seen, at least 0.8 m below the cameras) or "assumed"
+  /// (1.4 m). Up and the floor are estimated from 30 frames spread over the whole background
+  /// sequence, so that every segment and still frame of one recording shares them.
   double camera_height_m() const { return camera_height_m_; }
   const std::string& floor_source() const { return floor_source_; }
 
@@ -58,7 +64,7 @@ class Background {
   RgbdImage load(int i) const;
 
  private:
-  void estimate_up_and_floor(const Scenario& s);
+  void set_world(const BackgroundSpec& b, const detail::Ground& g);
 
   std::string dir_;
   int width_ = 0, height_ = 0;
