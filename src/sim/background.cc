@@ -9,6 +9,8 @@
 #include <cstdio>
 #include <filesystem>
 
+#include <opencv2/imgproc.hpp>
+
 #include "motionslam/core/error.h"
 #include "motionslam/core/text.h"
 #include "motionslam/io/tum_sequence.h"
@@ -253,19 +255,40 @@ RgbdImage Background::load(int i) const {
   return im;
 }
 
-void composite_over(const cv::Mat& color, const cv::Mat& depth_m, RenderedFrame& f) {
+namespace {
+
+// The depth the z-test uses: each reading, and in a hole the nearest reading within r pixels
+// (0 when there is none).
+cv::Mat occluding_depth(const cv::Mat& depth_m, int r) {
+  if (r <= 0) return depth_m;
+  constexpr float kNone = 1e9f;
+  cv::Mat d = depth_m.clone();
+  d.setTo(kNone, depth_m <= 0);
+  cv::Mat nearest;
+  cv::erode(d, nearest, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(2 * r + 1, 2 * r + 1)));
+  nearest.setTo(0, nearest >= kNone);
+  depth_m.copyTo(nearest, depth_m > 0);
+  return nearest;
+}
+
+}  // namespace
+
+void composite_over(const cv::Mat& color, const cv::Mat& depth_m, int hole_fill_px,
+                    RenderedFrame& f) {
   CV_Assert(color.type() == CV_8UC3 && depth_m.type() == CV_32FC1);
   CV_Assert(color.size() == f.color.size() && depth_m.size() == f.color.size());
   const double factor = f.depth_factor;
+  const cv::Mat occluder = occluding_depth(depth_m, hole_fill_px);
   for (int v = 0; v < f.color.rows; ++v) {
     const auto* rc = color.ptr<cv::Vec3b>(v);
     const float* rz = depth_m.ptr<float>(v);
+    const float* oz_real = occluder.ptr<float>(v);
     auto* oc = f.color.ptr<cv::Vec3b>(v);
     auto* od = f.depth.ptr<uint16_t>(v);
     float* oz = f.depth_true_m.ptr<float>(v);
     uint8_t* id = f.instances.ptr<uint8_t>(v);
     for (int u = 0; u < f.color.cols; ++u) {
-      if (id[u] && (rz[u] <= 0 || oz[u] < rz[u])) continue;  // the object is in front
+      if (id[u] && (oz_real[u] <= 0 || oz[u] < oz_real[u])) continue;  // the object is in front
       id[u] = 0;
       oc[u] = rc[u];
       oz[u] = rz[u];

@@ -141,6 +141,7 @@ void visit(V& v, BackgroundSpec& b) {
   v.real("depth_factor", b.depth_factor, 1, 65535);
   v.vec3("up", b.up, -1e3, 1e3);
   v.real("camera_height_m", b.camera_height_m, -1, 5);
+  v.integer("hole_fill_px", b.hole_fill_px, 0, 50);
 }
 
 template <class V>

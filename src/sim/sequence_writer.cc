@@ -150,7 +150,7 @@ void make_frame(const World& world, Renderer& renderer, int i, double t, const S
   }
   if (const Background* bg = world.background()) {
     const RgbdImage real = bg->load(i);
-    composite_over(real.color, real.depth_m, frame);
+    composite_over(real.color, real.depth_m, s.background.hole_fill_px, frame);
   }
 }
 

@@ -82,8 +82,12 @@ class Background {
 /// Composites rendered objects over a real frame, pixel by pixel: where the render has an object
 /// (instances > 0) nearer than the real reading `depth_m` (m), or the real reading is 0, the
 /// object's colour, sensor depth and id stay; everywhere else `frame` takes the real colour, the
-/// real depth (in frame.depth_factor units, rounded) and id 0. frame.depth_true_m becomes the
-/// depth of what is seen (the real reading where the real scene wins). Sizes must agree.
-void composite_over(const cv::Mat& color, const cv::Mat& depth_m, RenderedFrame& frame);
+/// real depth (in frame.depth_factor units, rounded) and id 0. A real pixel without a reading
+/// counts, for this test only, as the nearest reading within `hole_fill_px` pixels (a square
+/// window), so that objects behind a real surface do not show through the small holes of its
+/// depth; 0 = holes never occlude. frame.depth_true_m becomes the depth of what is seen (the real
+/// reading where the real scene wins). Sizes must agree.
+void composite_over(const cv::Mat& color, const cv::Mat& depth_m, int hole_fill_px,
+                    RenderedFrame& frame);
 
 }  // namespace motionslam::sim

@@ -75,6 +75,10 @@
 ///                                    estimated from the floor, table and counter tops (0, 0, 0)
 ///   camera_height_m: real [-1, 5]    mean camera centre above the scenario floor (z = 0); -1 =
 ///                                    estimated from the lowest horizontal surface seen (-1)
+///   hole_fill_px: int [0, 50]        for the z-test, a real pixel without a reading counts as
+///                                    the nearest reading within this many pixels, so objects
+///                                    do not show through the small holes of a nearer real
+///                                    surface; larger holes (and 0) let the object win (8)
 ///   The scenario's world: x along the cameras' mean viewing direction (level), y to its left, z
 ///   up, origin on the floor below the mean camera centre (the still frame's centre when still),
 ///   so object positions read as "x m in front of the camera". The room is not rendered (only
@@ -206,6 +210,7 @@ struct BackgroundSpec {
   double depth_factor = 1000.0;  ///< raw depth units per metre
   Vec3 up{0, 0, 0};              ///< world up in the background's frame; zero = estimated
   double camera_height_m = -1;   ///< m above the floor; -1 = estimated
+  int hole_fill_px = 8;          ///< real holes occlude like the nearest reading this near
 
   bool enabled() const { return !sequence.empty(); }
 };
