@@ -8,7 +8,7 @@
 # so the table hides their legs; the camera looks down about 25 deg, so heads leave the view.
 # Keys and ranges: include/motionslam/sim/scenario.h (make_sequence --help).
 name: kitchen_walking
-description: "real 7-Scenes kitchen (frames 0-299), real moving camera; a real cut-out person and an articulated one walk behind the table"
+description: "7-Scenes kitchen 0-299, real moving camera; a real cut-out and an articulated person walk"
 frames: 300                  # number of frames [1, 300 - background.first]
 seed: 0                      # seed of all noise [0, 2147483647]
 background:
