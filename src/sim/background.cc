@@ -48,9 +48,9 @@ SE3 pose_at(const Trajectory& gt, double t, const std::string& gt_file) {
   return gt.poses[best];
 }
 
-// Points of one depth image on a 4-pixel grid with the normal of the surface there (camera
-// frame), where the neighbours 12 pixels right and down have depth and no jump (a wide base:
-// Kinect depth is quantised in rows, and short bases tilt the normals).
+// Points of one depth image on a grid with the normal of the surface there (camera frame), where
+// the neighbours 0.02 rad right and down (12 pixels at fx = 585) have depth and no jump: a wide
+// base, as Kinect depth is quantised in rows and short bases tilt the normals.
 struct SurfacePoint {
   Vec3 p, n;
 };
@@ -61,7 +61,8 @@ std::vector<SurfacePoint> surface_points(const cv::Mat& depth_m, const CameraSpe
     const double z = depth_m.at<float>(v, u);
     return Vec3((u - c.cx) / c.fx * z, (v - c.cy) / c.fy * z, z);
   };
-  constexpr int kStep = 4, kGap = 12;
+  const int kGap = std::max(2, static_cast<int>(std::lround(0.02 * c.fx)));
+  const int kStep = std::max(1, kGap / 3);
   for (int v = 0; v + kGap < depth_m.rows; v += kStep)
     for (int u = 0; u + kGap < depth_m.cols; u += kStep) {
       const float z = depth_m.at<float>(v, u), zr = depth_m.at<float>(v, u + kGap),

@@ -239,7 +239,7 @@ void visit(V& v, Scenario& s) {
   v.section("camera", s.camera);
   v.section("sensor", s.sensor);
   v.section("room", s.room);
-  v.section("camera_path", s.camera_path);
+  v.section("camera_path", s.camera_path, /*write=*/!s.background.enabled());
   v.section("background", s.background, /*write=*/s.background.enabled());
   v.list("objects", s.objects);
   v.section("perception", s.perception);

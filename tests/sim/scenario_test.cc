@@ -21,9 +21,23 @@ using motionslam::testing::scratch_dir;
 using motionslam::testing::source_dir;
 using motionslam::testing::write_file;
 
-const char* const kShipped[] = {
-    "static_room", "walking_xyz", "walking_static", "walking_rpy", "walking_halfsphere",
-    "box_push",    "loop",        "robot_follow",   "box_cross",   "box_large"};
+const char* const kShipped[] = {"static_room",
+                                 "walking_xyz",
+                                 "walking_static",
+                                 "walking_rpy",
+                                 "walking_halfsphere",
+                                 "box_push",
+                                 "loop",
+                                 "robot_follow",
+                                 "box_cross",
+                                 "box_large",
+                                 "kitchen_walking",
+                                 "kitchen_walking_b",
+                                 "kitchen_walking_still",
+                                 "kitchen_box_push",
+                                 "kitchen_box_push_b",
+                                 "kitchen_box_cross",
+                                 "kitchen_box_cross_far"};
 
 std::string minimal(const std::string& extra) {
   return "%YAML:1.0\nframes: 10\n" + extra;
