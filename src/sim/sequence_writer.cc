@@ -272,7 +272,7 @@ SequenceSummary write_sequence(const Scenario& scenario_in, const std::string& o
 
   std::vector<bool> is_person(static_cast<size_t>(world.num_objects()) + 1, false);
   for (int id = 1; id <= world.num_objects(); ++id)
-    is_person[id] = s.objects[id - 1].class_name == "person";
+    is_person[id] = s.objects[id - 1].kind == "person" || s.objects[id - 1].kind == "cutout";
   std::vector<double> speed_sum(is_person.size(), 0), speed_max(is_person.size(), 0);
   std::vector<double> dyn, ppl;
   TimingStats render_ms;
