@@ -43,8 +43,8 @@ SE3 pose_at(const Trajectory& gt, double t, const std::string& gt_file) {
   }
   if (best == gt.size())
     throw Error::at(gt_file, 0,
-                    cat("no ground-truth pose within ", kGtMaxDiff, " s of the frame at t = ",
-                        stamp_of(t), " (key background.sequence)"));
+                    cat("no ground-truth pose within ", kGtMaxDiff,
+                        " s of the frame at t = ", stamp_of(t), " (key background.sequence)"));
   return gt.poses[best];
 }
 
@@ -191,7 +191,8 @@ Background::Background(const Scenario& s) {
                     " (background.first + frames) do not exist; the background has ", n,
                     " frames (", list, ")"));
   const Trajectory& gt = seq.groundtruth();
-  const double t_first = seq.entry(static_cast<size_t>(b.still_frame >= 0 ? b.still_frame : b.first)).t_rgb;
+  const double t_first =
+      seq.entry(static_cast<size_t>(b.still_frame >= 0 ? b.still_frame : b.first)).t_rgb;
   for (int i = 0; i < s.frames; ++i) {
     const int k = b.still_frame >= 0 ? b.still_frame : b.first + i;
     const SequenceEntry& e = seq.entry(static_cast<size_t>(k));
@@ -247,8 +248,8 @@ RgbdImage Background::load(int i) const {
   const std::string& depth = depth_path_.at(static_cast<size_t>(i));
   im.color = read_color_image(rgb);
   im.depth_m = read_depth_image(depth, depth_factor_);
-  for (const auto& [path, m] : {std::pair<const std::string*, cv::Mat*>{&rgb, &im.color},
-                                {&depth, &im.depth_m}})
+  for (const auto& [path, m] :
+       {std::pair<const std::string*, cv::Mat*>{&rgb, &im.color}, {&depth, &im.depth_m}})
     if (m->cols != width_ || m->rows != height_)
       throw Error::at(*path, 0,
                       cat("image is ", m->cols, "x", m->rows, " but camera.width x camera.height",

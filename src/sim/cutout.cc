@@ -93,8 +93,8 @@ Cutout load_cutout(const CutoutSpec& spec, const std::string& key) {
   const cv::Mat color = read_color_image(spec.image);
   const cv::Mat depth_m = read_depth_image(spec.depth, spec.depth_factor);
   const cv::Mat mask = read_mask(spec.mask, key);
-  for (const auto& [path, m] : {std::pair<const std::string*, const cv::Mat*>{&spec.depth, &depth_m},
-                                {&spec.mask, &mask}})
+  for (const auto& [path, m] :
+       {std::pair<const std::string*, const cv::Mat*>{&spec.depth, &depth_m}, {&spec.mask, &mask}})
     if (m->size() != color.size())
       throw Error::at(*path, 0,
                       cat("key ", key, ": image is ", m->cols, "x", m->rows, " but ", spec.image,
@@ -110,8 +110,9 @@ Cutout load_cutout(const CutoutSpec& spec, const std::string& key) {
   const double z_med = median_depth(region, depth_m);
   if (z_med <= 0)
     throw Error::at(spec.depth, 0,
-                    cat("key ", key, ": the region has (almost) no depth readings here; is it "
-                                     "blanked out?"));
+                    cat("key ", key,
+                        ": the region has (almost) no depth readings here; is it "
+                        "blanked out?"));
   const cv::Mat relief = relief_of(region, depth_m, z_med, spec.max_relief_m);
   const cv::Mat kept = relief == relief;  // not NaN
   const cv::Rect box = cv::boundingRect(kept);
@@ -127,9 +128,10 @@ Cutout load_cutout(const CutoutSpec& spec, const std::string& key) {
       u_sum += u - box.x + 0.5;
     }
   if (c.pixels < kMinRegionPx || black > c.pixels / 2)
-    throw Error::at(spec.image, 0,
-                    cat("key ", key, ": the region is ", c.pixels < kMinRegionPx ? "empty" : "black",
-                        " in the colour image; is it blanked out?"));
+    throw Error::at(
+        spec.image, 0,
+        cat("key ", key, ": the region is ", c.pixels < kMinRegionPx ? "empty" : "black",
+            " in the colour image; is it blanked out?"));
   c.color = color(box).clone();
   c.relief_m = relief(box) * spec.scale;
   c.m_per_px_x = z_med / spec.fx * spec.scale;

@@ -129,8 +129,8 @@ struct Renderer::Impl {
   std::vector<PosedPart> parts;
   std::vector<uint16_t> accum;  // motion blur
   std::vector<detail::PosedCutout> cutouts;
-  std::vector<cv::Vec3b> bb_color;    // colour of billboard pixels (fid <= -2)
-  std::vector<uint8_t> bb_instance;   // instance of billboard slot k (fid = -2 - k)
+  std::vector<cv::Vec3b> bb_color;   // colour of billboard pixels (fid <= -2)
+  std::vector<uint8_t> bb_instance;  // instance of billboard slot k (fid = -2 - k)
 
   Impl(const PinholeRgbd& c, const SensorSpec& s, uint64_t sd) : cam(c), sensor(s), seed(sd) {
     cam.validate();

@@ -202,8 +202,7 @@ std::string SequenceSummary::to_json() const {
        << "\", \"camera_height_m\": " << json_number(background.camera_height_m)
        << ", \"up\": " << json_string(background.up)
        << ", \"floor\": " << json_string(background.floor) << "},\n";
-  os
-     << "  \"dynamic_pixel_fraction\": " << frac(dynamic_pixel_fraction) << ",\n"
+  os << "  \"dynamic_pixel_fraction\": " << frac(dynamic_pixel_fraction) << ",\n"
      << "  \"person_pixel_fraction\": " << frac(person_pixel_fraction) << ",\n"
      << "  \"render_ms\": " << json_number(render_ms) << ",\n"
      << "  \"render_fps\": " << json_number(render_ms > 0 ? 1000.0 / render_ms : 0) << ",\n"
@@ -375,7 +374,7 @@ SequenceSummary write_sequence(const Scenario& scenario_in, const std::string& o
     sum.camera_path = bg->source_index(0) == bg->source_index(s.frames - 1) && s.frames > 1
                           ? "background_still"
                           : "background";
-    sum.background = {s.background.sequence, bg->source_index(0), bg->source_index(s.frames - 1),
+    sum.background = {s.background.sequence, bg->source_index(0),   bg->source_index(s.frames - 1),
                       pose_text(bg->T_bw()), bg->camera_height_m(), bg->up_source(),
                       bg->floor_source()};
   }

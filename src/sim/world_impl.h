@@ -47,7 +47,7 @@ struct WorldImpl {
   std::vector<SimObject> objects;
   Polyline camera_path;  // robot
   Mat3 camera_base_R = Mat3::Identity();
-  Vec3 light_w{0.35, 0.55, 0.76};  // unit direction towards the light
+  Vec3 light_w{0.35, 0.55, 0.76};                // unit direction towards the light
   std::shared_ptr<const Background> background;  // a real background: the camera path
 
   /// Distance travelled by object i at t (waypoints, linear; 0 otherwise).

@@ -256,10 +256,10 @@ TEST_F(Composite, GroundTruthBoxesMatchTheMasks) {
     ASSERT_EQ(rows.size(), truth.size()) << i;
     for (size_t k = 0; k < truth.size(); ++k) {
       const InstanceBox& t = truth[k];
-      EXPECT_EQ(rows[k], (std::vector<std::string>{stamp(i), std::to_string(t.id),
-                                                   std::to_string(t.u0), std::to_string(t.v0),
-                                                   std::to_string(t.u1), std::to_string(t.v1),
-                                                   std::to_string(t.visible_pixels)}));
+      EXPECT_EQ(rows[k],
+                (std::vector<std::string>{stamp(i), std::to_string(t.id), std::to_string(t.u0),
+                                          std::to_string(t.v0), std::to_string(t.u1),
+                                          std::to_string(t.v1), std::to_string(t.visible_pixels)}));
       seen += t.id == 2;
     }
   }
@@ -472,20 +472,18 @@ TEST_F(Composite, BadBackgroundKeysAndFilesAreClearErrors) {
   EXPECT_TRUE(has(e, "background.first") && has(e, "4 frames")) << e;
   e = world_error(yaml_over(bg_, "  still_frame: 4\n"));
   EXPECT_TRUE(has(e, "background.still_frame") && has(e, "4 frames")) << e;
-  e = world_error(yaml_over(bg_, "").replace(yaml_over(bg_, "").find("width: 64"), 9,
-                                             "width: 80"));
+  e = world_error(yaml_over(bg_, "").replace(yaml_over(bg_, "").find("width: 64"), 9, "width: 80"));
   EXPECT_TRUE(has(e, "rgb/" + stamp(0) + ".png") && has(e, "64x48") && has(e, "80x48")) << e;
   e = error_of([&] { parse_scenario(yaml_over(bg_, "camera_path:\n  type: still\n"), "t"); });
   EXPECT_TRUE(has(e, "camera_path") && has(e, "background")) << e;
   e = error_of([&] { parse_scenario("%YAML:1.0\nbackground:\n  first: 2\n", "t"); });
   EXPECT_TRUE(has(e, "background.sequence") && has(e, "required")) << e;
-  e = error_of([&] {
-    parse_scenario(yaml_over(bg_, "sensor:\n  motion_blur_samples: 4\n"), "t");
-  });
+  e = error_of([&] { parse_scenario(yaml_over(bg_, "sensor:\n  motion_blur_samples: 4\n"), "t"); });
   EXPECT_TRUE(has(e, "sensor.motion_blur_samples")) << e;
   e = error_of([&] {
-    parse_scenario(yaml_over(bg_, "objects:\n  - kind: cutout\n    motion: static\n    cutout:\n"
-                                  "      mask: m.png\n"),
+    parse_scenario(yaml_over(bg_,
+                             "objects:\n  - kind: cutout\n    motion: static\n    cutout:\n"
+                             "      mask: m.png\n"),
                    "t");
   });
   EXPECT_TRUE(has(e, "objects[0].cutout.image") && has(e, "required")) << e;
@@ -569,7 +567,8 @@ TEST(CompositeReal, KitchenWalkingWritesTheRealGroundTruthAndACutout) {
   const Trajectory real = read_tum_trajectory(s.background.sequence + "/groundtruth.txt");
   EXPECT_LT((gt.poses[1].translation() - real.poses[264].translation()).norm(), 1e-9);
   // The second TUM frame of ../shared has its people blanked out: a clear error.
-  s.objects[0].cutout.image = shared_dir() + "/data/tum_walking_xyz_2frames/rgb/1341846316.570121.png";
+  s.objects[0].cutout.image =
+      shared_dir() + "/data/tum_walking_xyz_2frames/rgb/1341846316.570121.png";
   s.objects[0].cutout.depth =
       shared_dir() + "/data/tum_walking_xyz_2frames/depth/1341846316.570146.png";
   s.objects[0].cutout.mask =

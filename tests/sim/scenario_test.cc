@@ -21,30 +21,22 @@ using motionslam::testing::scratch_dir;
 using motionslam::testing::source_dir;
 using motionslam::testing::write_file;
 
-const char* const kShipped[] = {"static_room",
-                                 "walking_xyz",
-                                 "walking_static",
-                                 "walking_rpy",
-                                 "walking_halfsphere",
-                                 "box_push",
-                                 "loop",
-                                 "robot_follow",
-                                 "box_cross",
-                                 "box_large",
-                                 "kitchen_walking",
-                                 "kitchen_walking_b",
-                                 "kitchen_walking_still",
-                                 "kitchen_box_push",
-                                 "kitchen_box_push_b",
-                                 "kitchen_box_cross",
-                                 "kitchen_box_cross_far"};
+// Synthetic rooms, then real backgrounds (which load without ../shared: nothing is read yet).
+const char* const kShipped[] = {
+    "static_room", "walking_xyz", "walking_static", "walking_rpy", "walking_halfsphere",
+    "box_push",    "loop",        "robot_follow",   "box_cross",   "box_large"};
+const char* const kShippedReal[] = {
+    "kitchen_walking",    "kitchen_walking_b", "kitchen_walking_still", "kitchen_box_push",
+    "kitchen_box_push_b", "kitchen_box_cross", "kitchen_box_cross_far"};
 
 std::string minimal(const std::string& extra) {
   return "%YAML:1.0\nframes: 10\n" + extra;
 }
 
 TEST(Scenario, ShippedScenariosLoadAndRoundTrip) {
-  for (const char* name : kShipped) {
+  std::vector<const char*> names(std::begin(kShipped), std::end(kShipped));
+  names.insert(names.end(), std::begin(kShippedReal), std::end(kShippedReal));
+  for (const char* name : names) {
     SCOPED_TRACE(name);
     const Scenario s = load_scenario(testing::scenario_file(name));
     EXPECT_EQ(s.name, name);
@@ -58,6 +50,8 @@ TEST(Scenario, ShippedScenariosLoadAndRoundTrip) {
 TEST(Scenario, RequiredScenariosAreListed) {
   const auto names = list_scenarios(source_dir() + "/config/scenarios");
   for (const char* name : kShipped)
+    EXPECT_NE(std::find(names.begin(), names.end(), name), names.end()) << name;
+  for (const char* name : kShippedReal)
     EXPECT_NE(std::find(names.begin(), names.end(), name), names.end()) << name;
   const std::string p = resolve_scenario_path("walking_xyz");
   EXPECT_TRUE(fs::is_regular_file(p)) << p;
@@ -190,6 +184,32 @@ TEST(Scenario, CrossReferencesAreChecked) {
   const std::string range = minimal("sensor:\n  depth_min_m: 6\n  depth_max_m: 5\n");
   EXPECT_NE(error_of([&] { parse_scenario(range, "t"); }).find("sensor.depth_min_m"),
             std::string::npos);
+}
+
+TEST(Scenario, BackgroundSetsSevenScenesCameraAndResolvesPaths) {
+  const std::string dir = scratch_dir("sim_scenario_background");
+  write_file(dir + "/sub/s.yaml",
+             "%YAML:1.0\nframes: 2\ncamera:\n  fy: 580\nbackground:\n  sequence: ../data/seq\n"
+             "objects:\n  - kind: cutout\n    motion: static\n    cutout:\n      image: a.png\n"
+             "      depth: /abs/d.png\n      mask: m/m.png\n");
+  const Scenario s = load_scenario(dir + "/sub/s.yaml");
+  EXPECT_EQ(s.camera.fx, 585);
+  EXPECT_EQ(s.camera.fy, 580);
+  EXPECT_EQ(s.camera.cx, 320);
+  EXPECT_EQ(s.camera.depth_factor, 1000);
+  EXPECT_EQ(s.background.sequence, fs::path(dir + "/data/seq").lexically_normal().string());
+  EXPECT_EQ(s.objects[0].cutout.image, fs::path(dir + "/sub/a.png").lexically_normal().string());
+  EXPECT_EQ(s.objects[0].cutout.depth, "/abs/d.png");
+  EXPECT_EQ(s.objects[0].class_name, "person");
+  // From text, relative paths stay relative (to the current folder); without a background the
+  // camera defaults stay config/synthetic.yaml's.
+  EXPECT_EQ(parse_scenario("%YAML:1.0\nbackground:\n  sequence: x/y\n", "t").background.sequence,
+            "x/y");
+  EXPECT_EQ(parse_scenario("%YAML:1.0\nframes: 2\n", "t").camera.fx, 525);
+  // The written scenario has no camera_path and reads back the same.
+  const std::string yaml = scenario_to_yaml(s);
+  EXPECT_EQ(yaml.find("camera_path"), std::string::npos);
+  EXPECT_EQ(scenario_to_yaml(parse_scenario(yaml, "back")), yaml);
 }
 
 TEST(Scenario, OverridesPatchTheFile) {

@@ -30,8 +30,8 @@ struct SequenceSummary {
     std::string sequence;
     int first_index = 0, last_index = 0;  ///< background frames used (equal: still)
     std::string T_bw;                     ///< "tx ty tz qx qy qz qw": scenario world in its frame
-    double camera_height_m = 0;     ///< mean camera centre above the scenario's floor
-    std::string up, floor;          ///< where they came from (Background::up_source, ...)
+    double camera_height_m = 0;           ///< mean camera centre above the scenario's floor
+    std::string up, floor;                ///< where they came from (Background::up_source, ...)
   };
   struct Fraction {
     double mean = 0, min = 0, max = 0;
