@@ -3,7 +3,10 @@
 /// \file
 /// Renders a sim::World to what an RGB-D camera gives: colour, depth with a Kinect-like noise
 /// model, and the instance id of every pixel. A z-buffer rasteriser over textured planar quads
-/// (perspective-correct, bilinear, mip-mapped, flat shading per face); one core, no threads.
+/// (perspective-correct, bilinear, mip-mapped, flat shading per face), plus the world's cut-outs
+/// of real people as upright billboards facing the camera (their real colour, unshaded, and their
+/// depth relief); one core, no threads. With a background the world has no room: pixels without
+/// an object are black with depth 0, ready for composite_over (background.h).
 /// Usable live (e.g. by a robot simulator that computes its own camera poses): no files.
 
 #include <cstdint>

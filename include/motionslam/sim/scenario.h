@@ -82,7 +82,8 @@
 ///   The scenario's world: x along the cameras' mean viewing direction (level), y to its left, z
 ///   up, origin on the floor below the mean camera centre (the still frame's centre when still),
 ///   so object positions read as "x m in front of the camera". The room is not rendered (only
-///   room.texture_seed is used), camera_path must be left out, the camera block defaults to
+///   room.texture_seed is used), sensor.* applies to the objects' pixels only (the real ones are
+///   kept as recorded), camera_path must be left out, the camera block defaults to
 ///   7-Scenes (fx = fy = 585, cx = 320, cy = 240, 640 x 480, depth_factor 1000) and must match
 ///   the background's image size; timestamps are the background's (still: t0 + i / fps).
 /// objects:       list of moving objects; ids 1..N in file order (instance mask values)
