@@ -137,10 +137,20 @@ std::string json_number(double v) {
   return buf;
 }
 
+// The real frames of a background, each read once in a row (a still camera repeats one).
+struct RealFrames {
+  int index = -1;  // background frame held
+  RgbdImage image;
+  const RgbdImage& get(const Background& bg, int i) {
+    if (bg.source_index(i) != index) image = bg.load(i), index = bg.source_index(i);
+    return image;
+  }
+};
+
 // Renders frame i (time t, camera T_wc) and, with a background, composites it into the real
 // frame.
 void make_frame(const World& world, Renderer& renderer, int i, double t, const SE3& T_wc,
-                RenderedFrame& frame) {
+                RealFrames& real_frames, RenderedFrame& frame) {
   const Scenario& s = world.scenario();
   if (s.sensor.motion_blur_samples > 1) {
     const SE3 T_start = world.camera_pose(t - s.sensor.exposure_s);
@@ -149,7 +159,7 @@ void make_frame(const World& world, Renderer& renderer, int i, double t, const S
     renderer.render(world, t, T_wc, static_cast<uint64_t>(i), frame);
   }
   if (const Background* bg = world.background()) {
-    const RgbdImage real = bg->load(i);
+    const RgbdImage& real = real_frames.get(*bg, i);
     composite_over(real.color, real.depth_m, s.background.hole_fill_px, frame);
   }
 }
@@ -286,13 +296,14 @@ SequenceSummary write_sequence(const Scenario& scenario_in, const std::string& o
   const Mat3 R_out = T_out.rotation_matrix();
   std::vector<int> visible_frames(is_person.size(), 0);
   std::vector<double> visible_px(is_person.size(), 0);
+  RealFrames real_frames;
   for (int i = 0; i < s.frames; ++i) {
     const std::string ts = bg ? bg->stamp_text(i) : frame_timestamp_text(s, i);
     const double t = world.frame_time(i);
     const SE3 T_wc = world.camera_pose(t);
     frame = RenderedFrame();  // fresh images: the writer threads still hold the previous ones
     const double cpu0 = thread_cpu_ms();
-    make_frame(world, renderer, i, t, T_wc, frame);
+    make_frame(world, renderer, i, t, T_wc, real_frames, frame);
     render_ms.add(thread_cpu_ms() - cpu0);
 
     const auto boxes = instance_boxes(frame.instances);

@@ -47,7 +47,8 @@ struct SequenceSummary {
   BackgroundInfo background;
   Fraction dynamic_pixel_fraction;  ///< pixels of any moving object / all pixels, per frame
   Fraction person_pixel_fraction;   ///< pixels of people (person, cutout) / all pixels, per frame
-  double render_ms = 0;             ///< mean rendering CPU time per frame (ms), no file writes
+  double render_ms = 0;  ///< mean rendering CPU time per frame (ms; a background: reading and
+                         ///< compositing its frame too), no file writes
   double total_fps = 0;  ///< frames / wall time of rendering and writing all files (no setup)
   double setup_ms = 0;   ///< building the world (textures), before the first frame
 
