@@ -2,6 +2,7 @@
 // The geometric tests (rigid flow, epipolar) and the object vote.
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 
 #include <Eigen/Dense>
@@ -24,6 +25,46 @@ std::vector<cv::Point2f> undistort(const std::vector<cv::Point2f>& p, const Pinh
 
 double depth_sigma(double z, double scale) {
   return scale * (0.0012 + 0.0019 * (z - 0.4) * (z - 0.4));
+}
+
+// The camera motion (this camera -> the previous one) that best maps the points X onto where
+// the flow puts them in the previous image (px), by robust Gauss-Newton from T0 (Huber 2 px for
+// four iterations, then 1 px with residuals over 4 px cut); only the points `use` marks.
+SE3 fit_rigid_motion(SE3 T, const std::vector<Vec3>& X, const std::vector<cv::Point2f>& prev_px,
+                     const std::vector<uint8_t>& use, const PinholeRgbd& cam) {
+  double huber = 2.0;
+  for (int it = 0; it < 8; ++it) {
+    Eigen::Matrix<double, 6, 6> H = Eigen::Matrix<double, 6, 6>::Zero();
+    Eigen::Matrix<double, 6, 1> b = Eigen::Matrix<double, 6, 1>::Zero();
+    int used = 0;
+    for (size_t k = 0; k < X.size(); ++k) {
+      if (!use[k]) continue;
+      const Vec3 P = T * X[k];
+      if (P.z() <= 1e-3) continue;
+      const double iz = 1.0 / P.z();
+      const Eigen::Vector2d e(cam.fx * P.x() * iz + cam.cx - prev_px[k].x,
+                              cam.fy * P.y() * iz + cam.cy - prev_px[k].y);
+      const double r = e.norm();
+      if (it >= 4 && r > 4 * huber) continue;
+      const double w = r <= huber ? 1.0 : huber / r;
+      Eigen::Matrix<double, 2, 3> Jp;
+      Jp << cam.fx * iz, 0, -cam.fx * P.x() * iz * iz, 0, cam.fy * iz, -cam.fy * P.y() * iz * iz;
+      Eigen::Matrix<double, 3, 6> Jx;  // d(exp(xi) P)/d xi, xi = (rho, phi)
+      Jx.leftCols<3>().setIdentity();
+      Jx.rightCols<3>() << 0, P.z(), -P.y(), -P.z(), 0, P.x(), P.y(), -P.x(), 0;
+      const Eigen::Matrix<double, 2, 6> J = Jp * Jx;
+      H += w * J.transpose() * J;
+      b += w * J.transpose() * e;
+      ++used;
+    }
+    if (used < 6) break;
+    const Eigen::Matrix<double, 6, 1> dx = H.ldlt().solve(-b);
+    if (!dx.allFinite()) break;
+    T = SE3::exp(dx) * T;
+    if (dx.norm() < 1e-8) break;
+    if (it == 3) huber = 1.0;
+  }
+  return T;
 }
 
 }  // namespace
@@ -56,68 +97,64 @@ GeometricResult RigidFlowTest::run(const FilterInput& in) const {
     const cv::Point2f& u = (*in.undistorted)[idx[k]];
     X[k] = cam.unproject(u.x, u.y, (*in.depth)[idx[k]]);
   }
-  // T maps this camera to the previous one.
+  // Keypoints in dynamic boxes do not vote for the camera motion.
+  std::vector<uint8_t> use(idx.size(), 1);
+  for (const auto& d : in.seen->detections) {
+    if (!d.dynamic) continue;
+    for (size_t k = 0; k < idx.size(); ++k)
+      if (d.box.contains((*in.keypoints)[idx[k]].pt)) use[k] = 0;
+  }
+  // Each keypoint's residual (px) and threshold under T (this camera -> the previous one).
+  auto residuals = [&](const SE3& T, std::vector<double>& r, std::vector<double>& th) {
+    r.assign(idx.size(), -1);
+    th.assign(idx.size(), 0);
+    for (size_t k = 0; k < idx.size(); ++k) {
+      const Vec3 P = T * X[k];
+      if (P.z() <= 1e-3) continue;
+      const Eigen::Vector2d q = cam.project(P);
+      r[k] = std::hypot(q.x() - prev_px[k].x, q.y() - prev_px[k].y);
+      // The flow error a depth error of one sigma makes, along the keypoint's ray.
+      const double z = (*in.depth)[idx[k]];
+      const Vec3 X2 = X[k] * ((z + depth_sigma(z, o_.rigid_depth_noise)) / z);
+      const Eigen::Vector2d q2 = cam.project(T * X2);
+      const double sigma_px = (q2 - q).norm();
+      // The static point's predicted image motion (this frame -> the previous one).
+      const cv::Point2f& u = (*in.undistorted)[idx[k]];
+      const double moved_px = std::hypot(q.x() - u.x, q.y() - u.y);
+      th[k] =
+          o_.rigid_threshold_px + o_.rigid_depth_sigmas * sigma_px + o_.rigid_relative * moved_px;
+    }
+  };
+  // Median of residual / threshold over the keypoints that vote: the static majority fits a
+  // right motion well within its thresholds.
+  auto median_ratio = [&](const std::vector<double>& r, const std::vector<double>& th) {
+    std::vector<double> q;
+    for (size_t k = 0; k < r.size(); ++k)
+      if (use[k] && r[k] >= 0) q.push_back(r[k] / std::max(th[k], 1e-9));
+    if (q.empty()) return std::numeric_limits<double>::infinity();
+    std::nth_element(q.begin(), q.begin() + q.size() / 2, q.end());
+    return q[q.size() / 2];
+  };
+  // T maps this camera to the previous one: the constant-velocity prediction. A hand-held camera
+  // accelerates, and where the prediction is off the whole static scene misfits it (on real
+  // 7-Scenes frames a quarter of the keypoints, and tracking was lost on a fifth of the frames).
+  // So the motion is fitted to the flow itself (robust Gauss-Newton from the prediction) when
+  // asked (Filters.FlowRigid.Refine), without a prediction, or when the majority misfits the
+  // prediction (median residual over half its threshold); the fit is kept when the majority
+  // fits it better.
   SE3 T = in.has_motion ? in.T_cur_prev.inverse() : SE3();
-  // Without a prediction (the first frames) the fit starts from identity.
-  if (o_.rigid_refine || !in.has_motion) {
-    // Keypoints in dynamic boxes do not vote for the camera motion.
-    std::vector<uint8_t> use(idx.size(), 1);
-    for (const auto& d : in.seen->detections) {
-      if (!d.dynamic) continue;
-      for (size_t k = 0; k < idx.size(); ++k)
-        if (d.box.contains((*in.keypoints)[idx[k]].pt)) use[k] = 0;
-    }
-    // Robust Gauss-Newton on the reprojection into the previous image (Huber, then a cut).
-    double huber = 2.0;
-    for (int it = 0; it < 8; ++it) {
-      Eigen::Matrix<double, 6, 6> H = Eigen::Matrix<double, 6, 6>::Zero();
-      Eigen::Matrix<double, 6, 1> b = Eigen::Matrix<double, 6, 1>::Zero();
-      int used = 0;
-      for (size_t k = 0; k < idx.size(); ++k) {
-        if (!use[k]) continue;
-        const Vec3 P = T * X[k];
-        if (P.z() <= 1e-3) continue;
-        const double iz = 1.0 / P.z();
-        const Eigen::Vector2d e(cam.fx * P.x() * iz + cam.cx - prev_px[k].x,
-                                cam.fy * P.y() * iz + cam.cy - prev_px[k].y);
-        const double r = e.norm();
-        if (it >= 4 && r > 4 * huber) continue;
-        const double w = r <= huber ? 1.0 : huber / r;
-        Eigen::Matrix<double, 2, 3> Jp;
-        Jp << cam.fx * iz, 0, -cam.fx * P.x() * iz * iz, 0, cam.fy * iz, -cam.fy * P.y() * iz * iz;
-        Eigen::Matrix<double, 3, 6> Jx;  // d(exp(xi) P)/d xi, xi = (rho, phi)
-        Jx.leftCols<3>().setIdentity();
-        Jx.rightCols<3>() << 0, P.z(), -P.y(), -P.z(), 0, P.x(), P.y(), -P.x(), 0;
-        const Eigen::Matrix<double, 2, 6> J = Jp * Jx;
-        H += w * J.transpose() * J;
-        b += w * J.transpose() * e;
-        ++used;
-      }
-      if (used < 6) break;
-      const Eigen::Matrix<double, 6, 1> dx = H.ldlt().solve(-b);
-      if (!dx.allFinite()) break;
-      T = SE3::exp(dx) * T;
-      if (dx.norm() < 1e-8) break;
-      if (it == 3) huber = 1.0;
-    }
+  std::vector<double> r, th;
+  residuals(T, r, th);
+  if (o_.rigid_refine || !in.has_motion || median_ratio(r, th) > 0.5) {
+    const SE3 fit = fit_rigid_motion(T, X, prev_px, use, cam);
+    std::vector<double> r2, th2;
+    residuals(fit, r2, th2);
+    if (!in.has_motion || median_ratio(r2, th2) < median_ratio(r, th)) r.swap(r2), th.swap(th2);
   }
   for (size_t k = 0; k < idx.size(); ++k) {
-    const Vec3 P = T * X[k];
-    if (P.z() <= 1e-3) continue;
-    const Eigen::Vector2d q = cam.project(P);
-    const double r = std::hypot(q.x() - prev_px[k].x, q.y() - prev_px[k].y);
-    // The flow error a depth error of one sigma makes, along the keypoint's ray.
-    const double z = (*in.depth)[idx[k]];
-    const Vec3 X2 = X[k] * ((z + depth_sigma(z, o_.rigid_depth_noise)) / z);
-    const Eigen::Vector2d q2 = cam.project(T * X2);
-    const double sigma_px = (q2 - q).norm();
-    // The static point's predicted image motion (this frame -> the previous one).
-    const cv::Point2f& u = (*in.undistorted)[idx[k]];
-    const double moved_px = std::hypot(q.x() - u.x, q.y() - u.y);
-    const double threshold =
-        o_.rigid_threshold_px + o_.rigid_depth_sigmas * sigma_px + o_.rigid_relative * moved_px;
-    g.moves[idx[k]] = r > threshold ? 1 : 0;
-    g.score[idx[k]] = static_cast<float>(r / std::max(threshold, 1e-9));
+    if (r[k] < 0) continue;
+    g.moves[idx[k]] = r[k] > th[k] ? 1 : 0;
+    g.score[idx[k]] = static_cast<float>(r[k] / std::max(th[k], 1e-9));
   }
   return g;
 }
