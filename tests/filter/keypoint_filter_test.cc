@@ -187,15 +187,16 @@ TEST(KeypointFilter, FlowRigidHoldsUnderRotationWhereTheMedianFails) {
   int errors = 0;
   for (size_t i = 0; i < s.moving.size(); ++i) errors += v.is_static[i] != (s.moving[i] ? 0 : 1);
   EXPECT_EQ(errors, 0);
-  // A wrong prediction (no motion) without refinement: the rotation's flow looks like motion.
+  // A wrong prediction (no motion, as when a hand-held camera starts to turn): the whole scene
+  // misfits it, so the motion is fitted to the flow, and only the patch moves.
   FilterOptions o;
   o.rigid_refine = false;
   in.has_motion = true;
   in.T_cur_prev = SE3();
   v = run_filter("flow_rigid", in, o);
-  int marked = 0;
-  for (uint8_t st : v.is_static) marked += st == 0;
-  EXPECT_GT(marked, static_cast<int>(s.moving.size()) / 2);
+  errors = 0;
+  for (size_t i = 0; i < s.moving.size(); ++i) errors += v.is_static[i] != (s.moving[i] ? 0 : 1);
+  EXPECT_EQ(errors, 0);
   // The median test under the same rotation: a box around static background is "moving".
   PerceptionResult boxed = s.seen;
   Detection2D d;
@@ -211,8 +212,7 @@ TEST(KeypointFilter, FlowRigidHoldsUnderRotationWhereTheMedianFails) {
 
 TEST(KeypointFilter, FlowRigidRelativeErrorToleratesAFlowThatErrsWithTheMotion) {
   // The rotation of the test above, with a flow 12 % too long everywhere (as a coarse flow over
-  // frames with drops in between): the fixed tolerance marks background; one growing with the
-  // predicted motion does not, and the patch moving 4 px on its own stays marked.
+  // frames with drops in between).
   const SE3 T(Eigen::AngleAxisd(0.035, Vec3(0.3, 1.0, 0.8).normalized()).toRotationMatrix(),
               Vec3(0.01, 0.0, 0.005));
   const cv::Rect patch(200, 60, 70, 100);
@@ -233,8 +233,12 @@ TEST(KeypointFilter, FlowRigidRelativeErrorToleratesAFlowThatErrsWithTheMotion) 
     }
     return static_marked;
   };
+  // Against the prediction the fixed tolerance marks background; but the whole scene misfits
+  // the prediction then, so the motion is fitted to the flow, which absorbs the error: neither
+  // tolerance marks background, and the patch stays marked.
   int missed = 0;
-  EXPECT_GT(wrong(0.0, &missed), 10);
+  EXPECT_EQ(wrong(0.0, &missed), 0);
+  EXPECT_EQ(missed, 0);
   EXPECT_EQ(wrong(0.15, &missed), 0);
   EXPECT_EQ(missed, 0);
   FilterOptions bad;
