@@ -68,7 +68,8 @@ void InferenceWorker::loop() {
     InferenceResult r;
     std::string error;
     try {
-      r = infer(job);
+      r = infer_frame(detector_, segmenter_, parallel_, job.bgr, job.t);
+      r.frame = job.frame;
     } catch (const std::exception& e) {
       error = cat("inference (frame at t=", format_number(job.t), "): ", e.what());
     }
@@ -82,26 +83,26 @@ void InferenceWorker::loop() {
   }
 }
 
-InferenceResult InferenceWorker::infer(const Job& job) {
+InferenceResult infer_frame(ObjectDetector* detector, SemanticSegmenter* segmenter, bool parallel,
+                            const cv::Mat& bgr, double t) {
   InferenceResult r;
-  r.frame = job.frame;
-  r.t = job.t;
+  r.t = t;
   auto segment = [&]() {
     Stopwatch sw;
-    cv::Mat m = segmenter_->segment(job.bgr, job.t);
+    cv::Mat m = segmenter->segment(bgr, t);
     r.segmenter_ms = sw.elapsed_ms();
     return m;
   };
   std::future<cv::Mat> seg;
-  if (segmenter_ && detector_ && parallel_) seg = std::async(std::launch::async, segment);
-  if (detector_) {
+  if (segmenter && detector && parallel) seg = std::async(std::launch::async, segment);
+  if (detector) {
     Stopwatch sw;
-    r.detections = detector_->detect(job.bgr, job.t);
+    r.detections = detector->detect(bgr, t);
     r.detector_ms = sw.elapsed_ms();
   }
   if (seg.valid())
     r.segmentation = seg.get();
-  else if (segmenter_)
+  else if (segmenter)
     r.segmentation = segment();
   return r;
 }

@@ -26,6 +26,11 @@ struct InferenceResult {
   double detector_ms = 0, segmenter_ms = 0;
 };
 
+/// Detector and segmenter (either may be null) on one frame; `parallel`: the segmenter beside the
+/// detector on a second thread (Perception.Threaded).
+InferenceResult infer_frame(ObjectDetector* detector, SemanticSegmenter* segmenter, bool parallel,
+                            const cv::Mat& bgr, double t);
+
 /// Runs detector and segmenter (either may be null) on thread "ms-infer". submit() never waits
 /// for inference: a frame handed in while the thread is busy replaces the one still waiting, so
 /// the thread always takes the newest frame.
@@ -52,7 +57,6 @@ class InferenceWorker {
     cv::Mat bgr;
   };
   void loop();
-  InferenceResult infer(const Job& job);
 
   ObjectDetector* detector_;
   SemanticSegmenter* segmenter_;

@@ -6,7 +6,6 @@
 #include <deque>
 #include <filesystem>
 #include <fstream>
-#include <future>
 #include <map>
 #include <set>
 #include <sstream>
@@ -257,23 +256,12 @@ void Perception::run_inline(const cv::Mat& bgr, double t, PerceptionResult& r) {
     r.age_s = t - last_t_;
     return;
   }
-  auto segment = [&]() {
-    Stopwatch sw;
-    cv::Mat m = segmenter_->segment(bgr, t);
-    r.segmenter_ms = sw.elapsed_ms();
-    return m;
-  };
-  std::future<cv::Mat> seg;
-  if (segmenter_ && detector_ && opt_.threaded) seg = std::async(std::launch::async, segment);
-  if (detector_) {
-    Stopwatch sw;
-    r.detections = detector_->detect(bgr, t);
-    r.detector_ms = sw.elapsed_ms();
-  }
-  if (seg.valid())
-    r.segmentation = seg.get();
-  else if (segmenter_)
-    r.segmentation = segment();
+  perception_detail::InferenceResult inf =
+      perception_detail::infer_frame(detector_.get(), segmenter_.get(), opt_.threaded, bgr, t);
+  r.detections = std::move(inf.detections);
+  r.segmentation = inf.segmentation;
+  r.detector_ms = inf.detector_ms;
+  r.segmenter_ms = inf.segmenter_ms;
   if (segmenter_) set_segment_classes(r);
   r.age_s = 0;
   r.fresh = true;
