@@ -43,6 +43,9 @@ if ((tsan)); then
     -DMOTIONSLAM_BUILD_BENCHMARKS=OFF -DMOTIONSLAM_BUILD_APPS=OFF -DMOTIONSLAM_THREAD_TESTS_ONLY=ON)
   # exitcode 66 on any report; the suppressions name third-party code only.
   export TSAN_OPTIONS=${TSAN_OPTIONS:-halt_on_error=1:exitcode=66:second_deadlock_stack=1:suppressions=$root/scripts/tsan.supp}
+  # OpenCV's parallel_for on one thread: its TBB pool hands work over in uninstrumented code, and
+  # every OpenCV call would look racy; our own threads are what this run checks.
+  export OPENCV_FOR_THREADS_NUM=${OPENCV_FOR_THREADS_NUM:-1}
 elif ((sanitize)); then
   build_dir=${build_dir:-$root/build-asan}
   label=${label:-unit}
