@@ -67,7 +67,7 @@ struct MappingStep {
 struct LocalMapperOptions {
   /// Mapping.CovisibleKeyFrames: neighbours for triangulation and fusion
   int covisible_keyframes = 10;
-  bool local_ba = true;  ///< Mapping.LocalBundleAdjustment
+  bool local_ba = true;          ///< Mapping.LocalBundleAdjustment
   bool keyframe_culling = true;  ///< Mapping.KeyFrameCulling
   double redundant_ratio = 0.9;  ///< Mapping.RedundantRatio
   BundleOptions ba;
