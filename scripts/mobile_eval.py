@@ -3,6 +3,8 @@
 """Scores rgbd_slam's mobile_objects.csv against a synthetic sequence's ground truth.
 
   mobile_eval.py trial SEQ_DIR OUT_DIR            -> prints one JSON line (metrics of one trial)
+  mobile_eval.py objects SEQ_DIR OUT_DIR          -> one JSON line: every true mover (instance masks)
+                                                     vs the reports; false objects, id switches
   mobile_eval.py tables RESULTS.jsonl OUT_DIR      -> table1.md, table2.md, PNG plots, summary.json
 
 Frames: rgbd_slam's world frame is the first camera frame; ground truth (gt/objects.txt, world of
@@ -236,9 +238,136 @@ def drift(out):
     return float(np.max(np.linalg.norm(p - p[0], axis=1))) if len(p) else float("nan")
 
 
+def _settings_value(seq, key, default):
+    import re
+    m = re.search(r"^" + re.escape(key) + r":\s*([-\d.eE+]+)", open(os.path.join(seq, "settings.yaml")).read(), re.M)
+    return float(m.group(1)) if m else default
+
+
+def objects_trial(seq, out, stride=4):
+    """Every true mover of a sequence with instance masks (gt/masks, gt/objects.txt) against the
+    reports of mobile_objects.csv. A report is near a true mover when its position is within
+    MATCH_RADIUS of one of the mover's visible surface points in that frame (the masked pixels of
+    the rendered depth, every `stride`-th pixel, in the first camera's frame). An id is a true
+    track when it is near a mover in at least 10 of its reported frames, or in all of them if it
+    was reported fewer times; otherwise it is a false object. Per true object: detected, the first
+    detection's delay after it became visible (>= 500 px), id switches (changes of the id of the
+    reports near it, in time order), visible segments (crossings), median velocity error."""
+    from PIL import Image
+    cam = {k: _settings_value(seq, "Camera." + k, d) for k, d in
+           (("fx", 525.0), ("fy", 525.0), ("cx", 319.5), ("cy", 239.5))}
+    factor = _settings_value(seq, "DepthMapFactor", 5000.0)
+    gt = {round(float(r[0]), 6): [float(v) for v in r[1:8]] for r in read_rows(os.path.join(seq, "groundtruth.txt"))}
+    t_first = min(gt)
+    p0 = gt[t_first]
+    R_c0_w, c0 = quat_to_R(*p0[3:7]).T, np.array(p0[0:3])
+    # The simulator's world (objects.txt) and groundtruth.txt share a frame.
+    vel = {}
+    for r in read_rows(os.path.join(seq, "gt", "objects.txt")):
+        vel[(round(float(r[0]), 6), int(r[1]))] = R_c0_w @ np.array([float(v) for v in r[9:12]])
+    assoc = read_rows(os.path.join(seq, "associations.txt"))
+    H = W = None
+    surf = {}      # t -> {id: (N,3) points in c0}
+    visible = {}   # t -> {id: pixels}
+    for r in assoc:
+        t = round(float(r[0]), 6)
+        mp = os.path.join(seq, "gt", "masks", os.path.basename(r[1]))
+        if not os.path.exists(mp):
+            continue
+        m = np.array(Image.open(mp))[::stride, ::stride]
+        d = np.array(Image.open(os.path.join(seq, r[3])))[::stride, ::stride].astype(np.float64) / factor
+        if H is None:
+            H, W = m.shape
+            vv, uu = np.mgrid[0:H, 0:W] * stride
+        pose = gt.get(t)
+        if pose is None:
+            continue
+        R_wc, c = quat_to_R(*pose[3:7]), np.array(pose[0:3])
+        surf[t], visible[t] = {}, {}
+        for oid in np.unique(m):
+            if oid == 0:
+                continue
+            sel = (m == oid) & (d > 0)
+            visible[t][int(oid)] = int(np.count_nonzero(m == oid)) * stride * stride
+            if not sel.any():
+                continue
+            z = d[sel]
+            pc = np.stack([(uu[sel] - cam["cx"]) * z / cam["fx"], (vv[sel] - cam["cy"]) * z / cam["fy"], z], 1)
+            pw = pc @ R_wc.T + c
+            surf[t][int(oid)] = (pw - c0) @ R_c0_w.T
+    reports = []
+    with open(os.path.join(out, "mobile_objects.csv")) as f:
+        header = f.readline().strip().split(",")
+        col = {k: i for i, k in enumerate(header)}
+        for line in f:
+            v = line.strip().split(",")
+            if len(v) != len(header):
+                continue
+            if "state" in col and v[col["state"]] != "reported":
+                continue
+            reports.append((round(float(v[0]), 6), int(v[1]), np.array([float(x) for x in v[2:5]]),
+                            np.array([float(x) for x in v[5:8]]), int(v[8])))
+    per_id = {}
+    near_of = []  # (t, id, true id or None, velocity)
+    for t, oid, pos, v, npts in reports:
+        best, best_d = None, MATCH_RADIUS
+        for tid, pts in surf.get(t, {}).items():
+            dd = float(np.min(np.linalg.norm(pts - pos, axis=1)))
+            if dd <= best_d:
+                best, best_d = tid, dd
+        near_of.append((t, oid, best, v, npts))
+        e = per_id.setdefault(oid, {"reports": 0, "near": 0})
+        e["reports"] += 1
+        e["near"] += best is not None
+    false_ids = sorted(i for i, e in per_id.items() if e["near"] < min(10, e["reports"]))
+    true_objects = {}
+    times = sorted(visible)
+    dt = (times[1] - times[0]) if len(times) > 1 else 1 / 30
+    for tid in sorted({i for tv in visible.values() for i in tv}):
+        vis_t = [t for t in times if visible[t].get(tid, 0) >= 500]
+        segments = 0
+        last = None
+        for t in vis_t:
+            if last is None or t - last > 15 * dt + 1e-6:
+                segments += 1
+            last = t
+        matched = [(t, oid, v) for t, oid, best, v, _ in near_of if best == tid and oid not in false_ids]
+        # The object's id in a frame is that of its largest report; a switch is a change of it.
+        primary = {}
+        for t, oid, best, v, npts in near_of:
+            if best == tid and oid not in false_ids and (t not in primary or npts > primary[t][1]):
+                primary[t] = (oid, npts)
+        switches, prev = 0, None
+        for t in sorted(primary):
+            if prev is not None and primary[t][0] != prev:
+                switches += 1
+            prev = primary[t][0]
+        duplicates = len(matched) - len(primary)
+        verr = []
+        for t, oid, v in matched:
+            g = vel.get((t, tid))
+            if g is not None and np.linalg.norm(g) > 1e-6:
+                verr.append(float(np.linalg.norm(v - g) / np.linalg.norm(g)))
+        first = min((t for t, _, _ in matched), default=None)
+        true_objects[str(tid)] = {
+            "visible_frames": len(vis_t), "segments": segments, "detected": bool(matched),
+            "reported_frames": len({t for t, _, _ in matched}),
+            "ids": sorted({oid for _, oid, _ in matched}), "id_switches": switches,
+            "duplicate_reports": duplicates,
+            "delay_s": (first - vis_t[0]) if (first is not None and vis_t) else None,
+            "median_velocity_error": float(np.median(verr)) if verr else None,
+        }
+    return {"frames": len(times), "true_objects": true_objects, "false_objects": len(false_ids),
+            "false_ids": {str(i): per_id[i] for i in false_ids}, "ids": len(per_id)}
+
+
 if __name__ == "__main__":
     if len(sys.argv) == 4 and sys.argv[1] == "trial":
         r = trial(sys.argv[2], sys.argv[3])
+        r["max_drift_m"] = drift(sys.argv[3])
+        print(json.dumps(r))
+    elif len(sys.argv) == 4 and sys.argv[1] == "objects":
+        r = objects_trial(sys.argv[2], sys.argv[3])
         r["max_drift_m"] = drift(sys.argv[3])
         print(json.dumps(r))
     elif len(sys.argv) == 4 and sys.argv[1] == "tables":

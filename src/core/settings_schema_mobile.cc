@@ -85,6 +85,10 @@ std::vector<KeySpec> schema_part_mobile() {
              "MarkDynamic: keypoints this far outside the object's depth range stay static (m)"),
       number("MobileObjects.StaticPlaneTolerance", K::Real, "0.03", 0, 10,
              "seeds this close to a static plane never start candidates (m)"),
+      number("MobileObjects.EdgeGap", K::Real, "0.1", 0, 0.99,
+             "depth edges: a keypoint whose patch reaches a surface nearer than its depth z by "
+             "more than EdgeGap * z + 3 sqrt(2) sigma(z) is beyond an occluding edge (its image "
+             "position follows the occluder) and is no mobile point; 0 = off"),
   };
 }
 }  // namespace motionslam

@@ -62,6 +62,7 @@ Frame::Frame(const cv::Mat& color, double timestamp, const DepthSource& depth_m,
                     color.cols, "x", color.rows));
   const size_t n = keypoints_.size();
   depth_.assign(n, 0.0f);
+  near_depth_.assign(n, 0.0f);
   u_right_.assign(n, -1.0f);
   is_static_.assign(n, 1);
   map_points_.assign(n, nullptr);
@@ -77,10 +78,29 @@ Frame::Frame(const cv::Mat& color, double timestamp, const DepthSource& depth_m,
     if (std::isfinite(d) && d > 0) {
       depth_[i] = d;
       u_right_[i] = undistorted_[i].x - static_cast<float>(cam.bf) / d;
+      near_depth_[i] = nearest_depth_in_patch(depth, keypoints_[i].pt, 0.5f * keypoints_[i].size, d);
     }
   }
   image_bounds(cam, min_x_, max_x_, min_y_, max_y_);
   grid_ = KeypointGrid(undistorted_, levels, min_x_, min_y_, max_x_, max_y_);
+}
+
+float nearest_depth_in_patch(const cv::Mat& depth_m, cv::Point2f centre, float radius,
+                             float depth_at_centre) {
+  // 8 directions at 1/3, 2/3 and the full radius: 24 samples, enough to see an edge crossing
+  // the patch (a depth edge is a line; it cuts at least one ray within the radius).
+  static const float dir[8][2] = {{1, 0},        {0.7071f, 0.7071f},  {0, 1}, {-0.7071f, 0.7071f},
+                                  {-1, 0},       {-0.7071f, -0.7071f}, {0, -1}, {0.7071f, -0.7071f}};
+  float nearest = depth_at_centre;
+  for (const auto& d : dir)
+    for (float f : {1.0f / 3.0f, 2.0f / 3.0f, 1.0f}) {
+      const int x = cvRound(centre.x + f * radius * d[0]);
+      const int y = cvRound(centre.y + f * radius * d[1]);
+      if (x < 0 || y < 0 || x >= depth_m.cols || y >= depth_m.rows) continue;
+      const float z = depth_m.at<float>(y, x);
+      if (std::isfinite(z) && z > 0 && z < nearest) nearest = z;
+    }
+  return nearest;
 }
 
 Vec3 Frame::unproject(size_t i) const {

@@ -106,6 +106,7 @@ MobileObjectOptions MobileObjectOptions::from_settings(const Settings& s) {
   o.max_candidates = s.get_int("MobileObjects.MaxCandidates");
   o.max_new_per_frame = s.get_int("MobileObjects.MaxNewPerFrame");
   o.static_plane_tolerance_m = s.get_real("MobileObjects.StaticPlaneTolerance");
+  o.edge_gap_rel = s.get_real("MobileObjects.EdgeGap");
   o.mark_dynamic = s.get_bool("MobileObjects.MarkDynamic");
   o.box_margin_px = static_cast<float>(s.get_real("MobileObjects.BoxMargin"));
   o.box_depth_margin_m = s.get_real("MobileObjects.BoxDepthMargin");
@@ -147,6 +148,7 @@ void MobileObjectOptions::validate() const {
   need(max_candidates >= 1, "MaxCandidates", "must be >= 1");
   need(max_new_per_frame >= 0, "MaxNewPerFrame", "must be >= 0");
   need(static_plane_tolerance_m >= 0, "StaticPlaneTolerance", "must be >= 0 m");
+  need(edge_gap_rel >= 0 && edge_gap_rel < 1, "EdgeGap", "must be in [0, 1)");
   need(box_margin_px >= 0, "BoxMargin", "must be >= 0 px");
   need(box_depth_margin_m >= 0, "BoxDepthMargin", "must be >= 0 m");
 }
@@ -158,13 +160,14 @@ double mobile_depth_sigma(const MobileObjectOptions& o, double z) {
 
 MobileFrameInput mobile_input_from_frame(const Frame& f, const std::vector<OutlierMatch>& rot,
                                          const std::vector<OutlierMatch>& pos,
-                                         std::vector<float>& depth,
-                                         std::vector<uint8_t>& has_map_point) {
-  depth.resize(f.size());
-  has_map_point.assign(f.size(), 0);
+                                         MobileFrameScratch& scratch) {
+  scratch.depth.resize(f.size());
+  scratch.near_depth.resize(f.size());
+  scratch.has_map_point.assign(f.size(), 0);
   for (size_t i = 0; i < f.size(); ++i) {
-    depth[i] = f.depth(i);
-    has_map_point[i] = f.map_points()[i] && !f.outlier()[i] ? 1 : 0;
+    scratch.depth[i] = f.depth(i);
+    scratch.near_depth[i] = f.near_depth(i);
+    scratch.has_map_point[i] = f.map_points()[i] && !f.outlier()[i] ? 1 : 0;
   }
   MobileFrameInput in;
   in.timestamp = f.timestamp();
@@ -173,13 +176,14 @@ MobileFrameInput mobile_input_from_frame(const Frame& f, const std::vector<Outli
   in.keypoints = &f.keypoints();
   in.undistorted = &f.undistorted();
   in.descriptors = &f.descriptors();
-  in.depth_m = &depth;
+  in.depth_m = &scratch.depth;
+  in.near_depth_m = &scratch.near_depth;
   in.grid = &f.grid();
   in.scales = &f.scales();
   in.rotation_outliers = &rot;
   in.position_outliers = &pos;
   in.is_static = &f.is_static();
-  in.has_map_point = &has_map_point;
+  in.has_map_point = &scratch.has_map_point;
   return in;
 }
 
@@ -357,6 +361,14 @@ struct MobileObjectTracker::Impl {
     return true;
   }
 
+  // Keypoint k lies on the far side of a depth edge (MobileObjectOptions::edge_gap_rel).
+  bool beyond_depth_edge(const MobileFrameInput& in, int k) const {
+    if (!in.near_depth_m || opt.edge_gap_rel <= 0) return false;
+    const double z = (*in.depth_m)[k], zn = (*in.near_depth_m)[k];
+    if (!(z > 0) || !(zn > 0)) return false;
+    return z - zn > opt.edge_gap_rel * z + 3.0 * std::sqrt(2.0) * mobile_depth_sigma(opt, z);
+  }
+
   bool on_static_structure(const Vec3& p_w, uint64_t point_id) const {
     if (point_id != 0 && static_structure.point_ids.count(point_id)) return true;
     for (const auto& pl : static_structure.planes)
@@ -374,6 +386,7 @@ struct MobileObjectTracker::Impl {
     if (in.undistorted->size() != n || in.depth_m->size() != n ||
         static_cast<size_t>(in.descriptors->rows) != n ||
         (in.is_static && in.is_static->size() != n) ||
+        (in.near_depth_m && in.near_depth_m->size() != n) ||
         (in.has_map_point && in.has_map_point->size() != n))
       throw Error(cat("mobile objects: frame input sizes disagree (", n, " keypoints)"));
     if (n > 0 && (in.descriptors->type() != CV_8U || in.descriptors->cols != 32))
@@ -436,7 +449,10 @@ struct MobileObjectTracker::Impl {
       Candidate& c = cands[ci];
       const int k = match[ci];
       bool ok = false;
-      if (k >= 0 && (*in.depth_m)[k] > 0) {
+      if (k >= 0 && beyond_depth_edge(in, k)) {
+        ++stats.skipped_edge;
+        claim_cand[k] = -1;
+      } else if (k >= 0 && (*in.depth_m)[k] > 0) {
         const cv::Point2f& u = (*in.undistorted)[k];
         const Vec3 p_c = cam.unproject(u.x, u.y, (*in.depth_m)[k]);
         const Vec3 p_w = in.T_wc * p_c;
@@ -500,6 +516,10 @@ struct MobileObjectTracker::Impl {
       seeded[k] = 1;
       const float z = (*in.depth_m)[k];
       if (!(z > 0)) return;
+      if (beyond_depth_edge(in, k)) {
+        ++stats.skipped_edge;
+        return;
+      }
       const cv::Point2f& u = (*in.undistorted)[k];
       const Vec3 p_c = cam.unproject(u.x, u.y, z);
       const Vec3 p_w = in.T_wc * p_c;

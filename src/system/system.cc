@@ -320,10 +320,9 @@ TrackResult System::track_frame(const cv::Mat& bgr, double timestamp, const Dept
     const SE3 T_pred = d.mobile_poses > 1 ? d.mobile_last_T_wc *
                                                 (d.mobile_prev_T_wc.inverse() * d.mobile_last_T_wc)
                                           : d.mobile_last_T_wc;
-    std::vector<float> depth;
-    std::vector<uint8_t> has_map_point;
+    MobileFrameScratch scratch;
     const std::vector<OutlierMatch> none;
-    MobileFrameInput in = mobile_input_from_frame(*frame, none, none, depth, has_map_point);
+    MobileFrameInput in = mobile_input_from_frame(*frame, none, none, scratch);
     in.timestamp = timestamp;
     in.T_wc = T_pred;
     d.mobile.mark_dynamic(in, frame->is_static());
@@ -393,10 +392,9 @@ TrackResult System::track_frame(const cv::Mat& bgr, double timestamp, const Dept
     Stopwatch mw;
     d.apply_planes();
     if (out.has_pose) {
-      std::vector<float> depth;
-      std::vector<uint8_t> has_map_point;
-      res.mobile_objects = d.mobile.update(mobile_input_from_frame(
-          *frame, res.rotation_outliers, res.position_outliers, depth, has_map_point));
+      MobileFrameScratch scratch;
+      res.mobile_objects = d.mobile.update(
+          mobile_input_from_frame(*frame, res.rotation_outliers, res.position_outliers, scratch));
       d.mobile_prev_T_wc = d.mobile_last_T_wc;
       d.mobile_last_T_wc = res.T_wc;
       ++d.mobile_poses;

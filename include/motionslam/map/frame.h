@@ -42,6 +42,11 @@ class Frame {
   const cv::Mat& descriptors() const { return descriptors_; }  ///< 32 bytes per keypoint
   /// Depth of keypoint i (m), read at the detected position; 0 = no reading.
   float depth(size_t i) const { return depth_[i]; }
+  /// The nearest valid depth (m) within keypoint i's descriptor patch (radius size / 2 around
+  /// the detected position, sampled on 8 rays), at most depth(i); 0 when depth(i) is 0. Much
+  /// nearer than depth(i): the keypoint lies on the far side of a depth edge, where its patch
+  /// shows the occluding surface's edge (a T-junction that moves with that surface).
+  float near_depth(size_t i) const { return near_depth_[i]; }
   /// Virtual right coordinate of keypoint i (px), < 0 when it has no depth.
   float u_right(size_t i) const { return u_right_[i]; }
   /// Depth below ThDepth (close points are created directly from depth).
@@ -98,7 +103,7 @@ class Frame {
   std::vector<cv::KeyPoint> keypoints_;
   std::vector<cv::Point2f> undistorted_;
   cv::Mat descriptors_;
-  std::vector<float> depth_, u_right_;
+  std::vector<float> depth_, near_depth_, u_right_;
   std::vector<uint8_t> is_static_;
   KeypointGrid grid_;
   float min_x_ = 0, max_x_ = 0, min_y_ = 0, max_y_ = 0;
@@ -109,5 +114,10 @@ class Frame {
   SE3 T_cw_;
   bool has_pose_ = false;
 };
+
+/// The nearest valid depth (m) of `depth_m` (CV_32FC1) within `radius` px of `centre`, sampled
+/// at 24 points on 8 rays, and never more than `depth_at_centre`.
+float nearest_depth_in_patch(const cv::Mat& depth_m, cv::Point2f centre, float radius,
+                             float depth_at_centre);
 
 }  // namespace motionslam

@@ -82,6 +82,12 @@ struct MobileObjectOptions {
   int max_candidates = 1000;            ///< live candidates at most
   int max_new_per_frame = 300;          ///< candidates started per frame at most
   double static_plane_tolerance_m = 0.03;  ///< seeds this close to a static plane are skipped
+  /// Depth edges (MobileObjects.EdgeGap): a keypoint whose descriptor patch reaches a surface
+  /// nearer than its own depth z by more than EdgeGap * z + 3 sqrt(2) sigma(z) lies on the far
+  /// side of an occluding edge. Its image position follows the occluder's edge (a T-junction,
+  /// or background uncovered behind a moving object) while its depth is the background's, so
+  /// it neither starts a candidate nor extends one. 0 turns the test off.
+  double edge_gap_rel = 0.1;
   /// Before tracking, keypoints that valid mobile points match at their predicted positions, and
   /// keypoints inside a reported object's predicted box at its depth, are marked dynamic so that
   /// a moving object does not move the camera pose (MobileObjects.MarkDynamic). Off by default:
@@ -113,6 +119,9 @@ struct MobileFrameInput {
   const std::vector<cv::Point2f>* undistorted = nullptr;  ///< level-0 px
   const cv::Mat* descriptors = nullptr;                   ///< CV_8U, 32 bytes per row
   const std::vector<float>* depth_m = nullptr;            ///< 0 = none
+  /// Nearest depth in each keypoint's patch (Frame::near_depth), optional: without it the
+  /// depth-edge test is off.
+  const std::vector<float>* near_depth_m = nullptr;
   const KeypointGrid* grid = nullptr;                     ///< over `undistorted`
   const std::vector<double>* scales = nullptr;            ///< pyramid scale per level
   const std::vector<OutlierMatch>* rotation_outliers = nullptr;
@@ -121,12 +130,16 @@ struct MobileFrameInput {
   const std::vector<uint8_t>* has_map_point = nullptr;  ///< 1 = matched inlier, optional
 };
 
+/// Per-frame vectors that mobile_input_from_frame fills (they must outlive the update).
+struct MobileFrameScratch {
+  std::vector<float> depth, near_depth;
+  std::vector<uint8_t> has_map_point;
+};
+
 /// Builds the input from a tracked frame (its pose must be set) and that frame's outliers.
-/// `depth` is filled from the frame and must outlive the update.
 MobileFrameInput mobile_input_from_frame(const Frame& f, const std::vector<OutlierMatch>& rot,
                                          const std::vector<OutlierMatch>& pos,
-                                         std::vector<float>& depth,
-                                         std::vector<uint8_t>& has_map_point);
+                                         MobileFrameScratch& scratch);
 
 struct MobileObject {
   uint64_t id = 0;
@@ -156,6 +169,7 @@ struct MobileTrackerStats {
   size_t valid = 0;           ///< valid mobile points this frame
   size_t objects = 0;         ///< objects reported this frame
   size_t skipped_static = 0;  ///< seeds skipped as static structure this frame
+  size_t skipped_edge = 0;    ///< seeds and matches on the far side of a depth edge this frame
 };
 
 class MobileObjectTracker {
