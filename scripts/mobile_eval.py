@@ -72,11 +72,12 @@ def trial(seq, out):
     first_visible = min(visible) if visible else None
     reports = []
     with open(os.path.join(out, "mobile_objects.csv")) as f:
-        header = f.readline().strip()
-        assert header == "timestamp,id,x,y,z,vx,vy,vz,n_points,u0,v0,u1,v1", header
+        header = f.readline().strip().split(",")
+        assert header[:13] == "timestamp,id,x,y,z,vx,vy,vz,n_points,u0,v0,u1,v1".split(","), header
+        state = header.index("state") if "state" in header else None
         for line in f:
             v = line.strip().split(",")
-            if len(v) == 13:
+            if len(v) == len(header) and (state is None or v[state] == "reported"):
                 reports.append((round(float(v[0]), 6), int(v[1]), np.array([float(x) for x in v[2:5]]),
                                 np.array([float(x) for x in v[5:8]]), int(v[8])))
     true_ids, fp_ids = {}, {}

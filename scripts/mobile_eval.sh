@@ -128,6 +128,7 @@ print(f"cost: mobile median {m['median']:.3f} ms (p95 {m['p95']:.3f}, max {m['ma
       f"extraction median {o['median']:.3f} ms: ratio of medians {m['median'] / o['median']:.4f}, "
       f"p95 mobile / median ORB {m['p95'] / o['median']:.4f}")
 rows = [l.split(",") for l in open(f"{out}/three_on1/mobile_objects.csv").read().split()[1:]]
+rows = [r for r in rows if len(r) < 14 or r[13] == "reported"]
 per = {}
 for r in rows:
     per.setdefault(r[0], set()).add(r[1])

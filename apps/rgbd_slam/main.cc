@@ -146,6 +146,7 @@ int main(int argc, char** argv) {
     ro.on_frame = [&](size_t i, size_t n, const TrackResult& r) {
       progress.update(i, n, r);
       append_mobile_objects_csv(mobile_csv, r.timestamp, r.mobile_objects);
+      append_mobile_objects_csv(mobile_csv, r.timestamp, r.mobile_ended);
       if (viz_dir.empty() || i % viz_every != 0) return;
       const RgbdImage img = seq.load(i);
       MobileOverlayInput ov;

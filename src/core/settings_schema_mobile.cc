@@ -68,6 +68,15 @@ std::vector<KeySpec> schema_part_mobile() {
              "fewest valid mobile points of an object"),
       number("MobileObjects.MinObjectFrames", K::Int, "5", 1, 100000,
              "an object is reported once seen in this many frames"),
+      number("MobileObjects.ReportSigmas", K::Real, "4", 0, 1000,
+             "an object is reported while its velocity relative to the static background (the "
+             "apparent velocity that camera-pose errors give static map points there) exceeds "
+             "this many standard errors (its points' noise, the measured static scatter)"),
+      number("MobileObjects.RetireAfter", K::Real, "0.5", 0, 1000,
+             "a reported object whose motion is not significant for this long is retired (s)"),
+      number("MobileObjects.MaxControls", K::Int, "200", 0, 100000,
+             "static map points followed to measure the apparent velocity of static points; "
+             "0 = no camera-pose term"),
       number("MobileObjects.AssociationRadius", K::Real, "0.5", 1e-3, 100,
              "an object keeps its id within this distance of its predicted position (m)"),
       number("MobileObjects.DropAfter", K::Real, "1.0", 0, 1e6,

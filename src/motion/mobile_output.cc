@@ -11,7 +11,7 @@
 namespace motionslam {
 
 const char* mobile_objects_csv_header() {
-  return "timestamp,id,x,y,z,vx,vy,vz,n_points,u0,v0,u1,v1\n";
+  return "timestamp,id,x,y,z,vx,vy,vz,n_points,u0,v0,u1,v1,state,sigmas\n";
 }
 
 void append_mobile_objects_csv(std::string& out, double timestamp,
@@ -19,10 +19,11 @@ void append_mobile_objects_csv(std::string& out, double timestamp,
   char buf[512];
   for (const MobileObject& o : objects) {
     std::snprintf(buf, sizeof buf,
-                  "%.6f,%llu,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%d,%.1f,%.1f,%.1f,%.1f\n", timestamp,
-                  static_cast<unsigned long long>(o.id), o.position_w.x(), o.position_w.y(),
-                  o.position_w.z(), o.velocity_w.x(), o.velocity_w.y(), o.velocity_w.z(),
-                  o.n_points, o.box.x, o.box.y, o.box.x + o.box.width, o.box.y + o.box.height);
+                  "%.6f,%llu,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%d,%.1f,%.1f,%.1f,%.1f,%s,%.2f\n",
+                  timestamp, static_cast<unsigned long long>(o.id), o.position_w.x(),
+                  o.position_w.y(), o.position_w.z(), o.velocity_w.x(), o.velocity_w.y(),
+                  o.velocity_w.z(), o.n_points, o.box.x, o.box.y, o.box.x + o.box.width,
+                  o.box.y + o.box.height, mobile_object_state_name(o.state), o.sigmas);
     out += buf;
   }
 }

@@ -5,8 +5,11 @@
 #include <array>
 #include <cctype>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <numeric>
+#include <map>
 #include <unordered_map>
 
 #include <Eigen/Dense>
@@ -101,6 +104,9 @@ MobileObjectOptions MobileObjectOptions::from_settings(const Settings& s) {
   o.group_velocity_rel = s.get_real("MobileObjects.GroupVelocityRel");
   o.min_object_points = s.get_int("MobileObjects.MinObjectPoints");
   o.min_object_frames = s.get_int("MobileObjects.MinObjectFrames");
+  o.report_sigmas = s.get_real("MobileObjects.ReportSigmas");
+  o.retire_after_s = s.get_real("MobileObjects.RetireAfter");
+  o.max_controls = s.get_int("MobileObjects.MaxControls");
   o.association_radius_m = s.get_real("MobileObjects.AssociationRadius");
   o.drop_after_s = s.get_real("MobileObjects.DropAfter");
   o.max_candidates = s.get_int("MobileObjects.MaxCandidates");
@@ -143,6 +149,9 @@ void MobileObjectOptions::validate() const {
   need(group_velocity_mps >= 0 && group_velocity_rel >= 0, "GroupVelocity", "must be >= 0");
   need(min_object_points >= 1, "MinObjectPoints", "must be >= 1");
   need(min_object_frames >= 1, "MinObjectFrames", "must be >= 1");
+  need(report_sigmas >= 0, "ReportSigmas", "must be >= 0");
+  need(retire_after_s >= 0, "RetireAfter", "must be >= 0 s");
+  need(max_controls >= 0, "MaxControls", "must be >= 0");
   need(association_radius_m > 0, "AssociationRadius", "must be > 0 m");
   need(drop_after_s >= 0, "DropAfter", "must be >= 0 s");
   need(max_candidates >= 1, "MaxCandidates", "must be >= 1");
@@ -151,6 +160,18 @@ void MobileObjectOptions::validate() const {
   need(edge_gap_rel >= 0 && edge_gap_rel < 1, "EdgeGap", "must be in [0, 1)");
   need(box_margin_px >= 0, "BoxMargin", "must be >= 0 px");
   need(box_depth_margin_m >= 0, "BoxDepthMargin", "must be >= 0 m");
+}
+
+const char* mobile_object_state_name(MobileObjectState s) {
+  switch (s) {
+    case MobileObjectState::kReported:
+      return "reported";
+    case MobileObjectState::kRetired:
+      return "retired";
+    case MobileObjectState::kLost:
+      return "lost";
+  }
+  return "?";
 }
 
 double mobile_depth_sigma(const MobileObjectOptions& o, double z) {
@@ -164,10 +185,13 @@ MobileFrameInput mobile_input_from_frame(const Frame& f, const std::vector<Outli
   scratch.depth.resize(f.size());
   scratch.near_depth.resize(f.size());
   scratch.has_map_point.assign(f.size(), 0);
+  scratch.map_point_ids.assign(f.size(), 0);
   for (size_t i = 0; i < f.size(); ++i) {
     scratch.depth[i] = f.depth(i);
     scratch.near_depth[i] = f.near_depth(i);
-    scratch.has_map_point[i] = f.map_points()[i] && !f.outlier()[i] ? 1 : 0;
+    const bool inlier = f.map_points()[i] && !f.outlier()[i];
+    scratch.has_map_point[i] = inlier ? 1 : 0;
+    if (inlier) scratch.map_point_ids[i] = f.map_points()[i]->id();
   }
   MobileFrameInput in;
   in.timestamp = f.timestamp();
@@ -184,6 +208,7 @@ MobileFrameInput mobile_input_from_frame(const Frame& f, const std::vector<Outli
   in.position_outliers = &pos;
   in.is_static = &f.is_static();
   in.has_map_point = &scratch.has_map_point;
+  in.map_point_ids = &scratch.map_point_ids;
   return in;
 }
 
@@ -191,6 +216,15 @@ MobileFrameInput mobile_input_from_frame(const Frame& f, const std::vector<Outli
 // Tracker
 
 namespace {
+
+// Median (the mean of the two middle values for an even count); reorders x.
+double median_of(std::vector<double>& x) {
+  const size_t m = x.size() / 2;
+  std::nth_element(x.begin(), x.begin() + m, x.end());
+  double v = x[m];
+  if (x.size() % 2 == 0) v = 0.5 * (v + *std::max_element(x.begin(), x.begin() + m));
+  return v;
+}
 
 int hamming32(const uint8_t* a, const uint8_t* b) {
   int d = 0;
@@ -280,8 +314,40 @@ struct Candidate {
 struct Track {
   uint64_t id = 0;
   Vec3 position = Vec3::Zero(), velocity = Vec3::Zero();
+  Vec3 extent = Vec3::Zero();  // half-size of its points' bounding box (m)
   double last_seen = 0, first_seen = 0;
   int frames_seen = 0;
+  bool reported = false;
+  double last_significant = -std::numeric_limits<double>::infinity();
+  std::vector<std::array<uint8_t, 32>> appearance;  // descriptors of its latest points
+  MobileObject last;                                // its latest report (for ended())
+};
+
+// A static map point followed to measure the apparent velocity of static points.
+struct Control {
+  std::vector<Obs> hist;
+  double last_seen = 0;
+};
+
+// The apparent velocity of static points, v(p) = omega x p + tau (world), fitted to controls.
+struct Field {
+  bool ok = false;
+  Eigen::Matrix<double, 6, 1> x = Eigen::Matrix<double, 6, 1>::Zero();  // omega, tau
+  Eigen::Matrix<double, 6, 6> cov = Eigen::Matrix<double, 6, 6>::Zero();
+  double excess_var = 0;  // per-axis velocity variance of static points beyond their model
+  Vec3 centroid = Vec3::Zero();
+  static Eigen::Matrix<double, 3, 6> jacobian(const Vec3& p) {
+    Eigen::Matrix<double, 3, 6> J;
+    J.block<3, 3>(0, 0) << 0, p.z(), -p.y(), -p.z(), 0, p.x(), p.y(), -p.x(), 0;  // -[p]x
+    J.block<3, 3>(0, 3).setIdentity();
+    return J;
+  }
+  Vec3 at(const Vec3& p) const { return ok ? Vec3(jacobian(p) * x) : Vec3::Zero(); }
+  Mat3 cov_at(const Vec3& p) const {
+    if (!ok) return Mat3::Zero();
+    const Eigen::Matrix<double, 3, 6> J = jacobian(p);
+    return J * cov * J.transpose();
+  }
 };
 
 struct CellKey {
@@ -298,7 +364,9 @@ struct MobileObjectTracker::Impl {
   StaticStructure static_structure;
   std::vector<Candidate> cands;
   std::vector<Track> tracks;
-  std::vector<MobileObject> objects;
+  std::vector<MobileObject> objects, ended;
+  std::map<uint64_t, Control> controls;
+  bool control_input = false;  // the latest frame came with map point ids
   MobileTrackerStats stats;
   uint64_t next_cand_id = 1, next_track_id = 1;
   double last_t = -std::numeric_limits<double>::infinity();
@@ -552,10 +620,208 @@ struct MobileObjectTracker::Impl {
           seed(static_cast<int>(k), 0);
   }
 
+  // Static map points (tracking inliers) extend their histories of measured positions.
+  void update_controls(const MobileFrameInput& in) {
+    const double t = in.timestamp;
+    for (auto it = controls.begin(); it != controls.end();)
+      it = t - it->second.last_seen > opt.velocity_window_s ? controls.erase(it) : std::next(it);
+    control_input = in.map_point_ids != nullptr && opt.max_controls > 0;
+    if (!control_input) return;
+    const PinholeRgbd& cam = *in.camera;
+    const Mat3 R_wc = in.T_wc.rotation_matrix();
+    for (size_t k = 0; k < in.map_point_ids->size(); ++k) {
+      const uint64_t id = (*in.map_point_ids)[k];
+      const float z = (*in.depth_m)[k];
+      if (id == 0 || !(z > 0) || beyond_depth_edge(in, static_cast<int>(k))) continue;
+      auto it = controls.find(id);
+      if (it == controls.end()) {
+        if (static_cast<int>(controls.size()) >= opt.max_controls) continue;
+        it = controls.emplace(id, Control{}).first;
+      }
+      const cv::Point2f& u = (*in.undistorted)[k];
+      const Vec3 p_c = cam.unproject(u.x, u.y, z);
+      Control& c = it->second;
+      c.hist.push_back({t, in.T_wc * p_c, obs_cov(cam, R_wc, p_c, (*in.keypoints)[k].octave,
+                                                  *in.scales),
+                        (*in.keypoints)[k].pt});
+      size_t drop = 0;
+      while (drop < c.hist.size() && c.hist[drop].t < t - opt.velocity_window_s - 1e-9) ++drop;
+      if (static_cast<int>(c.hist.size() - drop) > opt.max_history)
+        drop = c.hist.size() - opt.max_history;
+      c.hist.erase(c.hist.begin(), c.hist.begin() + static_cast<long>(drop));
+      c.last_seen = t;
+    }
+  }
+
+  // Fits the rigid apparent-velocity field of static points to the controls' velocities over
+  // [t_begin, t] (least squares, then again without residuals over 3x their median). The window
+  // is that of the object it is compared with: a pose error that came as a step gives a line fit
+  // a slope that depends on where the step falls in the window.
+  Field fit_field(double t, double t_begin) const {
+    Field field;
+    struct Row {
+      Vec3 p, v;
+      double model_var;
+    };
+    std::vector<Row> rows;
+    for (const auto& [id, c] : controls) {
+      if (c.last_seen < t - 1e-9) continue;
+      size_t b = 0;
+      while (b < c.hist.size() && c.hist[b].t < t_begin - 1e-9) ++b;
+      if (static_cast<int>(c.hist.size() - b) < opt.min_seen) continue;
+      const Fit f = fit_line(c.hist, b, c.hist.size());
+      if (!f.ok) continue;
+      rows.push_back({f.at(t), f.v, f.cov_v.trace() / 3.0});
+    }
+    if (rows.size() < 12) return field;
+    std::vector<uint8_t> use(rows.size(), 1);
+    Eigen::Matrix<double, 6, 1> x = Eigen::Matrix<double, 6, 1>::Zero();
+    Eigen::Matrix<double, 6, 6> H;
+    for (int pass = 0; pass < 2; ++pass) {
+      H.setZero();
+      Eigen::Matrix<double, 6, 1> g = Eigen::Matrix<double, 6, 1>::Zero();
+      for (size_t i = 0; i < rows.size(); ++i) {
+        if (!use[i]) continue;
+        const Eigen::Matrix<double, 3, 6> J = Field::jacobian(rows[i].p);
+        H += J.transpose() * J;
+        g += J.transpose() * rows[i].v;
+      }
+      const Eigen::LDLT<Eigen::Matrix<double, 6, 6>> ldlt(H);
+      if (ldlt.info() != Eigen::Success) return field;
+      x = ldlt.solve(g);
+      if (pass == 1) break;
+      std::vector<double> r(rows.size());
+      for (size_t i = 0; i < rows.size(); ++i)
+        r[i] = (rows[i].v - Field::jacobian(rows[i].p) * x).norm();
+      std::vector<double> sorted = r;
+      const double med = median_of(sorted);
+      for (size_t i = 0; i < rows.size(); ++i) use[i] = r[i] <= 3.0 * med;
+    }
+    double ss = 0, model = 0;
+    int n = 0;
+    Vec3 centroid = Vec3::Zero();
+    for (size_t i = 0; i < rows.size(); ++i) {
+      if (!use[i]) continue;
+      ss += (rows[i].v - Field::jacobian(rows[i].p) * x).squaredNorm();
+      model += rows[i].model_var;
+      centroid += rows[i].p;
+      ++n;
+    }
+    if (n < 12) return field;
+    const double var = ss / (3.0 * n - 6.0);  // per axis
+    const Eigen::FullPivLU<Eigen::Matrix<double, 6, 6>> lu(H);
+    if (!lu.isInvertible()) return field;
+    field.ok = true;
+    field.x = x;
+    field.cov = var * lu.inverse();
+    field.excess_var = std::max(0.0, var - model / n);
+    field.centroid = centroid / n;
+    return field;
+  }
+
+  // sqrt(v_rel^T S^-1 v_rel) of a group of valid points (MobileObjectOptions::report_sigmas).
+  // Without a field (fewer than 12 static points followed) no motion is significant: nothing
+  // tells the object's motion from the camera's.
+  double significance(const std::vector<int>& members, const Vec3& p, const Vec3& v,
+                      double t) const {
+    const int n = static_cast<int>(members.size());
+    std::vector<double> begins;
+    for (int k : members) begins.push_back(cands[k].hist[window_begin(cands[k], t)].t);
+    const Field field = fit_field(t, median_of(begins));
+    if (!field.ok && control_input) return 0;
+    Mat3 model = Mat3::Zero(), scatter = Mat3::Zero();
+    for (int k : members) model += cands[k].fit.cov_v;
+    model /= n;
+    model += field.excess_var * Mat3::Identity();
+    for (int k : members) {
+      const Vec3 d = cands[k].fit.v - v;
+      scatter += d * d.transpose();
+    }
+    if (n > 1) scatter /= n - 1;
+    // The median of n: pi/2 times the variance of the mean.
+    const Mat3 point = scatter.trace() > model.trace() ? scatter : model;
+    const Mat3 S = field.cov_at(p) + point * (M_PI / 2.0 / n);
+    const Vec3 rel = v - field.at(p);
+    return std::sqrt(std::max(0.0, mahalanobis2(rel, S)));
+  }
+
   bool velocity_close(const Candidate& a, const Candidate& b) const {
     const double tol =
         opt.group_velocity_mps + opt.group_velocity_rel * std::max(a.fit.v.norm(), b.fit.v.norm());
     return (a.fit.v - b.fit.v).norm() <= tol;
+  }
+
+  // Median position and velocity (per axis) and the bounding box of a group of valid points.
+  void summarise(const std::vector<int>& members, Vec3& pos, Vec3& vel, Vec3& lo, Vec3& hi) const {
+    lo = Vec3::Constant(std::numeric_limits<double>::infinity());
+    hi = -lo;
+    for (int k : members) {
+      lo = lo.cwiseMin(cands[k].position_now);
+      hi = hi.cwiseMax(cands[k].position_now);
+    }
+    std::vector<double> p, v;
+    for (int axis = 0; axis < 3; ++axis) {
+      p.clear();
+      v.clear();
+      for (int k : members) {
+        p.push_back(cands[k].position_now[axis]);
+        v.push_back(cands[k].fit.v[axis]);
+      }
+      pos[axis] = median_of(p);
+      vel[axis] = median_of(v);
+    }
+  }
+
+  // Groups whose bounding boxes lie within GroupRadius of each other and whose median
+  // velocities agree are one object (the point-to-point chain of group() can break on a
+  // sparsely seen object).
+  void merge_clusters(std::vector<std::vector<int>>& clusters) {
+    const size_t n = clusters.size();
+    if (n < 2) return;
+    std::vector<Vec3> pos(n), vel(n), lo(n), hi(n);
+    for (size_t i = 0; i < n; ++i) summarise(clusters[i], pos[i], vel[i], lo[i], hi[i]);
+    std::vector<int> parent(n);
+    std::iota(parent.begin(), parent.end(), 0);
+    auto find = [&](int x) {
+      while (parent[x] != x) x = parent[x] = parent[parent[x]];
+      return x;
+    };
+    for (size_t i = 0; i < n; ++i)
+      for (size_t j = i + 1; j < n; ++j) {
+        const Vec3 gap = (lo[j] - hi[i]).cwiseMax(lo[i] - hi[j]).cwiseMax(Vec3::Zero());
+        if (gap.norm() > opt.group_radius_m) continue;
+        const double tol =
+            opt.group_velocity_mps + opt.group_velocity_rel * std::max(vel[i].norm(), vel[j].norm());
+        if ((vel[i] - vel[j]).norm() > tol) continue;
+        parent[find(static_cast<int>(j))] = find(static_cast<int>(i));
+      }
+    std::vector<std::vector<int>> merged;
+    std::vector<int> index(n, -1);
+    for (size_t i = 0; i < n; ++i) {
+      const int r = find(static_cast<int>(i));
+      if (index[r] < 0) {
+        index[r] = static_cast<int>(merged.size());
+        merged.emplace_back();
+      } else {
+        ++stats.merged;
+      }
+      auto& m = merged[index[r]];
+      m.insert(m.end(), clusters[i].begin(), clusters[i].end());
+    }
+    clusters.swap(merged);
+  }
+
+  // Fraction of a group's points whose descriptor matches one of the track's latest points.
+  double appearance_score(const Track& tr, const std::vector<int>& members) const {
+    if (tr.appearance.empty() || members.empty()) return 0;
+    int hits = 0;
+    for (int k : members)
+      for (const auto& a : tr.appearance)
+        if (hamming32(cands[k].desc.data(), a.data()) <= opt.descriptor_threshold) {
+          ++hits;
+          break;
+        }
+    return static_cast<double>(hits) / members.size();
   }
 
   void group(const MobileFrameInput& in) {
@@ -614,13 +880,19 @@ struct MobileObjectTracker::Impl {
         clusters[root_index[r]].push_back(valid[j]);
       }
     }
+    merge_clusters(clusters);
     clusters.erase(std::remove_if(clusters.begin(), clusters.end(),
                                   [&](const std::vector<int>& c) {
                                     return static_cast<int>(c.size()) < opt.min_object_points;
                                   }),
                    clusters.end());
+    std::vector<Vec3> pos(clusters.size()), vel(clusters.size()), lo(clusters.size()),
+        hi(clusters.size());
+    for (size_t ci = 0; ci < clusters.size(); ++ci)
+      summarise(clusters[ci], pos[ci], vel[ci], lo[ci], hi[ci]);
 
-    // Association with the tracks: shared members first, then predicted position.
+    // Association with the tracks: shared members first, then predicted position (within the
+    // association radius plus the track's extent), appearance breaking ties.
     std::vector<int> cluster_track(clusters.size(), -1);
     std::vector<uint8_t> track_taken(tracks.size(), 0);
     struct Vote {
@@ -643,35 +915,20 @@ struct MobileObjectTracker::Impl {
         cluster_track[v.cluster] = v.track;
         track_taken[v.track] = 1;
       }
-    std::vector<Vec3> pos(clusters.size()), vel(clusters.size());
-    auto median = [](std::vector<double>& x) {
-      const size_t m = x.size() / 2;
-      std::nth_element(x.begin(), x.begin() + m, x.end());
-      double v = x[m];
-      if (x.size() % 2 == 0) v = 0.5 * (v + *std::max_element(x.begin(), x.begin() + m));
-      return v;
-    };
-    for (size_t ci = 0; ci < clusters.size(); ++ci) {
-      for (int axis = 0; axis < 3; ++axis) {
-        std::vector<double> p, v;
-        for (int k : clusters[ci]) {
-          p.push_back(cands[k].position_now[axis]);
-          v.push_back(cands[k].fit.v[axis]);
-        }
-        pos[ci][axis] = median(p);
-        vel[ci][axis] = median(v);
-      }
-    }
     for (size_t ci = 0; ci < clusters.size(); ++ci) {
       if (cluster_track[ci] >= 0) continue;
       int best = -1;
-      double best_d = opt.association_radius_m;
+      double best_cost = std::numeric_limits<double>::infinity();
       for (size_t ti = 0; ti < tracks.size(); ++ti) {
         if (track_taken[ti]) continue;
-        const Vec3 pred = tracks[ti].position + tracks[ti].velocity * (t - tracks[ti].last_seen);
+        const Track& tr = tracks[ti];
+        const Vec3 pred = tr.position + tr.velocity * (t - tr.last_seen);
+        const double gate = opt.association_radius_m + tr.extent.norm();
         const double d = (pred - pos[ci]).norm();
-        if (d < best_d) {
-          best_d = d;
+        if (d > gate) continue;
+        const double cost = d / gate - appearance_score(tr, clusters[ci]);
+        if (cost < best_cost) {
+          best_cost = cost;
           best = static_cast<int>(ti);
         }
       }
@@ -691,23 +948,28 @@ struct MobileObjectTracker::Impl {
     }
     for (Candidate& c : cands) c.object = -1;
     objects.clear();
+    ended.clear();
     for (size_t ci = 0; ci < clusters.size(); ++ci) {
       Track& tr = tracks[cluster_track[ci]];
       // Observed in this frame only when enough of its points were matched now; otherwise its
       // points keep the id (for the next frames) and the track coasts.
       int seen = 0;
       for (int k : clusters[ci]) seen += cands[k].seen_now;
-      if (seen < opt.min_object_points) {
-        for (int k : clusters[ci]) cands[k].object = static_cast<int64_t>(tr.id);
-        continue;
-      }
+      for (int k : clusters[ci]) cands[k].object = static_cast<int64_t>(tr.id);
+      if (seen < opt.min_object_points) continue;
       tr.position = pos[ci];
       tr.velocity = vel[ci];
+      tr.extent = 0.5 * (hi[ci] - lo[ci]);
       tr.last_seen = t;
       ++tr.frames_seen;
+      tr.appearance.clear();
+      for (int k : clusters[ci]) {
+        if (!cands[k].seen_now) continue;
+        if (tr.appearance.size() >= 32) break;
+        tr.appearance.push_back(cands[k].desc);
+      }
       float u0 = 1e9f, v0 = 1e9f, u1 = -1e9f, v1 = -1e9f;
       for (int k : clusters[ci]) {
-        cands[k].object = static_cast<int64_t>(tr.id);
         cv::Point2f px = cands[k].px_now;
         if (!cands[k].seen_now) {
           const Vec3 p_c = in.T_wc.inverse() * cands[k].position_now;
@@ -729,9 +991,27 @@ struct MobileObjectTracker::Impl {
       if (u1 >= u0) o.box = cv::Rect2f(u0, v0, u1 - u0, v1 - v0);
       o.first_seen = tr.first_seen;
       o.frames_seen = tr.frames_seen;
-      objects.push_back(o);
+      o.sigmas = significance(clusters[ci], pos[ci], vel[ci], t);
+      if (o.sigmas >= opt.report_sigmas) {
+        tr.last_significant = t;
+        tr.reported = true;
+      } else if (tr.reported && t - tr.last_significant > opt.retire_after_s) {
+        tr.reported = false;
+        o.state = MobileObjectState::kRetired;
+        ended.push_back(o);
+      }
+      tr.last = o;
+      if (tr.reported) objects.push_back(o);
     }
     std::sort(objects.begin(), objects.end(),
+              [](const MobileObject& a, const MobileObject& b) { return a.id < b.id; });
+    for (const Track& tr : tracks)
+      if (t - tr.last_seen > opt.drop_after_s && tr.reported) {
+        MobileObject o = tr.last;
+        o.state = MobileObjectState::kLost;
+        ended.push_back(o);
+      }
+    std::sort(ended.begin(), ended.end(),
               [](const MobileObject& a, const MobileObject& b) { return a.id < b.id; });
     tracks.erase(
         std::remove_if(tracks.begin(), tracks.end(),
@@ -757,7 +1037,9 @@ const std::vector<MobileObject>& MobileObjectTracker::update(const MobileFrameIn
   d.follow(in);
   d.interview_all(in.timestamp);
   d.start_candidates(in);
+  d.update_controls(in);
   d.group(in);
+  d.stats.controls = d.controls.size();
   d.stats.candidates = d.cands.size();
   d.last_t = in.timestamp;
   return d.objects;
@@ -778,6 +1060,7 @@ void MobileObjectTracker::skip_frame(double timestamp) {
                                [&](const Candidate& c) { return c.misses >= d.opt.max_misses; }),
                 d.cands.end());
   d.objects.clear();
+  d.ended.clear();
   d.stats.candidates = d.cands.size();
   d.last_t = timestamp;
 }
@@ -871,6 +1154,9 @@ void MobileObjectTracker::set_static_structure(StaticStructure s) {
 
 const std::vector<MobileObject>& MobileObjectTracker::objects() const {
   return impl_->objects;
+}
+const std::vector<MobileObject>& MobileObjectTracker::ended() const {
+  return impl_->ended;
 }
 
 std::vector<MobilePointInfo> MobileObjectTracker::points() const {

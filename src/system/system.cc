@@ -395,6 +395,7 @@ TrackResult System::track_frame(const cv::Mat& bgr, double timestamp, const Dept
       MobileFrameScratch scratch;
       res.mobile_objects = d.mobile.update(
           mobile_input_from_frame(*frame, res.rotation_outliers, res.position_outliers, scratch));
+      res.mobile_ended = d.mobile.ended();
       d.mobile_prev_T_wc = d.mobile_last_T_wc;
       d.mobile_last_T_wc = res.T_wc;
       ++d.mobile_poses;

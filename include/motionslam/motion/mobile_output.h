@@ -14,9 +14,10 @@
 
 namespace motionslam {
 
-/// "timestamp,id,x,y,z,vx,vy,vz,n_points,u0,v0,u1,v1\n"
+/// "timestamp,id,x,y,z,vx,vy,vz,n_points,u0,v0,u1,v1,state,sigmas\n"
 const char* mobile_objects_csv_header();
-/// One row per object (world frame, metres and m/s; box in pixels), appended to `out`.
+/// One row per object (world frame, metres and m/s; box in pixels; state reported, retired or
+/// lost; sigmas the significance of its motion), appended to `out`.
 void append_mobile_objects_csv(std::string& out, double timestamp,
                                const std::vector<MobileObject>& objects);
 

@@ -77,6 +77,16 @@ struct MobileObjectOptions {
   double group_velocity_rel = 0.3;      ///< ... plus this fraction of the faster point's speed
   int min_object_points = 3;            ///< fewest valid points of an object
   int min_object_frames = 5;            ///< frames an object is seen before it is reported
+  /// Reporting (MobileObjects.ReportSigmas): an object is reported only while its velocity
+  /// relative to the static background is significant: v_rel^T S^-1 v_rel >= ReportSigmas^2,
+  /// where v_rel is its velocity minus the apparent velocity that the camera pose's errors give
+  /// static points at its position, and S the sum of that field's covariance and the standard
+  /// error of the object's median velocity (its points' depth and pixel noise, plus the excess
+  /// scatter measured on static points). The field is a rigid motion (omega x p + tau) fitted
+  /// to the apparent velocities of up to MaxControls tracked static map points.
+  double report_sigmas = 4.0;
+  double retire_after_s = 0.5;  ///< a reported object not significant this long is retired (s)
+  int max_controls = 200;       ///< static map points followed to measure the field
   double association_radius_m = 0.5;    ///< object to track association by predicted position
   double drop_after_s = 1.0;            ///< object tracks unseen this long are dropped
   int max_candidates = 1000;            ///< live candidates at most
@@ -128,12 +138,16 @@ struct MobileFrameInput {
   const std::vector<OutlierMatch>* position_outliers = nullptr;
   const std::vector<uint8_t>* is_static = nullptr;      ///< filters' verdict (0 dynamic), optional
   const std::vector<uint8_t>* has_map_point = nullptr;  ///< 1 = matched inlier, optional
+  /// Map point id of each keypoint that tracking matched as an inlier (0 = none), optional:
+  /// without it the camera-pose term of the reporting test is 0.
+  const std::vector<uint64_t>* map_point_ids = nullptr;
 };
 
 /// Per-frame vectors that mobile_input_from_frame fills (they must outlive the update).
 struct MobileFrameScratch {
   std::vector<float> depth, near_depth;
   std::vector<uint8_t> has_map_point;
+  std::vector<uint64_t> map_point_ids;
 };
 
 /// Builds the input from a tracked frame (its pose must be set) and that frame's outliers.
@@ -141,14 +155,22 @@ MobileFrameInput mobile_input_from_frame(const Frame& f, const std::vector<Outli
                                          const std::vector<OutlierMatch>& pos,
                                          MobileFrameScratch& scratch);
 
+/// reported: moving significantly now; retired: was reported and has not been significant for
+/// RetireAfter (reported again with the same id if it moves again); lost: unseen for DropAfter.
+enum class MobileObjectState { kReported, kRetired, kLost };
+const char* mobile_object_state_name(MobileObjectState s);
+
 struct MobileObject {
   uint64_t id = 0;
+  MobileObjectState state = MobileObjectState::kReported;
   Vec3 position_w = Vec3::Zero();  ///< median of its points (m, world)
   Vec3 velocity_w = Vec3::Zero();  ///< median of its points' velocities (m/s, world)
   int n_points = 0;                ///< valid mobile points in it this frame
   cv::Rect2f box;                  ///< image box of its points this frame (px)
   double first_seen = 0;           ///< timestamp its track started (s)
   int frames_seen = 0;             ///< frames its track was observed
+  /// Significance of its motion: sqrt(v_rel^T S^-1 v_rel) (see MobileObjectOptions::report_sigmas).
+  double sigmas = 0;
 };
 
 /// A live candidate or valid mobile point, for visualisation.
@@ -170,6 +192,8 @@ struct MobileTrackerStats {
   size_t objects = 0;         ///< objects reported this frame
   size_t skipped_static = 0;  ///< seeds skipped as static structure this frame
   size_t skipped_edge = 0;    ///< seeds and matches on the far side of a depth edge this frame
+  size_t controls = 0;        ///< static map points followed (for the camera-pose term)
+  size_t merged = 0;          ///< groups merged into another this frame
 };
 
 class MobileObjectTracker {
@@ -196,6 +220,8 @@ class MobileObjectTracker {
   void set_static_structure(StaticStructure s);
 
   const std::vector<MobileObject>& objects() const;
+  /// Objects whose reporting ended in the latest update (state retired or lost), by id.
+  const std::vector<MobileObject>& ended() const;
   std::vector<MobilePointInfo> points() const;
   const MobileTrackerStats& stats() const;
   const MobileObjectOptions& options() const;

@@ -91,6 +91,8 @@ struct TrackResult {
   std::vector<OutlierMatch> position_outliers;
   /// Mobile objects observed in this frame (world frame; empty when MobileObjects.Enabled is 0).
   std::vector<MobileObject> mobile_objects;
+  /// Objects whose reporting ended at this frame (state retired or lost).
+  std::vector<MobileObject> mobile_ended;
   TrackTimings timings;
 };
 
