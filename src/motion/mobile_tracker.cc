@@ -307,6 +307,7 @@ struct Candidate {
   bool seen_now = true;
   Fit fit;
   int64_t object = -1;
+  int64_t last_object = -1;  // the latest object it belonged to (kept when it leaves it)
   Vec3 position_now = Vec3::Zero();
   cv::Point2f px_now;
 };
@@ -480,28 +481,37 @@ struct MobileObjectTracker::Impl {
     claim_dist.assign(n, 257);
     const int levels = static_cast<int>(in.scales->size());
     std::vector<int> match(cands.size(), -1);
+    std::vector<Vec3> centre(cands.size());  // the hypothesis each match was found around
     for (size_t ci = 0; ci < cands.size(); ++ci) {
       Candidate& c = cands[ci];
       c.seen_bits <<= 1;
       c.seen_now = false;
-      const Vec3 p_c = T_cw * predict(c, t);
-      if (p_c.z() < 0.05) continue;
-      const Eigen::Vector2d uv = cam.project(p_c);
       const float scale = static_cast<float>((*in.scales)[std::min(c.level, levels - 1)]);
-      const float r = (c.fit.ok ? opt.search_radius_px : opt.initial_radius_px) *
-                      (1.0f + 0.5f * c.misses) * scale;
-      in.grid->in_area(static_cast<float>(uv.x()), static_cast<float>(uv.y()), r,
-                       std::max(0, c.level - 1), c.level + 1, area);
       int best = 257, second = 257, best_k = -1;
-      for (int k : area) {
-        const int d = hamming32(c.desc.data(), in.descriptors->ptr<uint8_t>(k));
-        if (d < best) {
-          second = best;
-          best = d;
-          best_k = k;
-        } else if (d < second) {
-          second = d;
+      // Around the constant-velocity prediction, then (a point that stopped) around its last
+      // observation.
+      for (int hypothesis = 0; hypothesis < 2 && best_k < 0; ++hypothesis) {
+        if (hypothesis == 1 && !c.fit.ok) break;
+        centre[ci] = hypothesis == 0 ? predict(c, t) : c.hist.back().p;
+        const Vec3 p_c = T_cw * centre[ci];
+        if (p_c.z() < 0.05) continue;
+        const Eigen::Vector2d uv = cam.project(p_c);
+        const float r = (c.fit.ok ? opt.search_radius_px : opt.initial_radius_px) *
+                        (1.0f + 0.5f * c.misses) * scale;
+        in.grid->in_area(static_cast<float>(uv.x()), static_cast<float>(uv.y()), r,
+                         std::max(0, c.level - 1), c.level + 1, area);
+        best = second = 257;
+        for (int k : area) {
+          const int d = hamming32(c.desc.data(), in.descriptors->ptr<uint8_t>(k));
+          if (d < best) {
+            second = best;
+            best = d;
+            best_k = k;
+          } else if (d < second) {
+            second = d;
+          }
         }
+        if (best > opt.descriptor_threshold) best_k = -1;
       }
       if (best_k < 0 || best > opt.descriptor_threshold) continue;
       if (second <= 256 && static_cast<float>(best) >= opt.ratio * static_cast<float>(second))
@@ -527,7 +537,7 @@ struct MobileObjectTracker::Impl {
         // Gate: a depth jump (e.g. to the background at an edge) is not this point.
         const double sz = mobile_depth_sigma(opt, p_c.z());
         const double gate = c.fit.ok ? 0.05 + 6 * sz : opt.max_speed_mps * dt + 6 * sz;
-        if ((p_w - predict(c, t)).norm() <= gate) {
+        if ((p_w - centre[ci]).norm() <= gate) {
           const int level = (*in.keypoints)[k].octave;
           c.hist.push_back(
               {t, p_w, obs_cov(cam, R_wc, p_c, level, *in.scales), (*in.keypoints)[k].pt});
@@ -742,6 +752,9 @@ struct MobileObjectTracker::Impl {
     const Mat3 point = scatter.trace() > model.trace() ? scatter : model;
     const Mat3 S = field.cov_at(p) + point * (M_PI / 2.0 / n);
     const Vec3 rel = v - field.at(p);
+    // As for its points, a relative speed under MinSpeed is no motion however many points
+    // average it (their errors share the depth bias and the pose of each frame).
+    if (rel.norm() < opt.min_speed_mps) return 0;
     return std::sqrt(std::max(0.0, mahalanobis2(rel, S)));
   }
 
@@ -955,7 +968,7 @@ struct MobileObjectTracker::Impl {
       // points keep the id (for the next frames) and the track coasts.
       int seen = 0;
       for (int k : clusters[ci]) seen += cands[k].seen_now;
-      for (int k : clusters[ci]) cands[k].object = static_cast<int64_t>(tr.id);
+      for (int k : clusters[ci]) cands[k].object = cands[k].last_object = static_cast<int64_t>(tr.id);
       if (seen < opt.min_object_points) continue;
       tr.position = pos[ci];
       tr.velocity = vel[ci];
@@ -1005,6 +1018,20 @@ struct MobileObjectTracker::Impl {
     }
     std::sort(objects.begin(), objects.end(),
               [](const MobileObject& a, const MobileObject& b) { return a.id < b.id; });
+    // A reported object whose points are still followed but no longer move (so they left the
+    // valid points and no group holds them) has stopped: retired once RetireAfter has passed.
+    for (Track& tr : tracks) {
+      if (!tr.reported || tr.last_seen == t || t - tr.last_significant <= opt.retire_after_s)
+        continue;
+      int followed = 0;
+      for (const Candidate& c : cands)
+        followed += c.seen_now && c.last_object == static_cast<int64_t>(tr.id);
+      if (followed < opt.min_object_points) continue;
+      tr.reported = false;
+      MobileObject o = tr.last;
+      o.state = MobileObjectState::kRetired;
+      ended.push_back(o);
+    }
     for (const Track& tr : tracks)
       if (t - tr.last_seen > opt.drop_after_s && tr.reported) {
         MobileObject o = tr.last;

@@ -25,6 +25,8 @@ struct SynthPoint {
   int object = 0;            // 0 static
   bool as_rotation = false;  // reported as a rotation outlier instead of a position outlier
   bool as_dynamic = false;   // marked dynamic by a keypoint filter: skipped by tracking, no outlier
+  double stop_t = 1e9;       // it stands still from this time (s)
+  Vec3 at(double t) const { return p0 + v * std::min(t, stop_t); }
 };
 
 struct SynthFrame {
@@ -37,6 +39,8 @@ struct SynthFrame {
   std::vector<uint8_t> has_mp;
   std::vector<uint8_t> is_static;  // the filters' verdict per keypoint
   std::vector<int> object_of;      // per keypoint
+  std::vector<uint64_t> mp_ids;    // map point id of inliers (stable per static point), 0 none
+  std::vector<float> near_depth;   // as the depth (no depth edges) unless a test sets it
 };
 
 class World {
@@ -84,9 +88,10 @@ class World {
     std::normal_distribution<double> px(0.0, 0.3), unit(0.0, 1.0);
     std::uniform_real_distribution<double> u01(0, 1);
     std::vector<std::array<uint8_t, 32>> rows;
-    for (const SynthPoint& sp : points_) {
+    for (size_t pi = 0; pi < points_.size(); ++pi) {
+      const SynthPoint& sp = points_[pi];
       if (hide_objects && sp.object) continue;
-      const Vec3 p_c = T_cw * (sp.p0 + sp.v * t);
+      const Vec3 p_c = T_cw * sp.at(t);
       if (p_c.z() < 0.3) continue;
       const Eigen::Vector2d uv = cam_.project(p_c);
       if (uv.x() < 0 || uv.x() >= 640 || uv.y() < 0 || uv.y() >= 480) continue;
@@ -100,6 +105,7 @@ class World {
       f.kps.push_back(kp);
       f.uv.push_back({u, v});
       f.depth.push_back(static_cast<float>(z));
+      f.near_depth.push_back(static_cast<float>(z));
       auto d = sp.d;
       for (int b = 0; b < flip_bits; ++b) {
         const int bit = static_cast<int>(rng_() % 256);
@@ -112,6 +118,7 @@ class World {
       o.keypoint = k;
       o.point_id = static_cast<uint64_t>(k) + 1;
       o.depth_m = static_cast<float>(z);
+      f.mp_ids.push_back(0);
       if (sp.object && sp.as_dynamic) {
         f.has_mp.push_back(0);
       } else if (sp.object) {
@@ -122,6 +129,7 @@ class World {
         f.has_mp.push_back(0);
       } else {
         f.has_mp.push_back(1);
+        f.mp_ids.back() = pi + 1;
       }
     }
     f.desc = cv::Mat(static_cast<int>(rows.size()), 32, CV_8U);
@@ -147,6 +155,8 @@ class World {
     in.position_outliers = &f.pos;
     in.has_map_point = &f.has_mp;
     in.is_static = &f.is_static;
+    in.near_depth_m = &f.near_depth;
+    in.map_point_ids = &f.mp_ids;
     return in;
   }
 
@@ -227,6 +237,7 @@ TEST(MobileTracker, DepthHoppingOfStaticPointsAtThreeMetresIsNotMotion) {
   lax.consistency_sigmas = 1e6;
   lax.max_residual_sigmas = 1e6;
   lax.max_angle_deg = 180;
+  lax.report_sigmas = 0;  // and the object-level test off
   World w2(2);
   w2.add_static(500, 3.0);
   MobileObjectTracker tr2(lax);
@@ -491,4 +502,97 @@ TEST(MobileTracker, MarksTheKeypointsOfMobileObjectsBeforeTracking) {
   EXPECT_EQ(fresh.mark_dynamic(w.input(f, t, SE3()), all), 0u);
   std::vector<uint8_t> wrong(3, 1);
   EXPECT_THROW(tr.mark_dynamic(w.input(f, t, SE3()), wrong), Error);
+}
+
+TEST(MobileTracker, StaticPointsMovedByAPoseErrorAreNoObject) {
+  // The estimated camera pose drifts sideways at 3 cm/s while the camera stands still: every
+  // static point appears to move at 3 cm/s in the world, and a third of them are outliers
+  // (candidates) in every frame. The followed static map points measure that apparent motion,
+  // so only the box, moving 10 cm/s against them, is reported.
+  auto run_drift = [](bool with_controls, int& false_frames, int& box_frames) {
+    World w(11);
+    w.add_static(500, 1.6);
+    w.add_object(1, 40, Vec3(-0.3, 0, 1.2), Vec3(0.1, 0, 0));
+    MobileObjectTracker tr(MobileObjectOptions{});
+    false_frames = box_frames = 0;
+    for (int i = 0; i < 90; ++i) {
+      const double t = i / 30.0;
+      const SynthFrame f = w.render(t, SE3(), 0.33);
+      const SE3 T_est(Mat3::Identity(), Vec3(0.03 * t, 0, 0));
+      MobileFrameInput in = w.input(f, t, T_est);
+      if (!with_controls) in.map_point_ids = nullptr;
+      for (const MobileObject& o : tr.update(in)) {
+        const bool box = std::abs(o.position_w.z() - 1.2) < 0.2;
+        (box ? box_frames : false_frames) += 1;
+        if (!box && with_controls)
+          ADD_FAILURE() << "frame " << i << " object " << o.id << " at "
+                        << o.position_w.transpose() << " v " << o.velocity_w.transpose()
+                        << " sigmas " << o.sigmas << " n " << o.n_points;
+      }
+    }
+  };
+  int false_frames = 0, box_frames = 0;
+  run_drift(true, false_frames, box_frames);
+  EXPECT_EQ(false_frames, 0);
+  EXPECT_GT(box_frames, 45);
+  // Without the camera-pose term the drifting background is an object.
+  run_drift(false, false_frames, box_frames);
+  EXPECT_GT(false_frames, 20);
+}
+
+TEST(MobileTracker, KeypointsBeyondADepthEdgeAreNoCandidates) {
+  // The object's keypoints sit where a patch reaches a surface 0.5 m nearer (T-junctions at an
+  // occluder's edge): they never start candidates, so nothing is reported.
+  auto reports = [](double edge_gap) {
+    World w(12);
+    w.add_static(300, 3.0);
+    w.add_object(1, 40, Vec3(-0.3, 0, 1.5), Vec3(0.2, 0, 0));
+    MobileObjectOptions o;
+    o.edge_gap_rel = edge_gap;
+    MobileObjectTracker tr(o);
+    int n = 0;
+    size_t skipped = 0;
+    for (int i = 0; i < 60; ++i) {
+      const double t = i / 30.0;
+      SynthFrame f = w.render(t, SE3(), 0.02);
+      for (size_t k = 0; k < f.kps.size(); ++k)
+        if (f.object_of[k]) f.near_depth[k] = f.depth[k] - 0.5f;
+      n += static_cast<int>(tr.update(w.input(f, t, SE3())).size());
+      skipped += tr.stats().skipped_edge;
+    }
+    return std::make_pair(n, skipped);
+  };
+  const auto on = reports(0.1);
+  EXPECT_EQ(on.first, 0);
+  EXPECT_GT(on.second, 0u);
+  const auto off = reports(0.0);
+  EXPECT_GT(off.first, 20);
+  EXPECT_EQ(off.second, 0u);
+}
+
+TEST(MobileTracker, AnObjectThatStopsIsRetired) {
+  World w(13);
+  w.add_static(400, 3.0);
+  w.add_object(1, 40, Vec3(-0.3, 0, 1.5), Vec3(0.2, 0, 0));
+  for (auto& p : w.points())
+    if (p.object) p.stop_t = 1.5;  // stands still from 1.5 s
+  MobileObjectTracker tr(MobileObjectOptions{});
+  int retired_at = -1, reported_after = 0;
+  uint64_t id = 0;
+  for (int i = 0; i < 150; ++i) {
+    const double t = i / 30.0;
+    const SynthFrame f = w.render(t, SE3(), 0.02);
+    const auto& objs = tr.update(w.input(f, t, SE3()));
+    if (i < 45 && !objs.empty()) id = objs[0].id;
+    for (const MobileObject& e : tr.ended())
+      if (e.state == MobileObjectState::kRetired && retired_at < 0) {
+        EXPECT_EQ(e.id, id);
+        retired_at = i;
+      }
+    if (retired_at >= 0 && i > retired_at) reported_after += static_cast<int>(objs.size());
+  }
+  ASSERT_NE(id, 0u);
+  ASSERT_GE(retired_at, 45) << "retired while moving";
+  EXPECT_LE(retired_at, 45 + 75) << "a stopped object must be retired within its window";
+  EXPECT_EQ(reported_after, 0);
 }

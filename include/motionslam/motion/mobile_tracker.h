@@ -82,8 +82,9 @@ struct MobileObjectOptions {
   /// where v_rel is its velocity minus the apparent velocity that the camera pose's errors give
   /// static points at its position, and S the sum of that field's covariance and the standard
   /// error of the object's median velocity (its points' depth and pixel noise, plus the excess
-  /// scatter measured on static points). The field is a rigid motion (omega x p + tau) fitted
-  /// to the apparent velocities of up to MaxControls tracked static map points.
+  /// scatter measured on static points), and |v_rel| >= MinSpeed. The field is a rigid motion
+  /// (omega x p + tau) fitted to the apparent velocities of up to MaxControls tracked static map
+  /// points over the object's own window.
   double report_sigmas = 4.0;
   double retire_after_s = 0.5;  ///< a reported object not significant this long is retired (s)
   int max_controls = 200;       ///< static map points followed to measure the field
