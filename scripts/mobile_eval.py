@@ -227,9 +227,62 @@ def tables(results_path, out):
             summary[f"fig3/{r['speed_cms']:g}cms"] = {"max_drift_m": r["max_drift_m"], "detected": r["detected"]}
         open(os.path.join(out, "fig3.md"), "w").write("\n".join(md3) + "\n")
         md += ["Fig. 3 case (box ~30 % of a still camera's view):", ""] + md3 + [""]
+    md += real_tables(rows, summary, out)
     json.dump(summary, open(os.path.join(out, "summary.json"), "w"), indent=1)
     open(os.path.join(out, "tables.md"), "w").write("\n".join(md) + "\n")
     print("\n".join(md))
+
+
+def _objects_cells(rows):
+    """Per-sequence figures of objects_trial rows: detected movers, false objects, the most id
+    switches of a mover, per-crossing switches, delay and velocity error (medians)."""
+    det = sum(o["detected"] for r in rows for o in r["true_objects"].values())
+    movers = sum(len(r["true_objects"]) for r in rows)
+    sw = [o["id_switches"] for r in rows for o in r["true_objects"].values()]
+    per_cross = [o["id_switches"] / max(1, o["segments"]) for r in rows for o in r["true_objects"].values()]
+    delay = [o["delay_s"] for r in rows for o in r["true_objects"].values() if o["delay_s"] is not None]
+    ve = [o["median_velocity_error"] for r in rows for o in r["true_objects"].values()
+          if o["median_velocity_error"] is not None]
+    return {"trials": len(rows), "detected": det, "movers": movers,
+            "false_objects": sum(r["false_objects"] for r in rows),
+            "max_id_switches": max(sw, default=0),
+            "max_switches_per_crossing": max(per_cross, default=0.0),
+            "median_delay_s": float(np.median(delay)) if delay else None,
+            "median_velocity_error": float(np.median(ve)) if ve else None}
+
+
+def real_tables(rows, summary, out):
+    md = []
+    rc = [r for r in rows if r["protocol"] == "real_cross"]
+    if rc:
+        speeds = sorted({r["speed_cms"] for r in rc})
+        dists = sorted({r["distance_m"] for r in rc})
+        hdr = "| speed |" + "".join(f" {d:g} m: detected | false objects | id switches (max) | to detection (s) | vel. err. |" for d in dists)
+        t = [hdr, "|---|" + "---|---|---|---|---|" * len(dists)]
+        for sp in speeds:
+            line = f"| {sp:g} cm/s |"
+            for d in dists:
+                c = _objects_cells([r for r in rc if r["speed_cms"] == sp and r["distance_m"] == d])
+                summary[f"real_cross/{sp:g}cms/{d:g}m"] = c
+                line += (f" {c['detected']}/{c['movers']} | {c['false_objects']} | {c['max_id_switches']} |"
+                         f" {fmt(c['median_delay_s'])} | {fmt(c['median_velocity_error'], pct=True)} |")
+            t.append(line)
+        open(os.path.join(out, "real_cross.md"), "w").write("\n".join(t) + "\n")
+        md += ["Real 7-Scenes background, still camera, box crossing (trials per cell: "
+               f"{len(rc) // max(1, len(speeds) * len(dists))}):", ""] + t + [""]
+    rs = [r for r in rows if r["protocol"] == "real_seq"]
+    if rs:
+        t = ["| sequence | filter | camera ATE (m) | movers detected | false objects | id switches per mover (max) | per crossing (max) | to detection (s) | vel. err. |",
+             "|---|---|---|---|---|---|---|---|---|"]
+        for r in sorted(rs, key=lambda r: (r["scenario"], r["filter"] != "none")):
+            c = _objects_cells([r])
+            summary[f"real_seq/{r['scenario']}/{r['filter']}"] = dict(c, ate_m=r.get("ate_m"))
+            t.append(f"| {r['scenario']} | {r['filter']} | {fmt(r.get('ate_m'), digits=4)} | {c['detected']}/{c['movers']} |"
+                     f" {c['false_objects']} | {c['max_id_switches']} | {c['max_switches_per_crossing']:.1f} |"
+                     f" {fmt(c['median_delay_s'])} | {fmt(c['median_velocity_error'], pct=True)} |")
+        open(os.path.join(out, "real_seq.md"), "w").write("\n".join(t) + "\n")
+        md += ["Real 7-Scenes background, people and a pushed box (300 frames each):", ""] + t + [""]
+    return md
 
 
 def drift(out):

@@ -11,6 +11,13 @@
 #   fig3    box_large.yaml (box ~30 % of the view) crossing at 1 5 10 25 50 cm/s: camera drift
 #   cost    mobile_three.yaml (three boxes in view): mobile tracker time / ORB extraction time
 #   ate     mobile_three.yaml tracked deterministically with MobileObjects.Enabled 1 and 0
+#   real    real 7-Scenes frames with objects composited in (needs ../shared): kitchen_box_cross
+#           (1 m) and kitchen_box_cross_far (2.5 m) at 1 2 5 10 25 50 100 cm/s, seeds 1..N; the
+#           person in front of the still camera (kitchen_walking_still); the walking people and
+#           the pushed box with the real moving camera (kitchen_walking[_b], kitchen_box_push[_b])
+#           with Filters.Type none and combined (these with config/sevenscenes.yaml, the real
+#           networks of ../shared/models). Every true mover is scored from the instance masks
+#           (mobile_eval.py objects): detection, false objects, id switches, delay, velocity error
 #
 # Results: OUT/results.jsonl (one line per trial), OUT/tables.md, table1.md, table2.md, fig3.md,
 # table2.png, summary.json, cost.json, ate.txt. Sequences are rendered to OUT/work and deleted
@@ -23,7 +30,7 @@ build=$here/build
 out=$here/build/mobile_eval
 trials=10
 jobs=2
-only="table1 table2 fig3 cost ate"
+only="table1 table2 fig3 cost ate real"
 while [[ $# -gt 0 ]]; do
   case $1 in
     --build) build=$2; shift 2 ;;
@@ -62,12 +69,31 @@ for seed in $(seq 1 "$trials"); do
     done
   fi
 done
+shared=$(cd "$here/.." && pwd)/shared
+if has real && [[ ! -d $shared/data/sevenscenes_redkitchen ]]; then
+  echo "mobile_eval.sh: $shared/data/sevenscenes_redkitchen missing: no real protocol" >&2
+  only=${only/real/}
+fi
+if has real; then
+  for seed in $(seq 1 "$trials"); do
+    for d in 1.0 2.5; do
+      for s in 1 2 5 10 25 50 100; do
+        f=150; [[ $s -le 5 ]] && f=300
+        echo "real_cross v${s}_d${d}_s$seed $seed $s $d $f" >>"$tasks"
+      done
+    done
+  done
+  echo "real_seq kitchen_walking_still 0 0 0 300 none" >>"$tasks"
+  for sc in kitchen_walking kitchen_walking_b kitchen_box_push kitchen_box_push_b; do
+    for filt in none combined; do echo "real_seq $sc 0 0 0 300 $filt" >>"$tasks"; done
+  done
+fi
 if has fig3; then
   for s in 1 5 10 25 50; do echo "fig3 v$s 1 $s 1.55 150" >>"$tasks"; done
 fi
 
 run_task() {
-  local protocol=$1 name=$2 seed=$3 speed=$4 dist=$5 frames=$6
+  local protocol=$1 name=$2 seed=$3 speed=$4 dist=$5 frames=$6 filter=${7:-none}
   local seq=$out/work/$protocol-$name
   local mps
   mps=$(awk "BEGIN{print $speed/100}")
@@ -97,6 +123,26 @@ run_task() {
       "$py" "$here/scripts/mobile_eval.py" trial "$seq" "$seq.out" |
         "$py" -c "import json,sys; r=json.load(sys.stdin); r.update(protocol='$protocol', seed=$seed, speed_cms=$speed, distance_m=$dist); print(json.dumps(r))"
       ;;
+    real_cross)
+      local scenario=kitchen_box_cross
+      [[ $dist == 2.5 ]] && scenario=kitchen_box_cross_far
+      "$bin/make_sequence" --scenario "$scen/$scenario.yaml" --out "$seq" --set seed="$seed" \
+        --set frames="$frames" --set objects.0.speed_mps="$mps" >/dev/null
+      "$bin/rgbd_slam" --settings "$seq/settings.yaml" --sequence "$seq" --out "$seq.out" \
+        --deterministic --quiet >/dev/null
+      "$py" "$here/scripts/mobile_eval.py" objects "$seq" "$seq.out" |
+        "$py" -c "import json,sys; r=json.load(sys.stdin); r.update(protocol='real_cross', seed=$seed, speed_cms=$speed, distance_m=$dist); print(json.dumps(r))"
+      ;;
+    real_seq)
+      seq=$out/work/$protocol-$name-$filter
+      rm -rf "$seq" "$seq.out"*
+      "$bin/make_sequence" --scenario "$scen/$name.yaml" --out "$seq" >/dev/null
+      MOTIONSLAM_MODELS=${MOTIONSLAM_MODELS:-$shared/models} "$bin/rgbd_slam" \
+        --settings "$here/config/sevenscenes.yaml" \
+        --sequence "$seq" --out "$seq.out" --deterministic --quiet --set Filters.Type="$filter" >/dev/null
+      "$py" "$here/scripts/mobile_eval.py" objects "$seq" "$seq.out" |
+        "$py" -c "import json,sys; r=json.load(sys.stdin); a=json.load(open('$seq.out/ate.json'))['ate']['rmse']; r.update(protocol='real_seq', scenario='$name', filter='$filter', ate_m=a); print(json.dumps(r))"
+      ;;
   esac
   mkdir -p "$out/csv"
   for o in "$seq".out*; do
@@ -105,7 +151,7 @@ run_task() {
   rm -rf "$seq" "$seq.out"*
 }
 export -f run_task
-export out bin py here scen
+export out bin py here scen shared
 
 if [[ -s $tasks ]]; then
   xargs -P "$jobs" -L 1 bash -c 'run_task "$@" >>"$out/results.jsonl" 2>>"$out/errors.log" || echo "task failed: $*" >>"$out/errors.log"' _ <"$tasks"

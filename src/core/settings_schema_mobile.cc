@@ -67,7 +67,8 @@ std::vector<KeySpec> schema_part_mobile() {
       number("MobileObjects.MinObjectPoints", K::Int, "3", 1, 100000,
              "fewest valid mobile points of an object"),
       number("MobileObjects.MinObjectFrames", K::Int, "5", 1, 100000,
-             "an object is reported once seen in this many frames"),
+             "an object is reported after this many observations in a row with significant "
+             "motion (ReportSigmas)"),
       number("MobileObjects.ReportSigmas", K::Real, "4", 0, 1000,
              "an object is reported while its velocity relative to the static background (the "
              "apparent velocity that camera-pose errors give static map points there) exceeds "

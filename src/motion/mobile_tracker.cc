@@ -319,6 +319,7 @@ struct Track {
   double last_seen = 0, first_seen = 0;
   int frames_seen = 0;
   bool reported = false;
+  int significant_run = 0;  // significant observations in a row
   double last_significant = -std::numeric_limits<double>::infinity();
   std::vector<std::array<uint8_t, 32>> appearance;  // descriptors of its latest points
   MobileObject last;                                // its latest report (for ended())
@@ -787,12 +788,19 @@ struct MobileObjectTracker::Impl {
 
   // Groups whose bounding boxes lie within GroupRadius of each other and whose median
   // velocities agree are one object (the point-to-point chain of group() can break on a
-  // sparsely seen object).
+  // sparsely seen object); so are groups up to twice that apart whose velocities are equal within
+  // their standard errors (moving together: the two textured ends of a box 2.5 m away).
   void merge_clusters(std::vector<std::vector<int>>& clusters) {
     const size_t n = clusters.size();
     if (n < 2) return;
     std::vector<Vec3> pos(n), vel(n), lo(n), hi(n);
-    for (size_t i = 0; i < n; ++i) summarise(clusters[i], pos[i], vel[i], lo[i], hi[i]);
+    std::vector<Mat3> cov(n);  // of the median velocity
+    for (size_t i = 0; i < n; ++i) {
+      summarise(clusters[i], pos[i], vel[i], lo[i], hi[i]);
+      cov[i].setZero();
+      for (int k : clusters[i]) cov[i] += cands[k].fit.cov_v;
+      cov[i] *= M_PI / 2.0 / (static_cast<double>(clusters[i].size()) * clusters[i].size());
+    }
     std::vector<int> parent(n);
     std::iota(parent.begin(), parent.end(), 0);
     auto find = [&](int x) {
@@ -801,11 +809,17 @@ struct MobileObjectTracker::Impl {
     };
     for (size_t i = 0; i < n; ++i)
       for (size_t j = i + 1; j < n; ++j) {
-        const Vec3 gap = (lo[j] - hi[i]).cwiseMax(lo[i] - hi[j]).cwiseMax(Vec3::Zero());
-        if (gap.norm() > opt.group_radius_m) continue;
+        const double gap = (lo[j] - hi[i]).cwiseMax(lo[i] - hi[j]).cwiseMax(Vec3::Zero()).norm();
+        if (gap > 2.0 * opt.group_radius_m) continue;
+        const Vec3 dv = vel[i] - vel[j];
         const double tol =
             opt.group_velocity_mps + opt.group_velocity_rel * std::max(vel[i].norm(), vel[j].norm());
-        if ((vel[i] - vel[j]).norm() > tol) continue;
+        // Within GroupRadius: the grouping tolerance; up to twice that: velocities equal within
+        // their standard errors (3 sigma), i.e. moving together.
+        const bool together = gap <= opt.group_radius_m
+                                  ? dv.norm() <= tol
+                                  : dv.norm() <= tol && mahalanobis2(dv, cov[i] + cov[j]) <= 9.0;
+        if (!together) continue;
         parent[find(static_cast<int>(j))] = find(static_cast<int>(i));
       }
     std::vector<std::vector<int>> merged;
@@ -923,8 +937,19 @@ struct MobileObjectTracker::Impl {
     }
     std::stable_sort(votes.begin(), votes.end(),
                      [](const Vote& a, const Vote& b) { return a.count > b.count; });
+    // A track observed within the last MaxMisses frames moves on as it moved: a group that moves
+    // differently is another object (two people crossing each other's path). After a longer gap
+    // the object may have turned or stopped, and position and appearance decide.
+    const double recent_s = opt.max_misses / std::max(1.0, in.camera->fps);
+    auto moves_like = [&](const Track& tr, const Vec3& v) {
+      if (tr.frames_seen == 0 || t - tr.last_seen > recent_s + 1e-6) return true;
+      const double tol =
+          opt.group_velocity_mps + opt.group_velocity_rel * std::max(tr.velocity.norm(), v.norm());
+      return (tr.velocity - v).norm() <= tol;
+    };
     for (const Vote& v : votes)
-      if (cluster_track[v.cluster] < 0 && !track_taken[v.track]) {
+      if (cluster_track[v.cluster] < 0 && !track_taken[v.track] &&
+          moves_like(tracks[v.track], vel[v.cluster])) {
         cluster_track[v.cluster] = v.track;
         track_taken[v.track] = 1;
       }
@@ -936,10 +961,16 @@ struct MobileObjectTracker::Impl {
         if (track_taken[ti]) continue;
         const Track& tr = tracks[ti];
         const Vec3 pred = tr.position + tr.velocity * (t - tr.last_seen);
+        // Beyond AssociationRadius (up to the track's half-extent more) only a group that
+        // looks like the track: a fifth of its points match the track's latest descriptors.
         const double gate = opt.association_radius_m + tr.extent.norm();
         const double d = (pred - pos[ci]).norm();
         if (d > gate) continue;
-        const double cost = d / gate - appearance_score(tr, clusters[ci]);
+        // Nor one that moves differently (two people crossing each other's path).
+        if (!moves_like(tr, vel[ci])) continue;
+        const double appearance = appearance_score(tr, clusters[ci]);
+        if (d > opt.association_radius_m && appearance < 0.2) continue;
+        const double cost = d / gate - appearance;
         if (cost < best_cost) {
           best_cost = cost;
           best = static_cast<int>(ti);
@@ -995,7 +1026,6 @@ struct MobileObjectTracker::Impl {
         u1 = std::max(u1, px.x);
         v1 = std::max(v1, px.y);
       }
-      if (tr.frames_seen < opt.min_object_frames) continue;
       MobileObject o;
       o.id = tr.id;
       o.position_w = tr.position;
@@ -1005,8 +1035,10 @@ struct MobileObjectTracker::Impl {
       o.first_seen = tr.first_seen;
       o.frames_seen = tr.frames_seen;
       o.sigmas = significance(clusters[ci], pos[ci], vel[ci], t);
-      if (o.sigmas >= opt.report_sigmas) {
-        tr.last_significant = t;
+      // Reporting starts after MinObjectFrames significant observations in a row.
+      tr.significant_run = o.sigmas >= opt.report_sigmas ? tr.significant_run + 1 : 0;
+      if (o.sigmas >= opt.report_sigmas) tr.last_significant = t;
+      if (tr.significant_run >= opt.min_object_frames) {
         tr.reported = true;
       } else if (tr.reported && t - tr.last_significant > opt.retire_after_s) {
         tr.reported = false;

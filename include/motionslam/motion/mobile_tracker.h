@@ -76,7 +76,8 @@ struct MobileObjectOptions {
   double group_velocity_mps = 0.05;     ///< velocity difference allowed, absolute part
   double group_velocity_rel = 0.3;      ///< ... plus this fraction of the faster point's speed
   int min_object_points = 3;            ///< fewest valid points of an object
-  int min_object_frames = 5;            ///< frames an object is seen before it is reported
+  /// An object is reported after this many observations in a row with significant motion.
+  int min_object_frames = 5;
   /// Reporting (MobileObjects.ReportSigmas): an object is reported only while its velocity
   /// relative to the static background is significant: v_rel^T S^-1 v_rel >= ReportSigmas^2,
   /// where v_rel is its velocity minus the apparent velocity that the camera pose's errors give
