@@ -78,7 +78,8 @@ Frame::Frame(const cv::Mat& color, double timestamp, const DepthSource& depth_m,
     if (std::isfinite(d) && d > 0) {
       depth_[i] = d;
       u_right_[i] = undistorted_[i].x - static_cast<float>(cam.bf) / d;
-      near_depth_[i] = nearest_depth_in_patch(depth, keypoints_[i].pt, 0.5f * keypoints_[i].size, d);
+      near_depth_[i] =
+          nearest_depth_in_patch(depth, keypoints_[i].pt, 0.5f * keypoints_[i].size, d);
     }
   }
   image_bounds(cam, min_x_, max_x_, min_y_, max_y_);
@@ -89,8 +90,8 @@ float nearest_depth_in_patch(const cv::Mat& depth_m, cv::Point2f centre, float r
                              float depth_at_centre) {
   // 8 directions at 1/3, 2/3 and the full radius: 24 samples, enough to see an edge crossing
   // the patch (a depth edge is a line; it cuts at least one ray within the radius).
-  static const float dir[8][2] = {{1, 0},        {0.7071f, 0.7071f},  {0, 1}, {-0.7071f, 0.7071f},
-                                  {-1, 0},       {-0.7071f, -0.7071f}, {0, -1}, {0.7071f, -0.7071f}};
+  static const float dir[8][2] = {{1, 0},  {0.7071f, 0.7071f},   {0, 1},  {-0.7071f, 0.7071f},
+                                  {-1, 0}, {-0.7071f, -0.7071f}, {0, -1}, {0.7071f, -0.7071f}};
   float nearest = depth_at_centre;
   for (const auto& d : dir)
     for (float f : {1.0f / 3.0f, 2.0f / 3.0f, 1.0f}) {

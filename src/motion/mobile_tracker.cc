@@ -8,8 +8,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <numeric>
 #include <map>
+#include <numeric>
 #include <unordered_map>
 
 #include <Eigen/Dense>
@@ -652,8 +652,8 @@ struct MobileObjectTracker::Impl {
       const cv::Point2f& u = (*in.undistorted)[k];
       const Vec3 p_c = cam.unproject(u.x, u.y, z);
       Control& c = it->second;
-      c.hist.push_back({t, in.T_wc * p_c, obs_cov(cam, R_wc, p_c, (*in.keypoints)[k].octave,
-                                                  *in.scales),
+      c.hist.push_back({t, in.T_wc * p_c,
+                        obs_cov(cam, R_wc, p_c, (*in.keypoints)[k].octave, *in.scales),
                         (*in.keypoints)[k].pt});
       size_t drop = 0;
       while (drop < c.hist.size() && c.hist[drop].t < t - opt.velocity_window_s - 1e-9) ++drop;
@@ -812,8 +812,8 @@ struct MobileObjectTracker::Impl {
         const double gap = (lo[j] - hi[i]).cwiseMax(lo[i] - hi[j]).cwiseMax(Vec3::Zero()).norm();
         if (gap > 2.0 * opt.group_radius_m) continue;
         const Vec3 dv = vel[i] - vel[j];
-        const double tol =
-            opt.group_velocity_mps + opt.group_velocity_rel * std::max(vel[i].norm(), vel[j].norm());
+        const double tol = opt.group_velocity_mps +
+                           opt.group_velocity_rel * std::max(vel[i].norm(), vel[j].norm());
         // Within GroupRadius: the grouping tolerance; up to twice that: velocities equal within
         // their standard errors (3 sigma), i.e. moving together.
         const bool together = gap <= opt.group_radius_m
@@ -999,7 +999,8 @@ struct MobileObjectTracker::Impl {
       // points keep the id (for the next frames) and the track coasts.
       int seen = 0;
       for (int k : clusters[ci]) seen += cands[k].seen_now;
-      for (int k : clusters[ci]) cands[k].object = cands[k].last_object = static_cast<int64_t>(tr.id);
+      for (int k : clusters[ci])
+        cands[k].object = cands[k].last_object = static_cast<int64_t>(tr.id);
       if (seen < opt.min_object_points) continue;
       tr.position = pos[ci];
       tr.velocity = vel[ci];

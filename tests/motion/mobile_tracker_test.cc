@@ -525,9 +525,9 @@ TEST(MobileTracker, StaticPointsMovedByAPoseErrorAreNoObject) {
         const bool box = std::abs(o.position_w.z() - 1.2) < 0.2;
         (box ? box_frames : false_frames) += 1;
         if (!box && with_controls)
-          ADD_FAILURE() << "frame " << i << " object " << o.id << " at "
-                        << o.position_w.transpose() << " v " << o.velocity_w.transpose()
-                        << " sigmas " << o.sigmas << " n " << o.n_points;
+          ADD_FAILURE() << "frame " << i << " object " << o.id << " at " << o.position_w.transpose()
+                        << " v " << o.velocity_w.transpose() << " sigmas " << o.sigmas << " n "
+                        << o.n_points;
       }
     }
   };

@@ -69,9 +69,9 @@ Outcome run_crossing(const std::string& scenario, const std::vector<std::string>
     while (f && std::fgets(line, sizeof line, f)) {
       double t, v[11];
       int id;
-      if (line[0] == '#' || std::sscanf(line, "%lf %d %lf %lf %lf %lf %lf %lf %lf %lf %lf %lf", &t,
-                                        &id, &v[0], &v[1], &v[2], &v[3], &v[4], &v[5], &v[6],
-                                        &v[7], &v[8], &v[9]) != 12)
+      if (line[0] == '#' ||
+          std::sscanf(line, "%lf %d %lf %lf %lf %lf %lf %lf %lf %lf %lf %lf", &t, &id, &v[0], &v[1],
+                      &v[2], &v[3], &v[4], &v[5], &v[6], &v[7], &v[8], &v[9]) != 12)
         continue;
       if (id == 1) box_velocity[std::llround(t * 1e6)] = Vec3(v[7], v[8], v[9]);
     }
@@ -85,7 +85,8 @@ Outcome run_crossing(const std::string& scenario, const std::vector<std::string>
     if (reports[i].empty()) continue;
     const RgbdImage img = seq.load(i);
     const fs::path rgb(seq.entry(i).rgb_path);
-    const cv::Mat mask = cv::imread(dir + "/gt/masks/" + rgb.filename().string(), cv::IMREAD_UNCHANGED);
+    const cv::Mat mask =
+        cv::imread(dir + "/gt/masks/" + rgb.filename().string(), cv::IMREAD_UNCHANGED);
     EXPECT_FALSE(mask.empty()) << "frame " << i;
     if (mask.empty()) continue;
     const SE3 T_c0c = T_c0w * gt.poses[i];
@@ -124,11 +125,11 @@ Outcome run_crossing(const std::string& scenario, const std::vector<std::string>
                      velocity_errors.end());
     out.median_velocity_error = velocity_errors[velocity_errors.size() / 2];
   }
-  std::printf("%s %s: %d frames report the box, ids near it %zu, false ids %zu, %d switches, "
-              "median velocity error %.3f\n",
-              scenario.c_str(), overrides.empty() ? "" : overrides[0].c_str(),
-              out.reports_near_box, out.box_ids.size(), out.false_ids.size(), out.id_switches,
-              out.median_velocity_error);
+  std::printf(
+      "%s %s: %d frames report the box, ids near it %zu, false ids %zu, %d switches, "
+      "median velocity error %.3f\n",
+      scenario.c_str(), overrides.empty() ? "" : overrides[0].c_str(), out.reports_near_box,
+      out.box_ids.size(), out.false_ids.size(), out.id_switches, out.median_velocity_error);
   fs::remove_all(dir);
   return out;
 }

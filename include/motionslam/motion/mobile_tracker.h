@@ -89,10 +89,10 @@ struct MobileObjectOptions {
   double report_sigmas = 4.0;
   double retire_after_s = 0.5;  ///< a reported object not significant this long is retired (s)
   int max_controls = 200;       ///< static map points followed to measure the field
-  double association_radius_m = 0.5;    ///< object to track association by predicted position
-  double drop_after_s = 1.0;            ///< object tracks unseen this long are dropped
-  int max_candidates = 1000;            ///< live candidates at most
-  int max_new_per_frame = 300;          ///< candidates started per frame at most
+  double association_radius_m = 0.5;       ///< object to track association by predicted position
+  double drop_after_s = 1.0;               ///< object tracks unseen this long are dropped
+  int max_candidates = 1000;               ///< live candidates at most
+  int max_new_per_frame = 300;             ///< candidates started per frame at most
   double static_plane_tolerance_m = 0.03;  ///< seeds this close to a static plane are skipped
   /// Depth edges (MobileObjects.EdgeGap): a keypoint whose descriptor patch reaches a surface
   /// nearer than its own depth z by more than EdgeGap * z + 3 sqrt(2) sigma(z) lies on the far
@@ -134,8 +134,8 @@ struct MobileFrameInput {
   /// Nearest depth in each keypoint's patch (Frame::near_depth), optional: without it the
   /// depth-edge test is off.
   const std::vector<float>* near_depth_m = nullptr;
-  const KeypointGrid* grid = nullptr;                     ///< over `undistorted`
-  const std::vector<double>* scales = nullptr;            ///< pyramid scale per level
+  const KeypointGrid* grid = nullptr;           ///< over `undistorted`
+  const std::vector<double>* scales = nullptr;  ///< pyramid scale per level
   const std::vector<OutlierMatch>* rotation_outliers = nullptr;
   const std::vector<OutlierMatch>* position_outliers = nullptr;
   const std::vector<uint8_t>* is_static = nullptr;      ///< filters' verdict (0 dynamic), optional
