@@ -217,6 +217,11 @@ MobileFrameInput mobile_input_from_frame(const Frame& f, const std::vector<Outli
 
 namespace {
 
+// Distance between two axis-aligned boxes [lo, hi] (0 when they overlap).
+double box_gap(const Vec3& lo_a, const Vec3& hi_a, const Vec3& lo_b, const Vec3& hi_b) {
+  return (lo_b - hi_a).cwiseMax(lo_a - hi_b).cwiseMax(Vec3::Zero()).norm();
+}
+
 // Median (the mean of the two middle values for an even count); reorders x.
 double median_of(std::vector<double>& x) {
   const size_t m = x.size() / 2;
@@ -759,10 +764,14 @@ struct MobileObjectTracker::Impl {
     return std::sqrt(std::max(0.0, mahalanobis2(rel, S)));
   }
 
+  // Velocities that belong to one object: they differ by at most GroupVelocity plus
+  // GroupVelocityRel times the faster one's speed.
+  bool velocity_close(const Vec3& a, const Vec3& b) const {
+    return (a - b).norm() <=
+           opt.group_velocity_mps + opt.group_velocity_rel * std::max(a.norm(), b.norm());
+  }
   bool velocity_close(const Candidate& a, const Candidate& b) const {
-    const double tol =
-        opt.group_velocity_mps + opt.group_velocity_rel * std::max(a.fit.v.norm(), b.fit.v.norm());
-    return (a.fit.v - b.fit.v).norm() <= tol;
+    return velocity_close(a.fit.v, b.fit.v);
   }
 
   // Median position and velocity (per axis) and the bounding box of a group of valid points.
@@ -809,16 +818,13 @@ struct MobileObjectTracker::Impl {
     };
     for (size_t i = 0; i < n; ++i)
       for (size_t j = i + 1; j < n; ++j) {
-        const double gap = (lo[j] - hi[i]).cwiseMax(lo[i] - hi[j]).cwiseMax(Vec3::Zero()).norm();
+        const double gap = box_gap(lo[i], hi[i], lo[j], hi[j]);
         if (gap > 2.0 * opt.group_radius_m) continue;
-        const Vec3 dv = vel[i] - vel[j];
-        const double tol = opt.group_velocity_mps +
-                           opt.group_velocity_rel * std::max(vel[i].norm(), vel[j].norm());
         // Within GroupRadius: the grouping tolerance; up to twice that: velocities equal within
         // their standard errors (3 sigma), i.e. moving together.
-        const bool together = gap <= opt.group_radius_m
-                                  ? dv.norm() <= tol
-                                  : dv.norm() <= tol && mahalanobis2(dv, cov[i] + cov[j]) <= 9.0;
+        const bool together =
+            velocity_close(vel[i], vel[j]) &&
+            (gap <= opt.group_radius_m || mahalanobis2(vel[i] - vel[j], cov[i] + cov[j]) <= 9.0);
         if (!together) continue;
         parent[find(static_cast<int>(j))] = find(static_cast<int>(i));
       }
@@ -942,10 +948,8 @@ struct MobileObjectTracker::Impl {
     // the object may have turned or stopped, and position and appearance decide.
     const double recent_s = opt.max_misses / std::max(1.0, in.camera->fps);
     auto moves_like = [&](const Track& tr, const Vec3& v) {
-      if (tr.frames_seen == 0 || t - tr.last_seen > recent_s + 1e-6) return true;
-      const double tol =
-          opt.group_velocity_mps + opt.group_velocity_rel * std::max(tr.velocity.norm(), v.norm());
-      return (tr.velocity - v).norm() <= tol;
+      return tr.frames_seen == 0 || t - tr.last_seen > recent_s + 1e-6 ||
+             velocity_close(tr.velocity, v);
     };
     for (const Vote& v : votes)
       if (cluster_track[v.cluster] < 0 && !track_taken[v.track] &&
@@ -1036,9 +1040,21 @@ struct MobileObjectTracker::Impl {
       o.first_seen = tr.first_seen;
       o.frames_seen = tr.frames_seen;
       o.sigmas = significance(clusters[ci], pos[ci], vel[ci], t);
+      // A fragment (fewer points, its box within GroupRadius of a reported object's group) is
+      // that object splitting: the object goes on as the larger part, the fragment is not
+      // reported while it stays attached.
+      bool fragment = false;
+      if (!tr.reported)
+        for (size_t cj = 0; cj < clusters.size() && !fragment; ++cj) {
+          if (cj == ci || clusters[cj].size() <= clusters[ci].size() || cluster_track[cj] < 0 ||
+              !tracks[cluster_track[cj]].reported)
+            continue;
+          fragment = box_gap(lo[ci], hi[ci], lo[cj], hi[cj]) <= opt.group_radius_m;
+        }
       // Reporting starts after MinObjectFrames significant observations in a row.
-      tr.significant_run = o.sigmas >= opt.report_sigmas ? tr.significant_run + 1 : 0;
-      if (o.sigmas >= opt.report_sigmas) tr.last_significant = t;
+      const bool significant = o.sigmas >= opt.report_sigmas && !fragment;
+      tr.significant_run = significant ? tr.significant_run + 1 : 0;
+      if (significant) tr.last_significant = t;
       if (tr.significant_run >= opt.min_object_frames) {
         tr.reported = true;
       } else if (tr.reported && t - tr.last_significant > opt.retire_after_s) {
