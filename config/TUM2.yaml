@@ -90,6 +90,9 @@ MobileObjects.MinSeen: 6
 MobileObjects.SpeedSigmas: 5             # velocity significant against depth + pixel noise
 MobileObjects.DepthSigma: [0.0012, 0.0019, 0.4]   # sigma(z) = a + b (z - c)^2 (m)
 MobileObjects.DropAfter: 1.0             # an object unseen this long is dropped (s)
+MobileObjects.EdgeGap: 0.1               # keypoints beyond a depth edge (gap > 0.1 z + 3 sqrt2 sigma) are no mobile points
+MobileObjects.ReportSigmas: 4            # reported while moving this many sigmas against the static background
+MobileObjects.RetireAfter: 0.5           # a reported object not moving this long is retired (s)
 
 # ---- Loop closing and relocalisation (docs/loop/README.md; keys: src/core/settings_schema_loop.cc) ----
 System.LoopClosing: 1        # 0: no loop closing (the keyframe database still serves relocalisation)
