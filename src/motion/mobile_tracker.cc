@@ -742,7 +742,10 @@ struct MobileObjectTracker::Impl {
                       double t) const {
     const int n = static_cast<int>(members.size());
     std::vector<double> begins;
-    for (int k : members) begins.push_back(cands[k].hist[window_begin(cands[k], t)].t);
+    for (int k : members) {
+      const Candidate& c = cands[k];
+      begins.push_back(c.hist[std::min(window_begin(c, t), c.hist.size() - 1)].t);
+    }
     const Field field = fit_field(t, median_of(begins));
     if (!field.ok && control_input) return 0;
     Mat3 model = Mat3::Zero(), scatter = Mat3::Zero();
@@ -1040,13 +1043,13 @@ struct MobileObjectTracker::Impl {
       o.first_seen = tr.first_seen;
       o.frames_seen = tr.frames_seen;
       o.sigmas = significance(clusters[ci], pos[ci], vel[ci], t);
-      // A fragment (fewer points, its box within GroupRadius of a reported object's group) is
+      // A fragment (no more points, its box within GroupRadius of a reported object's group) is
       // that object splitting: the object goes on as the larger part, the fragment is not
       // reported while it stays attached.
       bool fragment = false;
       if (!tr.reported)
         for (size_t cj = 0; cj < clusters.size() && !fragment; ++cj) {
-          if (cj == ci || clusters[cj].size() <= clusters[ci].size() || cluster_track[cj] < 0 ||
+          if (cj == ci || clusters[cj].size() < clusters[ci].size() || cluster_track[cj] < 0 ||
               !tracks[cluster_track[cj]].reported)
             continue;
           fragment = box_gap(lo[ci], hi[ci], lo[cj], hi[cj]) <= opt.group_radius_m;
