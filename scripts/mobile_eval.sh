@@ -38,7 +38,7 @@ while [[ $# -gt 0 ]]; do
     --trials) trials=$2; shift 2 ;;
     --jobs) jobs=$2; shift 2 ;;
     --only) only=$2; shift 2 ;;
-    -h|--help) sed -n 2,20p "$0"; exit 0 ;;
+    -h|--help) sed -n 2,25p "$0"; exit 0 ;;
     *) echo "mobile_eval.sh: unknown option $1" >&2; exit 2 ;;
   esac
 done
