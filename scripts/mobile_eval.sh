@@ -20,7 +20,7 @@
 #           (mobile_eval.py objects): detection, false objects, id switches, delay, velocity error
 #
 # Results: OUT/results.jsonl (one line per trial), OUT/tables.md, table1.md, table2.md, fig3.md,
-# table2.png, summary.json, cost.json, ate.txt. Sequences are rendered to OUT/work and deleted
+# table2.png, real_cross.md, real_seq.md, summary.json, cost.json, ate.txt. Sequences are rendered to OUT/work and deleted
 # after each trial. Trials run in seed order over all cells, so a partial run has the same
 # number of trials in every cell.
 set -euo pipefail
