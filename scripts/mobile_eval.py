@@ -270,6 +270,37 @@ def real_tables(rows, summary, out):
         open(os.path.join(out, "real_cross.md"), "w").write("\n".join(t) + "\n")
         md += ["Real 7-Scenes background, still camera, box crossing (trials per cell: "
                f"{len(rc) // max(1, len(speeds) * len(dists))}):", ""] + t + [""]
+    r1 = [r for r in rows if r["protocol"] == "real_table1"]
+    if r1:
+        t = ["| Outliers, threshold | trials | Recall | Precision (any) | Precision (top) | synthetic (R / any / top) |",
+             "|---|---|---|---|---|---|"]
+        for src in ("rot_pos", "pos"):
+            for th in (100, 50):
+                c = [r for r in r1 if r["sources"] == src and r["threshold"] == th]
+                if not c:
+                    continue
+                n = len(c)
+                rec = sum(all(o["detected"] for o in r["true_objects"].values()) for r in c) / n
+                pa = sum(r["false_objects"] == 0 and all(o["detected"] for o in r["true_objects"].values()) for r in c) / n
+                pt = sum(bool(r.get("top_is_true")) for r in c) / n
+                syn = summary.get(f"table1/{src}/{th}")
+                name = ("Rot. + Pos." if src == "rot_pos" else "Pos.") + (", High" if th == 100 else ", Low")
+                t.append(f"| {name} ({th}) | {n} | {rec:.2f} | {pa:.2f} | {pt:.2f} |"
+                         f" {'–' if not syn else '%.2f / %.2f / %.2f' % (syn['recall'], syn['precision_any'], syn['precision_top'])} |")
+                summary[f"real_table1/{src}/{th}"] = {"trials": n, "recall": rec, "precision_any": pa, "precision_top": pt}
+        open(os.path.join(out, "real_table1.md"), "w").write("\n".join(t) + "\n")
+        md += ["Table I on the real background (real hand-held camera, box 1.5 m ahead at 1 cm/s):", ""] + t + [""]
+    rf = [r for r in rows if r["protocol"] == "real_fig3"]
+    if rf:
+        t = ["| box speed | camera drift from start (max, m) | ATE (m) | box detected | false objects | id switches |",
+             "|---|---|---|---|---|---|"]
+        for r in sorted(rf, key=lambda r: r["speed_cms"]):
+            c = _objects_cells([r])
+            summary[f"real_fig3/{r['speed_cms']:g}cms"] = dict(c, max_drift_m=r.get("max_drift_m"), ate_m=r.get("ate_m"))
+            t.append(f"| {r['speed_cms']:g} cm/s | {fmt(r.get('max_drift_m'), digits=4)} | {fmt(r.get('ate_m'), digits=4)} |"
+                     f" {'yes' if c['detected'] else 'no'} | {c['false_objects']} | {c['max_id_switches']} |")
+        open(os.path.join(out, "real_fig3.md"), "w").write("\n".join(t) + "\n")
+        md += ["Real 7-Scenes background, the Fig. 3 case (box ~30 % of a still camera's view at 1 m):", ""] + t + [""]
     rs = [r for r in rows if r["protocol"] == "real_seq"]
     if rs:
         t = ["| sequence | filter | camera ATE (m) | movers detected | false objects | id switches per mover (max) | per crossing (max) | to detection (s) | vel. err. |",
@@ -411,7 +442,9 @@ def objects_trial(seq, out, stride=4):
             "delay_s": (first - vis_t[0]) if (first is not None and vis_t) else None,
             "median_velocity_error": float(np.median(verr)) if verr else None,
         }
+    top = max(per_id, key=lambda i: (per_id[i]["reports"], -i), default=None)
     return {"frames": len(times), "true_objects": true_objects, "false_objects": len(false_ids),
+            "top_is_true": top is not None and top not in false_ids,
             "false_ids": {str(i): per_id[i] for i in false_ids}, "ids": len(per_id)}
 
 

@@ -11,8 +11,12 @@
 #   fig3    box_large.yaml (box ~30 % of the view) crossing at 1 5 10 25 50 cm/s: camera drift
 #   cost    mobile_three.yaml (three boxes in view): mobile tracker time / ORB extraction time
 #   ate     mobile_three.yaml tracked deterministically with MobileObjects.Enabled 1 and 0
-#   real    real 7-Scenes frames with objects composited in (needs ../shared): kitchen_box_cross
+#   real    (= real_table1 real_cross real_fig3 real_seq; each may be named alone)
+#           real 7-Scenes frames with objects composited in (needs ../shared): kitchen_box_cross
 #           (1 m) and kitchen_box_cross_far (2.5 m) at 1 2 5 10 25 50 100 cm/s, seeds 1..N; the
+#           Fig. 3 case there (a 0.45 x 0.5 m box face, ~30 % of the view at 1 m, 1-50 cm/s); Table
+#           I there (the real hand-held camera of frames 0-179, a box 1.5 m ahead at 1 cm/s, the four
+#           source/threshold conditions, seeds 1..N); the
 #           person in front of the still camera (kitchen_walking_still); the walking people and
 #           the pushed box with the real moving camera (kitchen_walking[_b], kitchen_box_push[_b])
 #           with Filters.Type none and combined (these with config/sevenscenes.yaml, the real
@@ -20,7 +24,8 @@
 #           (mobile_eval.py objects): detection, false objects, id switches, delay, velocity error
 #
 # Results: OUT/results.jsonl (one line per trial), OUT/tables.md, table1.md, table2.md, fig3.md,
-# table2.png, real_cross.md, real_seq.md, summary.json, cost.json, ate.txt. Sequences are rendered to OUT/work and deleted
+# table2.png, real_table1.md, real_cross.md, real_fig3.md, real_seq.md, summary.json, cost.json,
+# ate.txt. Sequences are rendered to OUT/work and deleted
 # after each trial. Trials run in seed order over all cells, so a partial run has the same
 # number of trials in every cell.
 set -euo pipefail
@@ -38,7 +43,7 @@ while [[ $# -gt 0 ]]; do
     --trials) trials=$2; shift 2 ;;
     --jobs) jobs=$2; shift 2 ;;
     --only) only=$2; shift 2 ;;
-    -h|--help) sed -n 2,25p "$0"; exit 0 ;;
+    -h|--help) sed -n 2,30p "$0"; exit 0 ;;
     *) echo "mobile_eval.sh: unknown option $1" >&2; exit 2 ;;
   esac
 done
@@ -70,11 +75,15 @@ for seed in $(seq 1 "$trials"); do
   fi
 done
 shared=$(cd "$here/.." && pwd)/shared
-if has real && [[ ! -d $shared/data/sevenscenes_redkitchen ]]; then
+has real && only="$only real_table1 real_cross real_fig3 real_seq"
+if [[ " $only " == *" real_"* && ! -d $shared/data/sevenscenes_redkitchen ]]; then
   echo "mobile_eval.sh: $shared/data/sevenscenes_redkitchen missing: no real protocol" >&2
-  only=${only/real/}
+  only=$(printf '%s\n' $only | grep -v '^real' | tr '\n' ' ')
 fi
-if has real; then
+if has real_table1; then
+  for seed in $(seq 1 "$trials"); do echo "real_table1 s$seed $seed 1 1.5 180" >>"$tasks"; done
+fi
+if has real_cross; then
   for seed in $(seq 1 "$trials"); do
     for d in 1.0 2.5; do
       for s in 1 2 5 10 25 50 100; do
@@ -83,6 +92,11 @@ if has real; then
       done
     done
   done
+fi
+if has real_fig3; then
+  for s in 1 5 10 25 50; do echo "real_fig3 v$s 1 $s 1.0 150" >>"$tasks"; done
+fi
+if has real_seq; then
   echo "real_seq kitchen_walking_still 0 0 0 300 none" >>"$tasks"
   for sc in kitchen_walking kitchen_walking_b kitchen_box_push kitchen_box_push_b; do
     for filt in none combined; do echo "real_seq $sc 0 0 0 300 $filt" >>"$tasks"; done
@@ -123,15 +137,33 @@ run_task() {
       "$py" "$here/scripts/mobile_eval.py" trial "$seq" "$seq.out" |
         "$py" -c "import json,sys; r=json.load(sys.stdin); r.update(protocol='$protocol', seed=$seed, speed_cms=$speed, distance_m=$dist); print(json.dumps(r))"
       ;;
-    real_cross)
-      local scenario=kitchen_box_cross
+    real_table1)
+      # Table I on the real background: the real hand-held camera of frames 0-179 (1.2 m, 26 deg)
+      # instead of the 2 cm/s robot, the box 1.5 m ahead crossing at 1 cm/s.
+      "$bin/make_sequence" --scenario "$scen/kitchen_box_cross.yaml" --out "$seq" --set seed="$seed" \
+        --set frames="$frames" --set background.still_frame=-1 --set objects.0.speed_mps="$mps" \
+        --set objects.0.distance_m="$dist" >/dev/null
+      for src in rot_pos pos; do
+        for th in 100 50; do
+          "$bin/rgbd_slam" --settings "$seq/settings.yaml" --sequence "$seq" --out "$seq.out_${src}_$th" \
+            --deterministic --quiet --set MobileObjects.Sources=$src \
+            --set MobileObjects.DescriptorThreshold=$th >/dev/null
+          "$py" "$here/scripts/mobile_eval.py" objects "$seq" "$seq.out_${src}_$th" |
+            "$py" -c "import json,sys; r=json.load(sys.stdin); r.update(protocol='real_table1', seed=$seed, sources='$src', threshold=$th); print(json.dumps(r))"
+        done
+      done
+      ;;
+    real_cross|real_fig3)
+      local scenario=kitchen_box_cross size=()
       [[ $dist == 2.5 ]] && scenario=kitchen_box_cross_far
+      # Fig. 3 on the real background: a box covering ~30 % of the still camera's view at 1 m.
+      [[ $protocol == real_fig3 ]] && size=(--set "objects.0.size=[0.45,0.3,0.5]")
       "$bin/make_sequence" --scenario "$scen/$scenario.yaml" --out "$seq" --set seed="$seed" \
-        --set frames="$frames" --set objects.0.speed_mps="$mps" >/dev/null
+        --set frames="$frames" --set objects.0.speed_mps="$mps" "${size[@]}" >/dev/null
       "$bin/rgbd_slam" --settings "$seq/settings.yaml" --sequence "$seq" --out "$seq.out" \
         --deterministic --quiet >/dev/null
       "$py" "$here/scripts/mobile_eval.py" objects "$seq" "$seq.out" |
-        "$py" -c "import json,sys; r=json.load(sys.stdin); r.update(protocol='real_cross', seed=$seed, speed_cms=$speed, distance_m=$dist); print(json.dumps(r))"
+        "$py" -c "import json,sys; r=json.load(sys.stdin); r.update(protocol='$protocol', seed=$seed, speed_cms=$speed, distance_m=$dist, ate_m=json.load(open('$seq.out/ate.json'))['ate']['rmse']); print(json.dumps(r))"
       ;;
     real_seq)
       seq=$out/work/$protocol-$name-$filter
