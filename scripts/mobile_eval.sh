@@ -106,6 +106,21 @@ if has fig3; then
   for s in 1 5 10 25 50; do echo "fig3 v$s 1 $s 1.55 150" >>"$tasks"; done
 fi
 
+# Table I's four conditions on one sequence: sources rot_pos / pos x DescriptorThreshold 100 / 50,
+# each scored by `mobile_eval.py MODE` (trial or objects) into one JSON line.
+four_conditions() {
+  local seq=$1 protocol=$2 mode=$3 seed=$4 src th
+  for src in rot_pos pos; do
+    for th in 100 50; do
+      "$bin/rgbd_slam" --settings "$seq/settings.yaml" --sequence "$seq" --out "$seq.out_${src}_$th" \
+        --deterministic --quiet --set MobileObjects.Sources=$src \
+        --set MobileObjects.DescriptorThreshold=$th >/dev/null
+      "$py" "$here/scripts/mobile_eval.py" "$mode" "$seq" "$seq.out_${src}_$th" |
+        "$py" -c "import json,sys; r=json.load(sys.stdin); r.update(protocol='$protocol', seed=$seed, sources='$src', threshold=$th); print(json.dumps(r))"
+    done
+  done
+}
+
 run_task() {
   local protocol=$1 name=$2 seed=$3 speed=$4 dist=$5 frames=$6 filter=${7:-none}
   local seq=$out/work/$protocol-$name
@@ -116,15 +131,7 @@ run_task() {
     table1)
       "$bin/make_sequence" --scenario "$scen/mobile_sensitivity.yaml" --out "$seq" --set seed="$seed" \
         --set frames="$frames" >/dev/null
-      for src in rot_pos pos; do
-        for th in 100 50; do
-          "$bin/rgbd_slam" --settings "$seq/settings.yaml" --sequence "$seq" --out "$seq.out_${src}_$th" \
-            --deterministic --quiet --set MobileObjects.Sources=$src \
-            --set MobileObjects.DescriptorThreshold=$th >/dev/null
-          "$py" "$here/scripts/mobile_eval.py" trial "$seq" "$seq.out_${src}_$th" |
-            "$py" -c "import json,sys; r=json.load(sys.stdin); r.update(protocol='table1', seed=$seed, sources='$src', threshold=$th); print(json.dumps(r))"
-        done
-      done
+      four_conditions "$seq" table1 trial "$seed"
       ;;
     table2|fig3)
       local scenario=box_cross
@@ -143,15 +150,7 @@ run_task() {
       "$bin/make_sequence" --scenario "$scen/kitchen_box_cross.yaml" --out "$seq" --set seed="$seed" \
         --set frames="$frames" --set background.still_frame=-1 --set objects.0.speed_mps="$mps" \
         --set objects.0.distance_m="$dist" >/dev/null
-      for src in rot_pos pos; do
-        for th in 100 50; do
-          "$bin/rgbd_slam" --settings "$seq/settings.yaml" --sequence "$seq" --out "$seq.out_${src}_$th" \
-            --deterministic --quiet --set MobileObjects.Sources=$src \
-            --set MobileObjects.DescriptorThreshold=$th >/dev/null
-          "$py" "$here/scripts/mobile_eval.py" objects "$seq" "$seq.out_${src}_$th" |
-            "$py" -c "import json,sys; r=json.load(sys.stdin); r.update(protocol='real_table1', seed=$seed, sources='$src', threshold=$th); print(json.dumps(r))"
-        done
-      done
+      four_conditions "$seq" real_table1 objects "$seed"
       ;;
     real_cross|real_fig3)
       local scenario=kitchen_box_cross size=()
@@ -182,7 +181,7 @@ run_task() {
   done
   rm -rf "$seq" "$seq.out"*
 }
-export -f run_task
+export -f run_task four_conditions
 export out bin py here scen shared
 
 if [[ -s $tasks ]]; then
