@@ -14,6 +14,7 @@
 #include "motionslam/core/cli.h"
 #include "motionslam/core/error.h"
 #include "motionslam/core/settings.h"
+#include "motionslam/core/settings_check.h"
 #include "motionslam/core/text.h"
 #include "motionslam/eval/trajectory_eval.h"
 #include "motionslam/eval/trajectory_plot.h"
@@ -107,6 +108,8 @@ int main(int argc, char** argv) {
 
     Settings settings = Settings::load(args.require("settings"));
     for (const auto& kv : args.get_all("set")) settings.set_assignment(kv);
+    for (const std::string& w : settings_warnings(settings))
+      std::fprintf(stderr, "warning: %s\n", w.c_str());
     PerceptionOptions::default_data_dir(settings, args.require("sequence"));
     if (args.has("deterministic")) settings.set("System.Deterministic", "1");
     const size_t max_frames = static_cast<size_t>(args.get_int("max-frames", 0, 1LL << 40));
@@ -123,7 +126,8 @@ int main(int argc, char** argv) {
     std::error_code ec;
     fs::create_directories(out, ec);
     if (ec) throw Error(cat(out.string(), ": cannot create the output folder: ", ec.message()));
-    write_text_atomically((out / "settings_used.yaml").string(), settings.to_yaml());
+    write_text_atomically((out / "settings_used.yaml").string(),
+                          settings.to_yaml() + settings_warnings_as_comments(settings));
 
     if (args.has("localize-only") && !args.has("load-map"))
       throw UsageError("--localize-only needs --load-map FILE");

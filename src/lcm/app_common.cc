@@ -1,8 +1,11 @@
 // Copyright (c) 2026, the motionslam developers. BSD-3-Clause.
 #include "motionslam/lcm/app_common.h"
 
+#include <cstdio>
+
 #include "motionslam/core/cli.h"
 #include "motionslam/core/settings.h"
+#include "motionslam/core/settings_check.h"
 #include "motionslam/lcm/node.h"
 
 namespace motionslam::lcmio {
@@ -20,6 +23,8 @@ void add_common_options(ArgParser& args) {
 Settings load_settings(const ArgParser& args) {
   Settings s = args.has("settings") ? Settings::load(args.get("settings")) : Settings();
   for (const auto& kv : args.get_all("set")) s.set_assignment(kv);
+  for (const std::string& w : settings_warnings(s))
+    std::fprintf(stderr, "warning: %s\n", w.c_str());
   return s;
 }
 

@@ -1,5 +1,6 @@
 // Copyright (c) 2026, the motionslam developers. BSD-3-Clause.
 #include "motionslam/core/settings.h"
+#include "motionslam/core/settings_check.h"
 
 #include <gtest/gtest.h>
 
@@ -194,6 +195,27 @@ TEST(Settings, SchemaIsConsistent) {
       EXPECT_NO_THROW(s.set(spec.key, spec.default_value)) << spec.key;
     }
   }
+}
+
+
+TEST(Settings, MisspeltOrbSlam2KeysAreWarningsWithASuggestion) {
+  const std::string dir = scratch_dir("settings_misspelt");
+  write_file(dir + "/s.yaml",
+             "%YAML:1.0\nCamera.fx: 500.0\nORBextractor.nFeature: 700\nThDepht: 35.0\n"
+             "Viewer.KeyFrameSize: 0.05\nFile.version: \"1.0\"\n");
+  const Settings s = Settings::load(dir + "/s.yaml");
+  EXPECT_EQ(s.get_int("ORBextractor.nFeatures"), 1000);  // the misspelt key changed nothing
+  const std::vector<std::string> w = settings_warnings(s);
+  ASSERT_EQ(w.size(), 2u);  // Viewer.* and File.* (other ORB-SLAM sections) stay silent
+  EXPECT_NE(w[0].find("ORBextractor.nFeature "), std::string::npos) << w[0];
+  EXPECT_NE(w[0].find("did you mean ORBextractor.nFeatures?"), std::string::npos) << w[0];
+  EXPECT_NE(w[0].find(dir + "/s.yaml"), std::string::npos) << w[0];
+  EXPECT_NE(w[1].find("did you mean ThDepth?"), std::string::npos) << w[1];
+  EXPECT_NE(settings_warnings_as_comments(s).find("# warning: "), std::string::npos);
+  // An ORB-SLAM2 file as shipped has nothing to warn about.
+  write_file(dir + "/TUM1.yaml", kOrbSlam2File);
+  EXPECT_TRUE(settings_warnings(Settings::load(dir + "/TUM1.yaml")).empty());
+  EXPECT_TRUE(settings_warnings_as_comments(Settings::load(dir + "/TUM1.yaml")).empty());
 }
 
 }  // namespace
