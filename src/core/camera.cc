@@ -26,6 +26,7 @@ PinholeRgbd PinholeRgbd::from_settings(const Settings& s) {
   c.rgb = s.get_int("Camera.RGB") != 0;
   c.th_depth_m = s.get_real("ThDepth") * c.bf / c.fx;
   c.depth_factor = s.get_real("DepthMapFactor");
+  c.max_depth_m = s.get_real("Camera.MaxDepthM");
   try {
     c.validate();
   } catch (const Error& e) {
@@ -44,6 +45,7 @@ void PinholeRgbd::validate() const {
   positive(fps, "Camera.fps");
   positive(depth_factor, "DepthMapFactor");
   positive(th_depth_m, "ThDepth");
+  positive(max_depth_m, "Camera.MaxDepthM");
   if (width <= 0 || height <= 0) throw Error(cat("Camera.width/height must be > 0"));
   if (!(cx >= 0 && cx <= width))
     throw Error(cat("Camera.cx ", cx, " is outside [0, width=", width, "]"));

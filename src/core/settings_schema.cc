@@ -37,6 +37,8 @@ std::vector<KeySpec> base_schema() {
              "close/far depth threshold in baselines (close if z < ThDepth * bf / fx)"),
       number("DepthMapFactor", K::Real, "5000", 1e-6, 1e7,
              "raw depth units per metre (TUM 5000, 7-Scenes 1000)"),
+      number("Camera.MaxDepthM", K::Real, "20", 0.1, 1000,
+             "depth readings beyond this are no readings (m); a raw 65535 is never a reading"),
       number("ORBextractor.nFeatures", K::Int, "1000", 16, 100000, "ORB features per image"),
       number("ORBextractor.scaleFactor", K::Real, "1.2", 1.001, 4.0, "pyramid scale factor"),
       number("ORBextractor.nLevels", K::Int, "8", 1, 32, "pyramid levels"),

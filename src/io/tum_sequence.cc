@@ -142,6 +142,8 @@ cv::Mat read_depth_image(const std::string& path, double depth_factor) {
     throw Error::at(path, 0, "depth image must be 16-bit unsigned (uint16)");
   cv::Mat depth_m;
   raw.convertTo(depth_m, CV_32F, 1.0 / depth_factor);
+  // 65535 is a sensor's "no reading" (raw 7-Scenes, some Kinect drivers), never a depth.
+  depth_m.setTo(0.0f, raw == 65535);
   return depth_m;
 }
 

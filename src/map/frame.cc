@@ -75,7 +75,7 @@ Frame::Frame(const cv::Mat& color, double timestamp, const DepthSource& depth_m,
     const int x = std::clamp(cvRound(keypoints_[i].pt.x), 0, depth.cols - 1);
     const int y = std::clamp(cvRound(keypoints_[i].pt.y), 0, depth.rows - 1);
     const float d = depth.at<float>(y, x);
-    if (std::isfinite(d) && d > 0) {
+    if (std::isfinite(d) && d > 0 && d <= cam.max_depth_m) {
       depth_[i] = d;
       u_right_[i] = undistorted_[i].x - static_cast<float>(cam.bf) / d;
       near_depth_[i] =

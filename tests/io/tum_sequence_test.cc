@@ -183,5 +183,18 @@ TEST(TumSequence, JpegColourAndRealSevenScenes) {
   EXPECT_LT(hi, 8.0);
 }
 
+TEST(TumSequence, RawNoReadingCodeIsNoDepth) {
+  // Raw 7-Scenes frames write 65535 for "no reading": 65.5 m at DepthMapFactor 1000.
+  const std::string dir = scratch_dir("tum_depth_65535");
+  cv::Mat raw(4, 4, CV_16UC1, cv::Scalar(1500));
+  raw.at<uint16_t>(1, 2) = 65535;
+  raw.at<uint16_t>(2, 1) = 65534;
+  cv::imwrite(dir + "/d.png", raw);
+  const cv::Mat d = read_depth_image(dir + "/d.png", 1000.0);
+  EXPECT_FLOAT_EQ(d.at<float>(0, 0), 1.5f);
+  EXPECT_EQ(d.at<float>(1, 2), 0.0f);
+  EXPECT_FLOAT_EQ(d.at<float>(2, 1), 65.534f);  // a reading (Camera.MaxDepthM cuts it later)
+}
+
 }  // namespace
 }  // namespace motionslam

@@ -77,6 +77,41 @@ TEST(Frame, DepthRightCoordinateAndCloseFlags) {
   EXPECT_DOUBLE_EQ(f.inv_sigma2(0), 1.0 / std::pow(f.scales()[f.keypoints()[0].octave], 2));
 }
 
+TEST(Frame, DepthBeyondMaxDepthIsNoReading) {
+  const OrbExtractor orb;
+  PinholeRgbd cam = camera();
+  cam.max_depth_m = 4.0;  // the 5 m half is beyond it
+  const Frame f(textured(1), cam, orb, 7);
+  int right = 0;
+  for (size_t i = 0; i < f.size(); ++i)
+    if (std::lround(f.keypoints()[i].pt.x) >= 320) {
+      EXPECT_EQ(f.depth(i), 0.0f);
+      ++right;
+    }
+  EXPECT_GT(right, 100);
+}
+
+TEST(Frame, NearDepthSeesTheNearerSurfaceAcrossAnEdge) {
+  // Keypoints of the 5 m half within their patch radius of the 2 m half read 2 m as the
+  // nearest depth; keypoints far from the edge read their own.
+  const OrbExtractor orb;
+  const Frame f(textured(1), camera(), orb, 7);
+  int edge = 0, inside = 0;
+  for (size_t i = 0; i < f.size(); ++i) {
+    const float x = f.keypoints()[i].pt.x, r = 0.5f * f.keypoints()[i].size;
+    if (f.depth(i) != 5.0f) continue;
+    if (x - r < 318.0f) {
+      EXPECT_EQ(f.near_depth(i), 2.0f) << x << " r " << r;
+      ++edge;
+    } else if (x - r > 322.0f) {
+      EXPECT_EQ(f.near_depth(i), 5.0f) << x << " r " << r;
+      ++inside;
+    }
+  }
+  EXPECT_GT(edge, 0);
+  EXPECT_GT(inside, 100);
+}
+
 TEST(Frame, ColourIsBgrWhateverCameraRgbSays) {
   // An RgbdImage is BGR; Camera.RGB (1 in every TUM settings file) must not make the frame read
   // it as RGB, which would give another grey image and other keypoints.

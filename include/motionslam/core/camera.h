@@ -17,8 +17,12 @@ struct PinholeRgbd {
   double k1 = 0, k2 = 0, p1 = 0, p2 = 0, k3 = 0;  ///< distortion (OpenCV order)
   int width = 640, height = 480;                  ///< pixels
   double fps = 30;                                ///< frames per second
-  double bf = 0;            ///< baseline (m) times fx: virtual right coordinate u_r = u - bf / z
-  double th_depth_m = 0;    ///< close/far threshold in metres (ThDepth * bf / fx)
+  double bf = 0;          ///< baseline (m) times fx: virtual right coordinate u_r = u - bf / z
+  double th_depth_m = 0;  ///< close/far threshold in metres (ThDepth * bf / fx)
+  /// Depth readings beyond this (m) are no readings (Camera.MaxDepthM): a Kinect-class sensor's
+  /// noise there exceeds decimetres, and a raw "no reading" code scaled by DepthMapFactor
+  /// (65535 / 1000 = 65.5 m) is no point.
+  double max_depth_m = 20;
   double depth_factor = 1;  ///< raw depth units per metre (DepthMapFactor)
   /// Camera.RGB: channel order of colour handed over through the API (converted to BGR where it
   /// enters); an RgbdImage is always BGR, whatever this says.

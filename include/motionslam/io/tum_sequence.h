@@ -90,7 +90,8 @@ std::vector<std::pair<size_t, size_t>> associate_unique(const std::vector<double
                                                         const std::vector<double>& b,
                                                         double max_diff);
 
-/// Reads a depth image file: uint16 single channel, converted to metres with `depth_factor`.
+/// Reads a depth image file: uint16 single channel, converted to metres with `depth_factor`;
+/// the raw value 65535 (a sensor's "no reading") becomes 0.
 /// Throws Error naming the file for a missing/corrupt file or a wrong type (e.g. 8-bit).
 cv::Mat read_depth_image(const std::string& path, double depth_factor);
 /// Reads a colour image file (any format OpenCV reads) as BGR 8UC3. Throws Error naming the file.
