@@ -1,6 +1,8 @@
 // Copyright (c) 2026, the motionslam developers. BSD-3-Clause.
 #include "motionslam/core/random.h"
 
+#include <opencv2/core.hpp>
+
 #include <cmath>
 
 namespace motionslam {
@@ -65,6 +67,11 @@ double Rng::normal() {
   spare_ = r * std::sin(a);
   has_spare_ = true;
   return r * std::cos(a);
+}
+
+void seed_opencv_rng(uint64_t seed, uint64_t stream) {
+  Rng r = Rng::for_stream(seed, stream);
+  cv::setRNGSeed(static_cast<int>(r.next_u64() & 0x7fffffffu));
 }
 
 }  // namespace motionslam

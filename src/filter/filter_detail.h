@@ -44,6 +44,7 @@ class EpipolarTest {
   FilterOptions o_;
   std::vector<cv::Mat> prev_pyramid_;
   cv::Mat prev_gray_ref_;
+  uint64_t calls_ = 0;  // RANSAC sub-stream of System.Seed
 };
 
 /// Object vote: regions are the dynamic detection boxes (reduced to the segmentation when there

@@ -11,6 +11,7 @@
 #include <opencv2/video/tracking.hpp>
 
 #include "filter_detail.h"
+#include "motionslam/core/random.h"
 
 namespace motionslam::filter_detail {
 namespace {
@@ -219,6 +220,7 @@ GeometricResult EpipolarTest::run(const FilterInput& in) {
   if (idx.size() < 8) return g;
   a = undistort(a, *in.camera);
   cv::Mat inl;
+  seed_opencv_rng(o_.seed, calls_++);
   cv::Mat F = cv::findFundamentalMat(a, b, cv::FM_RANSAC, o_.epi_ransac_px, 0.99, inl);
   if (F.rows != 3 || F.cols != 3) return g;
   for (size_t k = 0; k < idx.size(); ++k) {

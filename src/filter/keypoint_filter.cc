@@ -60,7 +60,7 @@ FilterOptions FilterOptions::from_settings(const Settings& s) {
   o.cluster_min_points = s.get_int("Filters.Combined.ClusterMinPoints");
   o.combined_depth_margin_m = s.get_real("Filters.Combined.DepthMarginM");
   o.combined_occlusion_px = s.get_real("Filters.Combined.OcclusionPx");
-  o.seed = static_cast<uint64_t>(s.get_real("System.Seed"));
+  o.seed = static_cast<uint32_t>(s.get_real("System.Seed"));  // [0, 2^32 - 1]
   o.validate();
   return o;
 }

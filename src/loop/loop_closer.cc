@@ -61,7 +61,7 @@ LoopOptions LoopOptions::from_settings(const Settings& s) {
         "hash tables from std::random_device); use bow");
   o.global_ba = s.get_bool("Loop.GlobalBA");
   o.global_ba_iterations = s.get_int("Loop.GlobalBAIterations");
-  o.seed = static_cast<uint64_t>(s.get_int("System.Seed"));
+  o.seed = static_cast<uint32_t>(s.get_real("System.Seed"));  // [0, 2^32 - 1]
   o.validate();
   return o;
 }

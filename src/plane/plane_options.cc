@@ -77,7 +77,7 @@ PlaneOptions PlaneOptions::from_settings(const Settings& s) {
   o.angle_tolerance_deg = s.get_real("Planes.AngleToleranceDeg");
   o.ground_min_fraction = s.get_real("Planes.GroundMinFraction");
   o.model = s.get_string("Planes.Model") == "axis" ? PlaneModel::Axis : PlaneModel::Any;
-  o.seed = static_cast<uint64_t>(s.get_int("System.Seed"));
+  o.seed = static_cast<uint32_t>(s.get_real("System.Seed"));  // [0, 2^32 - 1]
   o.validate();
   return o;
 }

@@ -11,6 +11,7 @@
 
 #include "image_depth_clusters.h"
 #include "motionslam/core/error.h"
+#include "motionslam/core/random.h"
 #include "motionslam/core/settings.h"
 #include "motionslam/core/timing.h"
 #include "motionslam/feature/matcher.h"
@@ -44,7 +45,7 @@ TrackerOptions TrackerOptions::from_settings(const Settings& s) {
   o.ref_ratio_idle = s.get_real("Tracking.RefRatioIdle");
   o.close_points_per_keyframe = s.get_int("Tracking.ClosePointsPerKeyFrame");
   o.vo_points = s.get_int("Tracking.VisualOdometryPoints");
-  o.seed = static_cast<uint64_t>(s.get_int("System.Seed"));
+  o.seed = static_cast<uint32_t>(s.get_real("System.Seed"));  // [0, 2^32 - 1]
   o.moving.enabled = s.get_bool("Tracking.MovingCluster.Enabled");
   o.moving.min_fraction = s.get_real("Tracking.MovingCluster.MinFraction");
   o.moving.foreground_ratio = s.get_real("Tracking.MovingCluster.ForegroundRatio");
@@ -616,6 +617,7 @@ bool Tracker::Impl::relocalize(Frame& f) {
     std::vector<int> inl;
     bool ok = false;
     try {
+      seed_opencv_rng(opt.seed, f.id() * 1024 + c.kf->id() % 1024);
       ok = cv::solvePnPRansac(obj, img, K, cv::noArray(), rvec, tvec, false, 300, 4.0f, 0.99, inl,
                               cv::SOLVEPNP_EPNP);
     } catch (const cv::Exception&) {

@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <opencv2/core.hpp>
+
 #include <cmath>
 #include <set>
 
@@ -69,6 +71,22 @@ TEST(Rng, UniformIntCoversRangeOnly) {
     seen.insert(v);
   }
   EXPECT_EQ(seen.size(), 7u);
+}
+
+TEST(Rng, OpenCvRansacSeedFollowsSeedAndStream) {
+  // cv::findFundamentalMat and cv::solvePnPRansac draw from the thread's cv::theRNG().
+  auto draws = [](uint64_t seed, uint64_t stream) {
+    seed_opencv_rng(seed, stream);
+    std::vector<unsigned> v;
+    for (int i = 0; i < 8; ++i) v.push_back(static_cast<unsigned>(cv::theRNG()));
+    return v;
+  };
+  const auto a = draws(7, 3);
+  (void)draws(99, 1);  // whatever ran in between
+  EXPECT_EQ(draws(7, 3), a);
+  EXPECT_NE(draws(8, 3), a);
+  EXPECT_NE(draws(7, 4), a);
+  EXPECT_NE(draws(4294967295u, 3), a);
 }
 
 }  // namespace

@@ -35,4 +35,9 @@ class Rng {
   double spare_ = 0.0;
 };
 
+/// Seeds OpenCV's random generator of the calling thread (cv::setRNGSeed, used by its RANSACs:
+/// cv::findFundamentalMat, cv::solvePnPRansac) from (seed, stream), e.g. System.Seed and the
+/// frame id, so that their samples follow System.Seed and do not depend on what ran before.
+void seed_opencv_rng(uint64_t seed, uint64_t stream);
+
 }  // namespace motionslam
