@@ -197,7 +197,6 @@ TEST(Settings, SchemaIsConsistent) {
   }
 }
 
-
 TEST(Settings, MisspeltOrbSlam2KeysAreWarningsWithASuggestion) {
   const std::string dir = scratch_dir("settings_misspelt");
   write_file(dir + "/s.yaml",
