@@ -135,23 +135,10 @@ def tables(results_path, out):
     # Table I
     t1 = [r for r in rows if r["protocol"] == "table1"]
     if t1:
-        md1 = ["| Outliers, threshold | trials | Recall | Precision (any) | Precision (top) | report (R / any / top) |",
-               "|---|---|---|---|---|---|"]
         report = {("rot_pos", 100): "1.00 / 0.50 / 0.80", ("rot_pos", 50): "0.90 / 0.90 / 0.90",
                   ("pos", 100): "0.60 / 0.50 / 0.60", ("pos", 50): "0.30 / 0.30 / 0.30"}
-        for src in ("rot_pos", "pos"):
-            for th in (100, 50):
-                c = [r for r in t1 if r["sources"] == src and r["threshold"] == th]
-                if not c:
-                    continue
-                n = len(c)
-                rec = sum(r["detected"] for r in c) / n
-                pa = sum(r["no_false_positive"] for r in c) / n
-                pt = sum(r["top"] for r in c) / n
-                name = ("Rot. + Pos." if src == "rot_pos" else "Pos.") + (", High" if th == 100 else ", Low")
-                md1.append(f"| {name} ({th}) | {n} | {rec:.2f} | {pa:.2f} | {pt:.2f} | {report[(src, th)]} |")
-                summary[f"table1/{src}/{th}"] = {"trials": n, "recall": rec, "precision_any": pa,
-                                                 "precision_top": pt}
+        md1 = _table1(t1, lambda r: (r["detected"], r["no_false_positive"], r["top"]),
+                      "report (R / any / top)", lambda src, th: report[(src, th)], "table1", summary)
         open(os.path.join(out, "table1.md"), "w").write("\n".join(md1) + "\n")
         md += ["Table I (camera 2 cm/s, object 1 cm/s perpendicular):", ""] + md1 + [""]
     # Table II
@@ -233,6 +220,25 @@ def tables(results_path, out):
     print("\n".join(md))
 
 
+def _table1(rows, scores, right_title, right, key, summary):
+    """Table I's rows (sources x threshold): recall, precision (any), precision (top) from
+    scores(row) -> (detected, no other object, top is the true object); `right(src, th)` fills the
+    last column; figures go to summary[f"{key}/{src}/{th}"]."""
+    t = ["| Outliers, threshold | trials | Recall | Precision (any) | Precision (top) | " + right_title + " |",
+         "|---|---|---|---|---|---|"]
+    for src in ("rot_pos", "pos"):
+        for th in (100, 50):
+            c = [scores(r) for r in rows if r["sources"] == src and r["threshold"] == th]
+            if not c:
+                continue
+            n = len(c)
+            rec, pa, pt = (sum(x[i] for x in c) / n for i in range(3))
+            name = ("Rot. + Pos." if src == "rot_pos" else "Pos.") + (", High" if th == 100 else ", Low")
+            t.append(f"| {name} ({th}) | {n} | {rec:.2f} | {pa:.2f} | {pt:.2f} | {right(src, th)} |")
+            summary[f"{key}/{src}/{th}"] = {"trials": n, "recall": rec, "precision_any": pa, "precision_top": pt}
+    return t
+
+
 def _objects_cells(rows):
     """Per-sequence figures of objects_trial rows: detected movers, false objects, the most id
     switches of a mover, per-crossing switches, delay and velocity error (medians)."""
@@ -272,22 +278,14 @@ def real_tables(rows, summary, out):
                f"{len(rc) // max(1, len(speeds) * len(dists))}):", ""] + t + [""]
     r1 = [r for r in rows if r["protocol"] == "real_table1"]
     if r1:
-        t = ["| Outliers, threshold | trials | Recall | Precision (any) | Precision (top) | synthetic (R / any / top) |",
-             "|---|---|---|---|---|---|"]
-        for src in ("rot_pos", "pos"):
-            for th in (100, 50):
-                c = [r for r in r1 if r["sources"] == src and r["threshold"] == th]
-                if not c:
-                    continue
-                n = len(c)
-                rec = sum(all(o["detected"] for o in r["true_objects"].values()) for r in c) / n
-                pa = sum(r["false_objects"] == 0 and all(o["detected"] for o in r["true_objects"].values()) for r in c) / n
-                pt = sum(bool(r.get("top_is_true")) for r in c) / n
-                syn = summary.get(f"table1/{src}/{th}")
-                name = ("Rot. + Pos." if src == "rot_pos" else "Pos.") + (", High" if th == 100 else ", Low")
-                t.append(f"| {name} ({th}) | {n} | {rec:.2f} | {pa:.2f} | {pt:.2f} |"
-                         f" {'–' if not syn else '%.2f / %.2f / %.2f' % (syn['recall'], syn['precision_any'], syn['precision_top'])} |")
-                summary[f"real_table1/{src}/{th}"] = {"trials": n, "recall": rec, "precision_any": pa, "precision_top": pt}
+        def scores(r):
+            found = all(o["detected"] for o in r["true_objects"].values())
+            return found, found and r["false_objects"] == 0, bool(r.get("top_is_true"))
+
+        def synthetic(src, th):
+            c = summary.get(f"table1/{src}/{th}")
+            return "–" if not c else f"{c['recall']:.2f} / {c['precision_any']:.2f} / {c['precision_top']:.2f}"
+        t = _table1(r1, scores, "synthetic (R / any / top)", synthetic, "real_table1", summary)
         open(os.path.join(out, "real_table1.md"), "w").write("\n".join(t) + "\n")
         md += ["Table I on the real background (real hand-held camera, box 1.5 m ahead at 1 cm/s):", ""] + t + [""]
     rf = [r for r in rows if r["protocol"] == "real_fig3"]
