@@ -220,6 +220,12 @@ def tables(results_path, out):
     print("\n".join(md))
 
 
+def _emit(out, name, title, table):
+    """Writes a table (markdown lines) to OUT/name and returns it with its title for tables.md."""
+    open(os.path.join(out, name), "w").write("\n".join(table) + "\n")
+    return [title, ""] + table + [""]
+
+
 def _table1(rows, scores, right_title, right, key, summary):
     """Table I's rows (sources x threshold): recall, precision (any), precision (top) from
     scores(row) -> (detected, no other object, top is the true object); `right(src, th)` fills the
@@ -273,9 +279,8 @@ def real_tables(rows, summary, out):
                 line += (f" {c['detected']}/{c['movers']} | {c['false_objects']} | {c['max_id_switches']} |"
                          f" {fmt(c['median_delay_s'])} | {fmt(c['median_velocity_error'], pct=True)} |")
             t.append(line)
-        open(os.path.join(out, "real_cross.md"), "w").write("\n".join(t) + "\n")
-        md += ["Real 7-Scenes background, still camera, box crossing (trials per cell: "
-               f"{len(rc) // max(1, len(speeds) * len(dists))}):", ""] + t + [""]
+        md += _emit(out, "real_cross.md", "Real 7-Scenes background, still camera, box crossing (trials per cell: "
+               f"{len(rc) // max(1, len(speeds) * len(dists))}):", t)
     r1 = [r for r in rows if r["protocol"] == "real_table1"]
     if r1:
         def scores(r):
@@ -286,8 +291,7 @@ def real_tables(rows, summary, out):
             c = summary.get(f"table1/{src}/{th}")
             return "–" if not c else f"{c['recall']:.2f} / {c['precision_any']:.2f} / {c['precision_top']:.2f}"
         t = _table1(r1, scores, "synthetic (R / any / top)", synthetic, "real_table1", summary)
-        open(os.path.join(out, "real_table1.md"), "w").write("\n".join(t) + "\n")
-        md += ["Table I on the real background (real hand-held camera, box 1.5 m ahead at 1 cm/s):", ""] + t + [""]
+        md += _emit(out, "real_table1.md", "Table I on the real background (real hand-held camera, box 1.5 m ahead at 1 cm/s):", t)
     rf = [r for r in rows if r["protocol"] == "real_fig3"]
     if rf:
         t = ["| box speed | camera drift from start (max, m) | ATE (m) | box detected | false objects | id switches |",
@@ -297,8 +301,7 @@ def real_tables(rows, summary, out):
             summary[f"real_fig3/{r['speed_cms']:g}cms"] = dict(c, max_drift_m=r.get("max_drift_m"), ate_m=r.get("ate_m"))
             t.append(f"| {r['speed_cms']:g} cm/s | {fmt(r.get('max_drift_m'), digits=4)} | {fmt(r.get('ate_m'), digits=4)} |"
                      f" {'yes' if c['detected'] else 'no'} | {c['false_objects']} | {c['max_id_switches']} |")
-        open(os.path.join(out, "real_fig3.md"), "w").write("\n".join(t) + "\n")
-        md += ["Real 7-Scenes background, the Fig. 3 case (box ~30 % of a still camera's view at 1 m):", ""] + t + [""]
+        md += _emit(out, "real_fig3.md", "Real 7-Scenes background, the Fig. 3 case (box ~30 % of a still camera's view at 1 m):", t)
     rs = [r for r in rows if r["protocol"] == "real_seq"]
     if rs:
         t = ["| sequence | filter | camera ATE (m) | movers detected | false objects | id switches per mover (max) | per crossing (max) | to detection (s) | vel. err. |",
@@ -309,8 +312,7 @@ def real_tables(rows, summary, out):
             t.append(f"| {r['scenario']} | {r['filter']} | {fmt(r.get('ate_m'), digits=4)} | {c['detected']}/{c['movers']} |"
                      f" {c['false_objects']} | {c['max_id_switches']} | {c['max_switches_per_crossing']:.1f} |"
                      f" {fmt(c['median_delay_s'])} | {fmt(c['median_velocity_error'], pct=True)} |")
-        open(os.path.join(out, "real_seq.md"), "w").write("\n".join(t) + "\n")
-        md += ["Real 7-Scenes background, people and a pushed box (300 frames each):", ""] + t + [""]
+        md += _emit(out, "real_seq.md", "Real 7-Scenes background, people and a pushed box (300 frames each):", t)
     return md
 
 

@@ -342,7 +342,6 @@ struct Field {
   Eigen::Matrix<double, 6, 1> x = Eigen::Matrix<double, 6, 1>::Zero();  // omega, tau
   Eigen::Matrix<double, 6, 6> cov = Eigen::Matrix<double, 6, 6>::Zero();
   double excess_var = 0;  // per-axis velocity variance of static points beyond their model
-  Vec3 centroid = Vec3::Zero();
   static Eigen::Matrix<double, 3, 6> jacobian(const Vec3& p) {
     Eigen::Matrix<double, 3, 6> J;
     J.block<3, 3>(0, 0) << 0, p.z(), -p.y(), -p.z(), 0, p.x(), p.y(), -p.x(), 0;  // -[p]x
@@ -715,12 +714,10 @@ struct MobileObjectTracker::Impl {
     }
     double ss = 0, model = 0;
     int n = 0;
-    Vec3 centroid = Vec3::Zero();
     for (size_t i = 0; i < rows.size(); ++i) {
       if (!use[i]) continue;
       ss += (rows[i].v - Field::jacobian(rows[i].p) * x).squaredNorm();
       model += rows[i].model_var;
-      centroid += rows[i].p;
       ++n;
     }
     if (n < 12) return field;
@@ -731,7 +728,6 @@ struct MobileObjectTracker::Impl {
     field.x = x;
     field.cov = var * lu.inverse();
     field.excess_var = std::max(0.0, var - model / n);
-    field.centroid = centroid / n;
     return field;
   }
 
