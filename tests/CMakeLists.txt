@@ -73,7 +73,9 @@ endif()
 file(GLOB test_dirs LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*)
 foreach(dir ${test_dirs})
   get_filename_component(dir_name ${dir} NAME)
-  if(IS_DIRECTORY ${dir} AND EXISTS ${dir}/CMakeLists.txt AND NOT dir_name IN_LIST MOTIONSLAM_SKIP_DIRS)
+  # fuzz/: the libFuzzer build of its own (MOTIONSLAM_FUZZ, top-level CMakeLists.txt).
+  if(IS_DIRECTORY ${dir} AND EXISTS ${dir}/CMakeLists.txt AND NOT dir_name IN_LIST MOTIONSLAM_SKIP_DIRS
+     AND NOT dir_name STREQUAL "fuzz")
     add_subdirectory(${dir})
   endif()
 endforeach()

@@ -5,12 +5,21 @@
 #include <cmath>
 
 namespace motionslam {
+namespace {
+constexpr int kMaxCells = 1024;  // a side: 8192 px at 8 px a cell
+}  // namespace
 
 KeypointGrid::KeypointGrid(const std::vector<cv::Point2f>& points, const std::vector<int>& levels,
                            float x0, float y0, float x1, float y1, float cell_px)
     : points_(points), levels_(levels), x0_(x0), y0_(y0) {
-  cols_ = std::max(1, static_cast<int>(std::ceil((x1 - x0) / cell_px)));
-  rows_ = std::max(1, static_cast<int>(std::ceil((y1 - y0) / cell_px)));
+  // In double and capped: bounds come from a camera (or a checked map file), but a grid is
+  // never more than kMaxCells cells a side whatever they are.
+  const auto cells = [cell_px](float a, float b) {
+    const double n = std::ceil((double(b) - double(a)) / double(cell_px));
+    return n >= 1 ? static_cast<int>(std::min(n, double(kMaxCells))) : 1;
+  };
+  cols_ = cells(x0, x1);
+  rows_ = cells(y0, y1);
   inv_cell_w_ = cols_ / std::max(1e-6f, x1 - x0);
   inv_cell_h_ = rows_ / std::max(1e-6f, y1 - y0);
   cells_.assign(static_cast<size_t>(cols_ * rows_), {});

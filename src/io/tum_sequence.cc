@@ -10,6 +10,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "motionslam/core/error.h"
+#include "motionslam/core/image_file.h"
 #include "motionslam/core/text.h"
 #include "text_lines.h"
 
@@ -100,14 +101,7 @@ std::vector<std::pair<size_t, size_t>> associate_unique(const std::vector<double
 }
 
 cv::Mat read_color_image(const std::string& path) {
-  if (!fs::is_regular_file(path)) throw Error::at(path, 0, "colour image does not exist");
-  cv::Mat img;
-  try {
-    img = cv::imread(path, cv::IMREAD_UNCHANGED);
-  } catch (const cv::Exception& e) {
-    throw Error::at(path, 0, cat("cannot decode colour image: ", e.err));
-  }
-  if (img.empty()) throw Error::at(path, 0, "cannot read colour image (corrupt or unknown format)");
+  cv::Mat img = read_image_file(path, cv::IMREAD_UNCHANGED, "colour image");
   if (img.depth() == CV_16U) img.convertTo(img, CV_8U, 1.0 / 257.0);
   if (img.depth() != CV_8U)
     throw Error::at(path, 0, "colour image must have 8 (or 16) bits per channel");
@@ -122,14 +116,7 @@ cv::Mat read_color_image(const std::string& path) {
 }
 
 cv::Mat read_depth_image(const std::string& path, double depth_factor) {
-  if (!fs::is_regular_file(path)) throw Error::at(path, 0, "depth image does not exist");
-  cv::Mat raw;
-  try {
-    raw = cv::imread(path, cv::IMREAD_ANYDEPTH | cv::IMREAD_ANYCOLOR);
-  } catch (const cv::Exception& e) {
-    throw Error::at(path, 0, cat("cannot decode depth image: ", e.err));
-  }
-  if (raw.empty()) throw Error::at(path, 0, "cannot read depth image (corrupt or unknown format)");
+  cv::Mat raw = read_image_file(path, cv::IMREAD_ANYDEPTH | cv::IMREAD_ANYCOLOR, "depth image");
   if (raw.channels() != 1)
     throw Error::at(
         path, 0,

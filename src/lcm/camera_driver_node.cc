@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "motionslam/core/error.h"
+#include "motionslam/core/image_file.h"
 #include "motionslam/core/settings.h"
 #include "motionslam/io/tum_sequence.h"
 #include "motionslam/lcm/channels.h"
@@ -68,17 +69,9 @@ class TumSource : public FrameSource {
       throw Error(cat(e.rgb_path, ": image of ", out.color.cols, "x", out.color.rows,
                       " differs from Camera.width/height ", cam_.width, "x", cam_.height));
     out.depth_png.clear();
-    std::ifstream in(e.depth_path, std::ios::binary);
-    std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(in)),
-                               std::istreambuf_iterator<char>());
-    if (!in.good() && !in.eof()) throw Error(cat(e.depth_path, ": cannot read the depth image"));
-    cv::Mat d;
-    try {
-      if (!bytes.empty()) d = cv::imdecode(bytes, cv::IMREAD_UNCHANGED);
-    } catch (const cv::Exception&) {
-      d.release();
-    }
-    if (d.empty()) throw Error(cat(e.depth_path, ": cannot read the depth image"));
+    std::vector<uint8_t> bytes;
+    const cv::Mat d = read_image_file(e.depth_path, cv::IMREAD_UNCHANGED, "depth image",
+                                      int64_t(cam_.width) * cam_.height, &bytes);
     if (d.type() != CV_16UC1) throw Error(cat(e.depth_path, ": depth is not 16-bit, 1 channel"));
     if (d.size() != out.color.size())
       throw Error(cat(e.depth_path, ": depth and colour (", e.rgb_path, ") differ in size"));

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "motionslam/core/error.h"
+#include "motionslam/core/image_file.h"
 
 namespace motionslam::lcmio {
 
@@ -90,16 +91,6 @@ bool fail(std::string* why, const std::string& msg) {
 }
 }  // namespace
 
-namespace {
-cv::Mat decode_or_empty(const std::vector<uint8_t>& bytes, int flags) {
-  try {
-    return cv::imdecode(bytes, flags);
-  } catch (const cv::Exception&) {
-    return cv::Mat();
-  }
-}
-}  // namespace
-
 bool check_images(const rgbd_frame_t& f, std::string* why) {
   if (f.width < 1 || f.height < 1 || f.width > 16384 || f.height > 16384)
     return fail(why, cat("image size ", f.width, "x", f.height, " out of range"));
@@ -117,18 +108,51 @@ bool check_images(const rgbd_frame_t& f, std::string* why) {
     return fail(why, cat("raw colour has ", f.color.size(), " bytes, ", pixels * 3, " expected"));
   if (!png && f.depth.size() != pixels * 2)
     return fail(why, cat("raw depth has ", f.depth.size(), " bytes, ", pixels * 2, " expected"));
-  if (jpeg && f.color.empty()) return fail(why, "empty JPEG colour");
-  if (png && f.depth.empty()) return fail(why, "empty PNG depth");
+  if (int64_t(pixels) > kMaxImagePixels)
+    return fail(why, cat("image size ", f.width, "x", f.height, " is more than the ",
+                         kMaxImagePixels, " pixels read at most"));
+  // The compressed images' own headers, before anything is decoded: they must declare the
+  // frame's size (a few bytes can declare a 2^30-pixel image), and the depth PNG 16-bit grey.
+  ImageHeader h;
+  std::string bad;
+  if (jpeg) {
+    if (!read_image_header(f.color.data(), f.color.size(), h, &bad))
+      return fail(why, cat("colour: ", bad));
+    if (h.format != ImageHeader::Format::Jpeg) return fail(why, "colour is not a JPEG");
+    if (h.width != f.width || h.height != f.height)
+      return fail(why, cat("colour JPEG declares ", h.width, "x", h.height, ", the frame ", f.width,
+                           "x", f.height));
+    if (h.channels != 1 && h.channels != 3)
+      return fail(why, cat("colour JPEG has ", h.channels, " components"));
+  }
+  if (png) {
+    if (!read_image_header(f.depth.data(), f.depth.size(), h, &bad))
+      return fail(why, cat("depth: ", bad));
+    if (h.format != ImageHeader::Format::Png) return fail(why, "depth is not a PNG");
+    if (h.width != f.width || h.height != f.height)
+      return fail(why, cat("depth PNG declares ", h.width, "x", h.height, ", the frame ", f.width,
+                           "x", f.height));
+    if (h.bit_depth != 16 || h.channels != 1)
+      return fail(why, cat("depth PNG is ", h.bit_depth, "-bit with ", h.channels,
+                           " channels; 16-bit grey expected"));
+  }
   return true;
 }
 
 bool decode_color(const rgbd_frame_t& f, cv::Mat& out, std::string* why, bool grey) {
   cv::Mat color;
+  std::string bad;
   if (f.color_encoding == rgbd_frame_t::COLOR_JPEG)
-    color = decode_or_empty(f.color, grey ? cv::IMREAD_GRAYSCALE : cv::IMREAD_COLOR);
-  else
+    color = decode_image(f.color, grey ? cv::IMREAD_GRAYSCALE : cv::IMREAD_COLOR, &bad,
+                         kMaxImagePixels, f.width, f.height);
+  else if (f.color.size() == size_t(f.width) * size_t(f.height) * 3)
     color = cv::Mat(f.height, f.width, CV_8UC3, const_cast<uint8_t*>(f.color.data())).clone();
-  if (color.empty()) return fail(why, "undecodable JPEG colour");
+  else
+    bad = "raw colour of another size than the frame";
+  if (color.empty())
+    return fail(why, f.color_encoding == rgbd_frame_t::COLOR_JPEG
+                         ? cat("undecodable JPEG colour: ", bad)
+                         : bad);
   if (color.cols != f.width || color.rows != f.height)
     return fail(why, cat("decoded images differ from the declared size ", f.width, "x", f.height));
   out = color;
@@ -138,10 +162,13 @@ bool decode_color(const rgbd_frame_t& f, cv::Mat& out, std::string* why, bool gr
 bool decode_depth(const rgbd_frame_t& f, cv::Mat& out, std::string* why) {
   cv::Mat depth;
   if (f.depth_encoding == rgbd_frame_t::DEPTH_PNG16) {
-    depth = decode_or_empty(f.depth, cv::IMREAD_UNCHANGED);
-    if (depth.empty()) return fail(why, "undecodable PNG depth");
+    std::string bad;
+    depth = decode_image(f.depth, cv::IMREAD_UNCHANGED, &bad, kMaxImagePixels, f.width, f.height);
+    if (depth.empty()) return fail(why, cat("undecodable PNG depth: ", bad));
     if (depth.type() != CV_16UC1) return fail(why, "PNG depth is not 16-bit, 1 channel");
   } else {
+    if (f.depth.size() != size_t(f.width) * size_t(f.height) * 2)
+      return fail(why, "raw depth of another size than the frame");
     depth.create(f.height, f.width, CV_16UC1);
     size_t k = 0;
     for (int r = 0; r < depth.rows; ++r) {

@@ -254,17 +254,12 @@ SlamNode::~SlamNode() {
 }
 
 bool SlamNode::on_frame(const motionslam_lcm::rgbd_frame_t& m, int64_t t) {
-  // Header checks only; the decoder thread decodes.
-  using F = motionslam_lcm::rgbd_frame_t;
-  if (m.width < 1 || m.height < 1 || m.width > 16384 || m.height > 16384) return false;
+  // Header checks only (sizes, encodings, the JPEG's and PNG's own headers); the decoder
+  // thread decodes.
   if (!(std::isfinite(m.fx) && m.fx > 0 && std::isfinite(m.fy) && m.fy > 0 && std::isfinite(m.cx) &&
         std::isfinite(m.cy) && std::isfinite(m.depth_factor) && m.depth_factor > 0))
     return false;
-  if (m.color_encoding != F::COLOR_RAW_BGR8 && m.color_encoding != F::COLOR_JPEG) return false;
-  if (m.depth_encoding != F::DEPTH_RAW_U16 && m.depth_encoding != F::DEPTH_PNG16) return false;
-  const size_t px = size_t(m.width) * size_t(m.height);
-  if (m.color_encoding == F::COLOR_RAW_BGR8 && m.color.size() != px * 3) return false;
-  if (m.depth_encoding == F::DEPTH_RAW_U16 && m.depth.size() != px * 2) return false;
+  if (!check_images(m, nullptr)) return false;
   ++received_;
   raw_.put(RawFrame{m, t});
   return true;

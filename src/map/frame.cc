@@ -10,10 +10,8 @@
 #include "motionslam/core/error.h"
 
 namespace motionslam {
-namespace {
 
-// Undistorted bounds of the image: the extreme undistorted positions of its four corners.
-void image_bounds(const PinholeRgbd& cam, float& x0, float& x1, float& y0, float& y1) {
+void undistorted_image_bounds(const PinholeRgbd& cam, float& x0, float& x1, float& y0, float& y1) {
   if (!cam.has_distortion()) {
     x0 = 0, y0 = 0, x1 = static_cast<float>(cam.width), y1 = static_cast<float>(cam.height);
     return;
@@ -27,8 +25,6 @@ void image_bounds(const PinholeRgbd& cam, float& x0, float& x1, float& y0, float
   x0 = std::min(u[0].x, u[2].x), x1 = std::max(u[1].x, u[3].x);
   y0 = std::min(u[0].y, u[1].y), y1 = std::max(u[2].y, u[3].y);
 }
-
-}  // namespace
 
 Frame::Frame(const RgbdImage& img, const PinholeRgbd& cam, const OrbExtractor& orb, uint64_t id)
     : Frame(
@@ -82,7 +78,7 @@ Frame::Frame(const cv::Mat& color, double timestamp, const DepthSource& depth_m,
           nearest_depth_in_patch(depth, keypoints_[i].pt, 0.5f * keypoints_[i].size, d);
     }
   }
-  image_bounds(cam, min_x_, max_x_, min_y_, max_y_);
+  undistorted_image_bounds(cam, min_x_, max_x_, min_y_, max_y_);
   grid_ = KeypointGrid(undistorted_, levels, min_x_, min_y_, max_x_, max_y_);
 }
 

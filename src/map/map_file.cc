@@ -1,13 +1,15 @@
 // Copyright (c) 2026, the motionslam developers. BSD-3-Clause.
 #include "motionslam/map/map_file.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
-#include <iterator>
 #include <limits>
 #include <map>
 #include <set>
+#include <vector>
 
 #include "motionslam/core/atomic_file.h"
 #include "motionslam/core/error.h"
@@ -19,9 +21,12 @@ constexpr char kMagic[8] = {'M', 'S', 'M', 'A', 'P', '\0', '\0', '\0'};
 constexpr uint32_t kVersion = 1;
 constexpr uint64_t kNone = UINT64_MAX;
 constexpr size_t kHeader = 8 + 4 + 8;
+/// The largest map file read (a 1000-keyframe map is ~100 MB).
+constexpr uint64_t kMaxMapFileBytes = uint64_t(8) << 30;
 
-uint64_t fnv1a(const char* p, size_t n) {
-  uint64_t h = 1469598103934665603ull;
+constexpr uint64_t kFnvBasis = 1469598103934665603ull;
+
+uint64_t fnv1a(const char* p, size_t n, uint64_t h = kFnvBasis) {
   for (size_t i = 0; i < n; ++i) {
     h ^= static_cast<uint8_t>(p[i]);
     h *= 1099511628211ull;
@@ -42,18 +47,20 @@ class Writer {
   void raw(const void* p, size_t n) { bytes.append(static_cast<const char*>(p), n); }
 };
 
+// The payload, read from the file in blocks as it is parsed (never all of it in memory), with
+// its FNV-1a hash kept as it goes. Every count is checked against the bytes left before
+// anything is allocated for it.
 class Reader {
  public:
-  Reader(const std::string& path, const char* p, size_t n) : path_(path), p_(p), n_(n) {}
+  Reader(const std::string& path, std::istream& in, uint64_t n)
+      : path_(path), in_(in), n_(n), buf_(std::min<uint64_t>(n, 1 << 20)) {}
   [[noreturn]] void fail(const std::string& what) const {
     throw Error(cat(path_, ": map file ", what, " (at payload byte ", pos_, ")"));
   }
   template <typename T>
   T get() {
-    if (n_ - pos_ < sizeof(T)) fail("ends too early (truncated)");
     T v;
-    std::memcpy(&v, p_ + pos_, sizeof(T));
-    pos_ += sizeof(T);
+    raw(&v, sizeof(T));
     return v;
   }
   double real() {
@@ -68,8 +75,13 @@ class Reader {
   }
   void raw(void* out, size_t n) {
     if (n_ - pos_ < n) fail("ends too early (truncated)");
-    std::memcpy(out, p_ + pos_, n);
-    pos_ += n;
+    char* o = static_cast<char*>(out);
+    while (n > 0) {
+      if (at_ == have_) refill();
+      const size_t k = std::min(n, have_ - at_);
+      std::memcpy(o, buf_.data() + at_, k);
+      at_ += k, pos_ += k, o += k, n -= k;
+    }
   }
   /// A count of records of at least `min_bytes` each that must fit in what is left.
   uint32_t count(size_t min_bytes, const char* what) {
@@ -79,12 +91,24 @@ class Reader {
     return c;
   }
   bool done() const { return pos_ == n_; }
+  /// The hash of the payload read so far.
+  uint64_t hash() const { return hash_; }
 
  private:
+  void refill() {
+    const size_t want = static_cast<size_t>(std::min<uint64_t>(buf_.size(), n_ - pos_));
+    if (!in_.read(buf_.data(), static_cast<std::streamsize>(want)))
+      fail("cannot be read (truncated while reading)");
+    hash_ = fnv1a(buf_.data(), want, hash_);
+    at_ = 0, have_ = want;
+  }
   std::string path_;
-  const char* p_;
-  size_t n_;
-  size_t pos_ = 0;
+  std::istream& in_;
+  uint64_t n_;
+  uint64_t pos_ = 0;
+  std::vector<char> buf_;
+  size_t at_ = 0, have_ = 0;
+  uint64_t hash_ = kFnvBasis;
 };
 
 void put_pose(Writer& w, const SE3& T) {
@@ -205,9 +229,8 @@ struct MapFileAccess {
     return std::move(w.bytes);
   }
 
-  static void load(const std::string& path, const std::string& payload, Map& map,
+  static void load(Reader& r, uint64_t expected_hash, const std::string& path, Map& map,
                    const PinholeRgbd& cam, LoopEdges& loops_out) {
-    Reader r(path, payload.data(), payload.size());
     // Camera.
     double c[10];
     for (double& v : c) v = r.real();
@@ -222,6 +245,11 @@ struct MapFileAccess {
     if (width != cam.width || height != cam.height)
       throw Error(cat(path, ": the map was made for ", width, "x", height,
                       " images; the settings say ", cam.width, "x", cam.height));
+    // Every keyframe's search grid spans the camera's undistorted image: bounds in the file are
+    // checked against it (a crafted file could size the grid without limit).
+    float bx0, bx1, by0, by1;
+    undistorted_image_bounds(cam, bx0, bx1, by0, by1);
+    const float expected_bounds[4] = {bx0, by0, bx1, by1};
     const uint64_t next_kf = r.get<uint64_t>(), next_pt = r.get<uint64_t>();
     const uint64_t origin = r.get<uint64_t>();
 
@@ -257,8 +285,11 @@ struct MapFileAccess {
         k.point_ids[i] = r.get<uint64_t>();
       }
       for (float& b : k.bounds) b = r.realf();
-      if (!(k.bounds[0] < k.bounds[2] && k.bounds[1] < k.bounds[3]))
-        r.fail("has a keyframe with empty image bounds");
+      for (int b = 0; b < 4; ++b)
+        if (!(std::abs(k.bounds[b] - expected_bounds[b]) <= 1e-2f))
+          r.fail(cat("has keyframe image bounds (", k.bounds[0], ", ", k.bounds[1], ") - (",
+                     k.bounds[2], ", ", k.bounds[3], ") that are not the camera's (", bx0, ", ",
+                     by0, ") - (", bx1, ", ", by1, ")"));
       k.T_cw = get_pose(r);
       k.connections.resize(r.count(12, "covisibility edges"));
       for (auto& [id, wgt] : k.connections) {
@@ -293,6 +324,7 @@ struct MapFileAccess {
       if (!kf_ids.count(a) || !kf_ids.count(b)) r.fail("has a loop edge to a missing keyframe");
     }
     if (!r.done()) r.fail("has bytes after the last section (corrupt)");
+    if (r.hash() != expected_hash) throw Error(cat(path, ": map file checksum mismatch (corrupt)"));
 
     // References.
     std::map<uint64_t, size_t> kf_index;
@@ -410,27 +442,49 @@ void load_map_file(const std::string& path, Map& map, const PinholeRgbd& cam,
                    LoopEdges& loop_edges) {
   if (!map.keyframes().empty() || !map.points().empty())
     throw Error(cat(path, ": a map file loads only into an empty map"));
+  std::error_code ec;
+  const uint64_t file_size = std::filesystem::file_size(path, ec);
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(cat(path, ": cannot open the map file"));
-  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (bytes.size() < 8 || std::memcmp(bytes.data(), kMagic, 8) != 0)
+  if (ec || !in) throw Error(cat(path, ": cannot open the map file"));
+  if (file_size > kMaxMapFileBytes)
+    throw Error(cat(path, ": map file is ", file_size, " bytes; the largest read is ",
+                    kMaxMapFileBytes, " bytes"));
+  char head[kHeader];
+  in.read(head, std::streamsize(std::min<uint64_t>(file_size, kHeader)));
+  if (file_size < 8 || std::memcmp(head, kMagic, 8) != 0)
     throw Error(cat(path, ": not a motionslam map file (wrong magic)"));
-  if (bytes.size() < kHeader + 8)
-    throw Error(cat(path, ": map file ends too early (", bytes.size(), " bytes; truncated)"));
+  if (file_size < kHeader + 8)
+    throw Error(cat(path, ": map file ends too early (", file_size, " bytes; truncated)"));
   uint32_t version;
-  std::memcpy(&version, bytes.data() + 8, 4);
+  std::memcpy(&version, head + 8, 4);
   if (version != kVersion)
     throw Error(cat(path, ": map file version ", version, "; this build reads version ", kVersion));
   uint64_t size;
-  std::memcpy(&size, bytes.data() + 12, 8);
-  if (size != bytes.size() - kHeader - 8)
-    throw Error(cat(path, ": map file is ", bytes.size(), " bytes but its header says ",
+  std::memcpy(&size, head + 12, 8);
+  if (size != file_size - kHeader - 8)
+    throw Error(cat(path, ": map file is ", file_size, " bytes but its header says ",
                     size + kHeader + 8, " (truncated or corrupt)"));
-  uint64_t hash;
-  std::memcpy(&hash, bytes.data() + kHeader + size, 8);
-  if (hash != fnv1a(bytes.data() + kHeader, size))
-    throw Error(cat(path, ": map file checksum mismatch (corrupt)"));
-  MapFileAccess::load(path, bytes.substr(kHeader, size), map, cam, loop_edges);
+  // First pass: the checksum, so that a corrupt file says so before its content is parsed.
+  uint64_t hash = kFnvBasis;
+  {
+    std::vector<char> block(static_cast<size_t>(std::min<uint64_t>(size, 1 << 20)));
+    for (uint64_t left = size; left > 0;) {
+      const size_t k = static_cast<size_t>(std::min<uint64_t>(left, block.size()));
+      if (!in.read(block.data(), std::streamsize(k)))
+        throw Error(cat(path, ": map file cannot be read"));
+      hash = fnv1a(block.data(), k, hash);
+      left -= k;
+    }
+  }
+  uint64_t stored;
+  if (!in.read(reinterpret_cast<char*>(&stored), 8))
+    throw Error(cat(path, ": map file cannot be read"));
+  if (stored != hash) throw Error(cat(path, ": map file checksum mismatch (corrupt)"));
+  // Second pass: parse as it streams in (the file may have changed in between: hashed again).
+  in.clear();
+  in.seekg(std::streamoff(kHeader));
+  Reader r(path, in, size);
+  MapFileAccess::load(r, stored, path, map, cam, loop_edges);
 }
 
 }  // namespace motionslam

@@ -14,6 +14,7 @@
 
 #include "inference_worker.h"
 #include "motionslam/core/error.h"
+#include "motionslam/core/image_file.h"
 #include "motionslam/core/text.h"
 #include "motionslam/core/timing.h"
 #include "motionslam/perception/carry.h"
@@ -124,8 +125,8 @@ GroundTruthMasks::GroundTruthMasks(const std::string& dir) {
 cv::Mat GroundTruthMasks::moving_mask(double t) const {
   const std::string path = impl_->masks.find(t);
   if (path.empty()) throw Error(cat("ground truth: no mask for t=", format_number(t)));
-  cv::Mat ids = cv::imread(path, cv::IMREAD_UNCHANGED);
-  if (ids.empty() || ids.type() != CV_8UC1) throw Error::at(path, 0, "not an 8-bit id mask");
+  cv::Mat ids = read_image_file(path, cv::IMREAD_UNCHANGED, "id mask");
+  if (ids.type() != CV_8UC1) throw Error::at(path, 0, "not an 8-bit id mask");
   std::set<int> moving;
   auto it = impl_->moving.lower_bound(t - 5e-4);
   if (it != impl_->moving.end() && std::abs(it->first - t) <= 5e-4) moving = it->second;

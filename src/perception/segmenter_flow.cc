@@ -11,6 +11,7 @@
 #include <opencv2/video/tracking.hpp>
 
 #include "motionslam/core/error.h"
+#include "motionslam/core/image_file.h"
 #include "motionslam/core/text.h"
 #include "motionslam/io/flow_file.h"
 #include "motionslam/perception/perception.h"
@@ -120,8 +121,9 @@ class FileSegmenter : public SemanticSegmenter {
     const std::string path = files_.find(t);
     if (path.empty())
       throw Error(cat("Perception.Segmenter.Dir: no mask for t=", format_number(t)));
-    cv::Mat m = cv::imread(path, cv::IMREAD_UNCHANGED);
-    if (m.empty() || m.type() != CV_8UC1 || m.size() != bgr.size())
+    cv::Mat m =
+        read_image_file(path, cv::IMREAD_UNCHANGED, "segmentation", int64_t(bgr.cols) * bgr.rows);
+    if (m.type() != CV_8UC1 || m.size() != bgr.size())
       throw Error::at(path, 0, "segmentation must be an 8-bit one-channel PNG of the image size");
     return m;
   }

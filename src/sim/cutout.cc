@@ -11,6 +11,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "motionslam/core/error.h"
+#include "motionslam/core/image_file.h"
 #include "motionslam/core/text.h"
 #include "motionslam/io/tum_sequence.h"
 
@@ -21,16 +22,7 @@ constexpr int kMinRegionPx = 100;
 constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 
 cv::Mat read_mask(const std::string& path, const std::string& key) {
-  if (!std::filesystem::is_regular_file(path))
-    throw Error::at(path, 0, cat("key ", key, ".mask: mask image does not exist"));
-  cv::Mat m;
-  try {
-    m = cv::imread(path, cv::IMREAD_UNCHANGED);
-  } catch (const cv::Exception& e) {
-    throw Error::at(path, 0, cat("key ", key, ".mask: cannot decode the mask: ", e.err));
-  }
-  if (m.empty())
-    throw Error::at(path, 0, cat("key ", key, ".mask: cannot read the mask (corrupt or unknown)"));
+  const cv::Mat m = read_image_file(path, cv::IMREAD_UNCHANGED, cat("key ", key, ".mask: mask"));
   if (m.type() != CV_8UC1)
     throw Error::at(path, 0, cat("key ", key, ".mask: expected an 8-bit single-channel mask"));
   return m;

@@ -93,6 +93,52 @@ rgbd_frame_t frame(int64_t seq, int w = 32, int h = 24, uint16_t depth_raw = 500
   return f;
 }
 
+// A few bytes of JPEG (SOI, a baseline frame header, EOI) that declare a w x h colour image.
+std::vector<uint8_t> jpeg_header_only(int w, int h) {
+  return {0xFF,       0xD8,
+          0xFF,       0xC0,
+          0,          17,
+          8,          uint8_t(h >> 8),
+          uint8_t(h), uint8_t(w >> 8),
+          uint8_t(w), 3,
+          1,          0x22,
+          0,          2,
+          0x11,       1,
+          3,          0x11,
+          1,          0xFF,
+          0xD9};
+}
+// A PNG signature and IHDR that declare a w x h 16-bit grey image, and nothing else.
+std::vector<uint8_t> png_header_only(int w, int h) {
+  std::vector<uint8_t> b = {0x89, 'P', 'N', 'G', 0x0D, 0x0A, 0x1A, 0x0A,
+                            0,    0,   0,   13,  'I',  'H',  'D',  'R'};
+  for (int v : {w, h})
+    for (int s = 24; s >= 0; s -= 8) b.push_back(uint8_t(v >> s));
+  for (uint8_t v : {16, 0, 0, 0, 0, 0, 0, 0, 0}) b.push_back(v);  // 16-bit grey, CRC (wrong)
+  return b;
+}
+// `f` with its images as a JPEG whose quantisation table was renamed away (valid headers, an
+// error in libjpeg) and a PNG whose image data is flipped (valid IHDR, a CRC error in libpng).
+rgbd_frame_t with_corrupt_images(rgbd_frame_t f, bool color, bool depth) {
+  DecodedRgbd im;
+  EXPECT_TRUE(decode_images(f, im, nullptr));
+  RgbdEncoding e;
+  encode_images(im.color, im.depth, e, f);
+  if (color) {
+    for (size_t i = 2; i + 1 < f.color.size(); ++i)
+      if (f.color[i] == 0xFF && f.color[i + 1] == 0xDB) f.color[i + 1] = 0xEE;  // DQT -> APP14
+  } else {
+    RgbdEncoding raw;
+    raw.compress = false;
+    rgbd_frame_t r = f;
+    encode_images(im.color, im.depth, raw, r);
+    f.color = r.color, f.color_encoding = r.color_encoding, f.color_size = r.color_size;
+  }
+  if (depth)
+    for (size_t i = 45; i < f.depth.size() - 12; ++i) f.depth[i] ^= 0x5a;
+  return f;
+}
+
 void deliver(::lcm::LCM& lc) {
   while (lc.handleTimeout(0) > 0) {
   }
@@ -284,26 +330,48 @@ TEST(LcmSlamNode, MalformedFramesAreCountedAndSkipped) {
   f = good;
   f.width = 0;
   fx.send(f);
-  deliver(*fx.lc);
-  EXPECT_EQ(fx.node->stats().frames_received, 0u);
-  EXPECT_EQ(fx.node->stats_line().find("RGBD_FRAME 9 received (9 malformed)") != std::string::npos,
-            true)
-      << fx.node->stats_line();
-  // Well-formed header, undecodable JPEG: taken, then counted by the decoder; no pose.
+  // Compressed images whose own headers are not images, or not the frame's size: refused from
+  // the header, before anything is decoded.
   f = good;
   f.color_encoding = rgbd_frame_t::COLOR_JPEG;
   f.color.assign(50, 0x11);
   f.color_size = 50;
   fx.send(f);
-  deliver(*fx.lc);
-  EXPECT_TRUE(fx.node->process_next(0));
-  // Undecodable PNG depth: the colour goes to the worker first, the depth fails there; counted
-  // as undecodable, not as refused, and no pose.
   f = good;
   f.depth_encoding = rgbd_frame_t::DEPTH_PNG16;
   f.depth.assign(80, 0x22);
   f.depth_size = 80;
   fx.send(f);
+  // Decompression bombs: 23 bytes of JPEG that declare 30000 x 30000 (2.7 GB decoded) in a
+  // 32 x 24 frame; a frame that declares 16384 x 16384 with images that say so too (27 bytes of
+  // PNG: 512 MB); both were decoded (allocated) before their headers were read.
+  f = good;
+  f.color_encoding = rgbd_frame_t::COLOR_JPEG;
+  f.color = jpeg_header_only(30000, 30000);
+  f.color_size = int32_t(f.color.size());
+  fx.send(f);
+  f = good;
+  f.width = f.height = 16384;
+  f.color_encoding = rgbd_frame_t::COLOR_JPEG;
+  f.color = jpeg_header_only(16384, 16384);
+  f.color_size = int32_t(f.color.size());
+  f.depth_encoding = rgbd_frame_t::DEPTH_PNG16;
+  f.depth = png_header_only(16384, 16384);
+  f.depth_size = int32_t(f.depth.size());
+  fx.send(f);
+  deliver(*fx.lc);
+  EXPECT_EQ(fx.node->stats().frames_received, 0u);
+  EXPECT_EQ(
+      fx.node->stats_line().find("RGBD_FRAME 13 received (13 malformed)") != std::string::npos,
+      true)
+      << fx.node->stats_line();
+  // Well-formed headers, undecodable JPEG data: taken, then counted by the decoder; no pose.
+  fx.send(with_corrupt_images(good, true, false));
+  deliver(*fx.lc);
+  EXPECT_TRUE(fx.node->process_next(0));
+  // Undecodable PNG depth: the colour goes to the worker first, the depth fails there; counted
+  // as undecodable, not as refused, and no pose.
+  fx.send(with_corrupt_images(good, false, true));
   deliver(*fx.lc);
   EXPECT_TRUE(fx.node->process_next(0));
   f = good;

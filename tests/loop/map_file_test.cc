@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <filesystem>
 
 #include <opencv2/imgproc.hpp>
 
@@ -215,6 +216,41 @@ TEST_F(MapFile, BrokenContentWithAValidChecksumNeverCrashes) {
   const uint64_t h = fnv1a(b, 20, payload);
   std::memcpy(&b[20 + payload], &h, 8);
   EXPECT_NE(load_bytes(b).find("claims"), std::string::npos);
+}
+
+TEST_F(MapFile, KeyframeBoundsMustBeTheCamerasAndTheSizeIsLimited) {
+  // The first keyframe's image bounds (they size its search grid) made 0..1e9 px, the checksum
+  // made to match: before, a grid of 1e16 cells (an int overflow, then an allocation without
+  // limit); now an error naming the bounds.
+  const size_t payload = bytes_.size() - 20 - 8;
+  size_t at = 20 + 10 * 8 + 2 * 4 + 3 * 8 + 4 + 8 + 8 + 8 + 4;
+  uint32_t n;
+  std::memcpy(&n, &bytes_[at], 4);
+  at += 4 + 8 * n;  // pyramid scales
+  std::memcpy(&n, &bytes_[at], 4);
+  at += 4 + size_t(n) * (4 * 5 + 4 + 8 + 8 + 1 + 32 + 8);  // keypoints
+  float bounds[4];
+  std::memcpy(bounds, &bytes_[at], 16);
+  ASSERT_EQ(bounds[0], 0.0f);  // the camera has no distortion: [0, 640] x [0, 480]
+  ASSERT_EQ(bounds[2], 640.0f);
+  ASSERT_EQ(bounds[3], 480.0f);
+  std::string b = bytes_;
+  const float huge[4] = {0, 0, 1e9f, 1e9f};
+  std::memcpy(&b[at], huge, 16);
+  const uint64_t h = fnv1a(b, 20, payload);
+  std::memcpy(&b[20 + payload], &h, 8);
+  const std::string e = load_bytes(b);
+  EXPECT_NE(e.find("keyframe image bounds"), std::string::npos) << e;
+  EXPECT_NE(e.find("not the camera's (0, 0) - (640, 480)"), std::string::npos) << e;
+  // A file above the size limit (sparse: nothing is written or read).
+  const std::string big = dir_ + "/big.msmap";
+  write_file(big, bytes_.substr(0, 20));
+  std::filesystem::resize_file(big, (uint64_t(8) << 30) + 1);
+  Map m;
+  LoopEdges loops;
+  const std::string too_big = error_of([&] { load_map_file(big, m, camera(), loops); });
+  EXPECT_NE(too_big.find("the largest read is 8589934592 bytes"), std::string::npos) << too_big;
+  std::filesystem::remove(big);
 }
 
 }  // namespace

@@ -107,11 +107,8 @@ class Node {
   struct Subscription : SubscriptionBase {
     std::function<bool(const Msg&, int64_t)> handler;
     bool decode_and_handle(const void* data, int size, int64_t now) override {
-      // Length fields are checked against the size first (see wire_check.h).
-      if (!wire_plausible(static_cast<const Msg*>(nullptr), data, size)) return false;
       Msg m;
-      if (m.decode(data, 0, size) != size) return false;
-      return handler(m, now);
+      return decode_checked(data, size, m) && handler(m, now);
     }
   };
   void add_subscription(const std::string& channel, std::unique_ptr<SubscriptionBase> s);

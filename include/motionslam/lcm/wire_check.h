@@ -30,4 +30,12 @@ bool wire_plausible(const motionslam_lcm::planes_t*, const void* data, int size)
 /// n >= 0 and the buffer holds exactly n objects.
 bool wire_plausible(const motionslam_lcm::mobile_objects_t*, const void* data, int size);
 
+/// What Node::subscribe() does with a received message: the size checks above, then the
+/// generated decoder, which must consume exactly `size` bytes. False: malformed.
+template <class Msg>
+bool decode_checked(const void* data, int size, Msg& m) {
+  if (!wire_plausible(static_cast<const Msg*>(nullptr), data, size)) return false;
+  return m.decode(data, 0, size) == size;
+}
+
 }  // namespace motionslam::lcmio

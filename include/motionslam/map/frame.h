@@ -19,6 +19,10 @@
 
 namespace motionslam {
 
+/// The undistorted bounds of `cam`'s image (px): the extreme undistorted positions of its four
+/// corners ([0, width] x [0, height] without distortion). Keyframes' search grids span these.
+void undistorted_image_bounds(const PinholeRgbd& cam, float& x0, float& x1, float& y0, float& y1);
+
 class Frame {
  public:
   /// Extracts features from `img` and reads each keypoint's depth. Throws Error when the colour

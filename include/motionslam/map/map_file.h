@@ -10,9 +10,12 @@
 /// keyframe database is derived data: it is rebuilt from the keyframes' descriptors on load.
 ///
 /// Layout (little-endian): "MSMAP\0\0\0", uint32 version (1), uint64 payload size, payload,
-/// uint64 FNV-1a hash of the payload. load_map_file() checks the magic, the version, the size,
-/// the hash and then every count, index and reference in the payload, so that a truncated,
-/// corrupt or foreign file is an Error naming the file and what was wrong, never a crash.
+/// uint64 FNV-1a hash of the payload. load_map_file() checks the magic, the version, the size
+/// (at most 8 GiB), the hash and then every count, index, bound and reference in the payload,
+/// so that a truncated, corrupt or foreign file is an Error naming the file and what was wrong,
+/// never a crash. The payload streams in 1 MiB blocks (the file is never held whole); each
+/// count is checked against the bytes left before anything is allocated for it, and keyframe
+/// image bounds must be the camera's (they size the keyframes' search grids).
 
 #include <cstdint>
 #include <string>
