@@ -1,7 +1,12 @@
 # motionslam_add_module(<name> SOURCES ... [PUBLIC ...] [PRIVATE ...])
 # One static library per module: target motionslam_<name>, alias motionslam::<name>, installed and
 # exported as motionslam::<name>; public headers live in include/motionslam/<name>/.
-set(MOTIONSLAM_WARNINGS -Wall -Wextra -Wpedantic -Wshadow=local -Wnon-virtual-dtor)
+set(MOTIONSLAM_WARNINGS -Wall -Wextra -Wpedantic -Wnon-virtual-dtor)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  list(APPEND MOTIONSLAM_WARNINGS -Wshadow-uncaptured-local)  # the fuzzing build
+else()
+  list(APPEND MOTIONSLAM_WARNINGS -Wshadow=local)
+endif()
 
 # Sanitizer build (scripts/test.sh --sanitize). Checks stay recoverable so that
 # scripts/ubsan.supp can silence known bugs inside third-party headers; UBSAN_OPTIONS sets
@@ -20,6 +25,11 @@ set(MOTIONSLAM_SANITIZER_FLAGS -fsanitize=address,undefined -fno-sanitize=vptr,a
 # not instrumented (their own synchronisation is invisible to it, their data accesses too).
 set(MOTIONSLAM_TSAN_FLAGS -fsanitize=thread -fno-omit-frame-pointer)
 
+# Fuzzing build (scripts/fuzz.sh, Clang): coverage instrumentation for libFuzzer and the same
+# sanitizers, every report fatal (a fuzzer stops at the first one and keeps the input).
+set(MOTIONSLAM_FUZZ_FLAGS -fsanitize=fuzzer-no-link ${MOTIONSLAM_SANITIZER_FLAGS}
+    -fno-sanitize-recover=all)
+
 function(motionslam_add_module name)
   cmake_parse_arguments(M "" "" "SOURCES;PUBLIC;PRIVATE" ${ARGN})
   set(target motionslam_${name})
@@ -34,6 +44,10 @@ function(motionslam_add_module name)
   if(MOTIONSLAM_SANITIZE)
     # PUBLIC: everything that links a module (tests, apps) is instrumented too.
     target_compile_options(${target} PUBLIC ${MOTIONSLAM_SANITIZER_FLAGS})
+    target_link_options(${target} PUBLIC -fsanitize=address,undefined)
+  endif()
+  if(MOTIONSLAM_FUZZ)
+    target_compile_options(${target} PUBLIC ${MOTIONSLAM_FUZZ_FLAGS})
     target_link_options(${target} PUBLIC -fsanitize=address,undefined)
   endif()
   if(MOTIONSLAM_SANITIZE_THREAD)

@@ -21,6 +21,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   default-jdk-headless libjchart2d-java
   iproute2 python3-venv time
+  clang libfuzzer-14-dev libclang-rt-14-dev
 )
 python_packages=(evo==1.38.1)
 

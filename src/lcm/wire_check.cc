@@ -36,19 +36,28 @@ bool wire_plausible(const motionslam_lcm::map_points_t*, const void* data, int s
   return pos + 4 + int64_t(n) * 12 == size;
 }
 
+namespace {
+// The end of the plane_t encoded at `pos` (no fingerprint: nested), or -1 past the buffer.
+int64_t plane_end(const void* data, int64_t size, int64_t pos) {
+  // normal (12), d (4), label (1), centroid (12), extent (12): then n_inliers.
+  constexpr int64_t kFixed = 12 + 4 + 1 + 12 + 12;
+  int32_t n_inliers = 0;
+  if (!read_i32(data, size, pos + kFixed, n_inliers) || n_inliers < 0) return -1;
+  pos += kFixed + 4 + int64_t(n_inliers) * 4;
+  return pos > size ? -1 : pos;
+}
+}  // namespace
+
+bool wire_plausible(const motionslam_lcm::plane_t*, const void* data, int size) {
+  return plane_end(data, size, kHash) == size;
+}
+
 bool wire_plausible(const motionslam_lcm::planes_t*, const void* data, int size) {
   int64_t pos = kHash + 16 + 4;  // utime, seq, time_ms
   int32_t n_planes = 0;
   if (!read_i32(data, size, pos, n_planes) || n_planes < 0) return false;
   pos += 4;
-  // normal (12), d (4), label (1), centroid (12), extent (12): then n_inliers.
-  constexpr int64_t kFixed = 12 + 4 + 1 + 12 + 12;
-  for (int32_t i = 0; i < n_planes; ++i) {
-    int32_t n_inliers = 0;
-    if (!read_i32(data, size, pos + kFixed, n_inliers) || n_inliers < 0) return false;
-    pos += kFixed + 4 + int64_t(n_inliers) * 4;
-    if (pos > size) return false;
-  }
+  for (int32_t i = 0; i < n_planes && pos >= 0; ++i) pos = plane_end(data, size, pos);
   return pos == size;
 }
 

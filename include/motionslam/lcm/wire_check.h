@@ -11,12 +11,14 @@ namespace motionslam_lcm {
 class rgbd_frame_t;
 class map_points_t;
 class planes_t;
+class plane_t;
 class mobile_objects_t;
 }  // namespace motionslam_lcm
 
 namespace motionslam::lcmio {
 
-/// Messages without variable-length arrays: the decoder's own bounds checks suffice.
+/// Messages without variable-length arrays: the decoder's own bounds checks suffice. (Message
+/// bytes here include LCM's 8-byte type fingerprint, as handlers receive them.)
 template <class Msg>
 bool wire_plausible(const Msg*, const void*, int) {
   return true;
@@ -25,6 +27,9 @@ bool wire_plausible(const Msg*, const void*, int) {
 bool wire_plausible(const motionslam_lcm::rgbd_frame_t*, const void* data, int size);
 /// n >= 0 and the buffer holds exactly n points.
 bool wire_plausible(const motionslam_lcm::map_points_t*, const void* data, int size);
+/// n_inliers >= 0 and the buffer holds exactly the plane (a nested type: decoded alone only by
+/// tests and the fuzzer, but never unchecked).
+bool wire_plausible(const motionslam_lcm::plane_t*, const void* data, int size);
 /// n_planes >= 0, every plane's n_inliers >= 0, and the buffer holds exactly all of them.
 bool wire_plausible(const motionslam_lcm::planes_t*, const void* data, int size);
 /// n >= 0 and the buffer holds exactly n objects.
