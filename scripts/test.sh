@@ -6,10 +6,14 @@
 # Installs what is missing (scripts/setup_deps.sh), configures and builds motionslam, and runs the
 # ctest suite. Idempotent.
 #   (default)     Release build in build/, every test (labels unit, integration, slow).
-#   --sanitize    AddressSanitizer + UndefinedBehaviorSanitizer build in build-asan/, unit tests.
+#   --sanitize    AddressSanitizer + UndefinedBehaviorSanitizer build in build-asan/: the unit tests
+#                 and those labelled sanitize (system/system, system/accuracy on the static room).
 #   --tsan        ThreadSanitizer build in build-tsan/, the tests labelled threads (the threaded
 #                 System, loop closing, planes thread, the LCM nodes); any report fails.
 #   --label L     run only the tests with ctest label L.
+# With CI=true (CI systems set it; .ci/run does) a test that cannot run here (no unshare -n, no
+# evo venv, ../shared absent, a program not built) fails naming what is missing instead of
+# skipping, so that a green CI run ran every test.
 set -euo pipefail
 
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -48,7 +52,7 @@ if ((tsan)); then
   export OPENCV_FOR_THREADS_NUM=${OPENCV_FOR_THREADS_NUM:-1}
 elif ((sanitize)); then
   build_dir=${build_dir:-$root/build-asan}
-  label=${label:-unit}
+  label=${label:-unit|sanitize}
   # Only what the unit tests need, at -O1 with line tables only (-g1: sanitizer reports still name
   # file:line; full -g doubled the compile time of an Eigen-heavy file).
   config=(-DCMAKE_BUILD_TYPE=Debug "-DCMAKE_CXX_FLAGS_DEBUG=-O1 -g1" -DMOTIONSLAM_SANITIZE=ON

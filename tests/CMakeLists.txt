@@ -3,11 +3,14 @@
 include(GoogleTest)
 
 # motionslam_add_test(<module> <name> [LABEL unit|integration|slow] [THREADS] [LIBS ...]
-#                     [TIMEOUT s])
+#                     [TIMEOUT s] [SANITIZE [SANITIZE_FILTER gtest-filter]])
 # THREADS: the test runs our worker threads (mapping, loop closing, planes, LCM nodes) and gets
 # the label `threads` too: the ThreadSanitizer run (scripts/test.sh --tsan) builds and runs these.
+# SANITIZE: a test beyond the unit label that the ASan + UBSan run (scripts/test.sh --sanitize)
+# builds and runs too (label `sanitize`), in that build only the gtest cases SANITIZE_FILTER
+# names (e.g. the accuracy test on its shortest sequence).
 function(motionslam_add_test module name)
-  cmake_parse_arguments(T "THREADS" "LABEL;TIMEOUT" "LIBS" ${ARGN})
+  cmake_parse_arguments(T "THREADS;SANITIZE" "LABEL;TIMEOUT;SANITIZE_FILTER" "LIBS" ${ARGN})
   if(NOT T_LABEL)
     set(T_LABEL unit)
   endif()
@@ -18,7 +21,7 @@ function(motionslam_add_test module name)
     # ThreadSanitizer runs our threads 5-15 times slower (system/system: 260-300 s).
     math(EXPR T_TIMEOUT "${T_TIMEOUT} * 3")
   endif()
-  if(MOTIONSLAM_UNIT_TESTS_ONLY AND NOT T_LABEL STREQUAL "unit")
+  if(MOTIONSLAM_UNIT_TESTS_ONLY AND NOT T_LABEL STREQUAL "unit" AND NOT T_SANITIZE)
     return()
   endif()
   if(MOTIONSLAM_THREAD_TESTS_ONLY AND NOT T_THREADS)
@@ -27,6 +30,9 @@ function(motionslam_add_test module name)
   set(labels ${T_LABEL})
   if(T_THREADS)
     list(APPEND labels threads)
+  endif()
+  if(T_SANITIZE)
+    list(APPEND labels sanitize)
   endif()
   set(target test_${module}_${name})
   add_executable(${target} ${CMAKE_CURRENT_SOURCE_DIR}/${name}_test.cc)
@@ -39,7 +45,11 @@ function(motionslam_add_test module name)
     target_precompile_headers(${target} REUSE_FROM motionslam_test_pch)
   endif()
   set_target_properties(${target} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
-  add_test(NAME ${module}/${name} COMMAND ${target})
+  set(args "")
+  if(MOTIONSLAM_SANITIZE AND T_SANITIZE_FILTER)
+    set(args --gtest_filter=${T_SANITIZE_FILTER})
+  endif()
+  add_test(NAME ${module}/${name} COMMAND ${target} ${args})
   # COST orders a bare run (no CTestCostData.txt yet, as in CI): slow tests start first, then
   # integration, then unit, so that the long ones do not start last and stretch `ctest -j`.
   if(T_LABEL STREQUAL "slow")

@@ -171,8 +171,7 @@ int main(int argc, char** argv) {
       const cv::Mat out_img = draw_mobile_overlay(ov);
       char name[32];
       std::snprintf(name, sizeof name, "%06zu.png", i);
-      if (!cv::imwrite((fs::path(viz_dir) / name).string(), out_img))
-        throw Error(cat(viz_dir, ": cannot write ", name));
+      write_image_atomically((fs::path(viz_dir) / name).string(), out_img);
       const size_t step = std::max<size_t>(viz_every, (n / 12 / viz_every) * viz_every);
       if (i % step == 0 && sheet.size() < 12) sheet.push_back(out_img);
     };
@@ -194,9 +193,9 @@ int main(int argc, char** argv) {
     const LoopStats loops = slam.loop_stats();
     write_text_atomically((out / "loops.json").string(), loops_json(loops));
     if (args.has("save-map")) slam.save_map(args.get("save-map"));
-    if (!sheet.empty() && !cv::imwrite((fs::path(viz_dir) / "contact_sheet.png").string(),
-                                       contact_sheet(sheet, 4, 0.5)))
-      throw Error(cat(viz_dir, ": cannot write contact_sheet.png"));
+    if (!sheet.empty())
+      write_image_atomically((fs::path(viz_dir) / "contact_sheet.png").string(),
+                             contact_sheet(sheet, 4, 0.5));
 
     const MapSummary ms = slam.map_summary();
     std::printf(

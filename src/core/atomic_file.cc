@@ -46,27 +46,42 @@ void write_atomically(const std::string& path,
   }
 }
 
-void write_text_atomically(const std::string& path, const std::string& content) {
+namespace {
+void write_bytes_atomically(const std::string& path, const char* data, size_t size) {
   write_atomically(path, [&](const std::string& tmp) {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     if (!out) throw Error::at(path, 0, cat("cannot open for writing: ", std::strerror(errno)));
-    out.write(content.data(), static_cast<std::streamsize>(content.size()));
+    errno = 0;
+    out.write(data, static_cast<std::streamsize>(size));
     out.flush();
-    if (!out) throw Error::at(path, 0, "write failed (disk full?)");
+    if (!out)
+      throw Error::at(path, 0,
+                      cat("write failed: ", errno ? std::strerror(errno) : "I/O error",
+                          errno == ENOSPC || errno == 0 ? " (disk full?)" : ""));
+    out.close();
+    if (!out) throw Error::at(path, 0, cat("write failed on close: ", std::strerror(errno)));
   });
+}
+}  // namespace
+
+void write_text_atomically(const std::string& path, const std::string& content) {
+  write_bytes_atomically(path, content.data(), content.size());
 }
 
 void write_image_atomically(const std::string& path, const cv::Mat& image,
                             const std::vector<int>& params) {
-  write_atomically(path, [&](const std::string& tmp) {
-    bool ok = false;
-    try {
-      ok = cv::imwrite(tmp, image, params);
-    } catch (const cv::Exception& e) {
-      throw Error::at(path, 0, cat("cannot write image: ", e.what()));
-    }
-    if (!ok) throw Error::at(path, 0, "cannot write image (unsupported format or folder missing)");
-  });
+  // Encoded in memory, then written as bytes: a full disk or a missing folder is reported as
+  // such, not as an encoding failure (cv::imwrite says only false).
+  const std::string ext = std::filesystem::path(path).extension().string();
+  std::vector<uchar> bytes;
+  bool ok = false;
+  try {
+    ok = cv::imencode(ext, image, bytes, params);
+  } catch (const cv::Exception& e) {
+    throw Error::at(path, 0, cat("cannot encode image: ", e.what()));
+  }
+  if (!ok) throw Error::at(path, 0, cat("cannot encode the image as '", ext, "'"));
+  write_bytes_atomically(path, reinterpret_cast<const char*>(bytes.data()), bytes.size());
 }
 
 }  // namespace motionslam

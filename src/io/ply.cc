@@ -1,9 +1,11 @@
 // Copyright (c) 2026, the motionslam developers. BSD-3-Clause.
 #include "motionslam/io/ply.h"
 
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include "motionslam/core/atomic_file.h"
@@ -219,12 +221,28 @@ PointCloud read_ply(const std::string& path) {
         off += type_size(v.props[j].type);
       }
     }
-    cloud.xyz[k] = Eigen::Vector3f(static_cast<float>(vals[ix]), static_cast<float>(vals[iy]),
-                                   static_cast<float>(vals[iz]));
+    // Every value must fit the type it is stored in (a conversion out of range is undefined).
+    // Coordinates may be NaN or infinite (tools write NaN for invalid points of organised
+    // clouds): those convert to float; a finite value beyond float's range does not.
+    const auto value = [&](int j, double lo, double hi, const char* what, bool nonfinite = false) {
+      const double x = vals[j];
+      if (nonfinite && !std::isfinite(x)) return x;
+      if (!(x >= lo && x <= hi))
+        throw Error::at(path, ascii ? line_no : 0,
+                        cat("vertex ", k, ": ", what, " ", x, " is outside [", lo, ", ", hi, "]"));
+      return x;
+    };
+    constexpr double kF = std::numeric_limits<float>::max();
+    cloud.xyz[k] = Eigen::Vector3f(static_cast<float>(value(ix, -kF, kF, "x", true)),
+                                   static_cast<float>(value(iy, -kF, kF, "y", true)),
+                                   static_cast<float>(value(iz, -kF, kF, "z", true)));
     if (has_rgb)
-      cloud.rgb[k] = {static_cast<uint8_t>(vals[ir]), static_cast<uint8_t>(vals[ig]),
-                      static_cast<uint8_t>(vals[ib])};
-    if (il >= 0) cloud.label[k] = static_cast<int32_t>(vals[il]);
+      cloud.rgb[k] = {static_cast<uint8_t>(value(ir, 0, 255, "red")),
+                      static_cast<uint8_t>(value(ig, 0, 255, "green")),
+                      static_cast<uint8_t>(value(ib, 0, 255, "blue"))};
+    if (il >= 0)
+      cloud.label[k] = static_cast<int32_t>(value(il, std::numeric_limits<int32_t>::min(),
+                                                  std::numeric_limits<int32_t>::max(), "label"));
   }
   return cloud;
 }

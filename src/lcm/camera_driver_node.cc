@@ -72,7 +72,10 @@ class TumSource : public FrameSource {
     std::vector<uint8_t> bytes;
     const cv::Mat d = read_image_file(e.depth_path, cv::IMREAD_UNCHANGED, "depth image",
                                       int64_t(cam_.width) * cam_.height, &bytes);
-    if (d.type() != CV_16UC1) throw Error(cat(e.depth_path, ": depth is not 16-bit, 1 channel"));
+    if (d.type() != CV_16UC1)
+      throw Error(cat(e.depth_path, ": depth image is ", d.elemSize1() * 8, "-bit with ",
+                      d.channels(),
+                      " channel(s); expected 16-bit, 1 channel (DepthMapFactor units)"));
     if (d.size() != out.color.size())
       throw Error(cat(e.depth_path, ": depth and colour (", e.rgb_path, ") differ in size"));
     out.depth = d;

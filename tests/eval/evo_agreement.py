@@ -20,6 +20,15 @@ TOL = 1e-6
 STATS = ("rmse", "mean", "median", "std", "min", "max")
 
 
+def skip(why):
+    """Exit code 77 (ctest: skipped), or 1 in CI (CI=true): a CI run never skips a test."""
+    if os.environ.get("CI") in ("true", "1"):
+        print(f"FAIL: CI=true and this test cannot run: {why}")
+        return 1
+    print(f"SKIP: {why}")
+    return 77
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--evaluate", required=True)
@@ -31,13 +40,11 @@ def main():
         from evo.tools import file_interface
         import evo
     except ImportError as e:
-        print(f"SKIP: evo is not importable ({e}); scripts/setup_deps.sh makes the venv")
-        return 77
+        return skip(f"evo is not importable ({e}); scripts/setup_deps.sh makes the venv")
     pairs = [("freiburg1_xyz-groundtruth.txt", "freiburg1_xyz-rgbdslam.txt"),
              ("fr2_desk_groundtruth.txt", "fr2_desk_ORB.txt")]
     if not all(os.path.isfile(os.path.join(args.data, f)) for p in pairs for f in p):
-        print(f"SKIP: trajectories not found in {args.data}")
-        return 77
+        return skip(f"trajectories not found in {args.data}")
 
     import logging
     logging.getLogger("evo").setLevel(logging.ERROR)

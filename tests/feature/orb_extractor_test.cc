@@ -162,10 +162,10 @@ TEST(OrbExtractor, RepeatableUnderScale) {
 
 TEST(OrbExtractor, RealKitchenFrame) {
   const std::string shared = testing::shared_dir();
-  if (shared.empty()) GTEST_SKIP() << "../shared is absent";
+  if (shared.empty()) MOTIONSLAM_SKIP("../shared is absent");
   const cv::Mat img = cv::imread(shared + "/data/sevenscenes_redkitchen/rgb/" + "1.000000.jpg",
                                  cv::IMREAD_GRAYSCALE);
-  if (img.empty()) GTEST_SKIP() << "first 7-Scenes frame not found under its usual name";
+  if (img.empty()) MOTIONSLAM_SKIP("first 7-Scenes frame not found under its usual name");
   EXPECT_GE(OrbExtractor().extract(img).keypoints.size(), 800u);
 }
 

@@ -77,6 +77,18 @@ TEST(Ply, BadFilesNameTheProblem) {
       {"ply\nformat ascii 1.0\nelement vertex 1\nproperty quaternion x\nend_header\n",
        "unknown property type"},
       {"ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\n", "no end_header"},
+      // Values that do not fit their type (the fuzzer's first PLY finding: a colour of 29810
+      // converted to uchar, undefined behaviour).
+      {"ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty "
+       "float z\nproperty uchar red\nproperty uchar green\nproperty uchar blue\nend_header\n"
+       "1 2 3 29810 0 0\n",
+       "vertex 0: red 29810 is outside [0, 255]"},
+      {"ply\nformat ascii 1.0\nelement vertex 1\nproperty double x\nproperty double y\n"
+       "property double z\nend_header\n1e300 2 3\n",
+       "vertex 0: x 1e+300 is outside"},
+      {"ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty "
+       "float z\nproperty int label\nend_header\n1 2 3 5e9\n",
+       "vertex 0: label 5e+09 is outside"},
   };
   for (const auto& c : cases) {
     write_file(d + "/x.ply", c.content);

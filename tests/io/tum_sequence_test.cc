@@ -165,7 +165,7 @@ TEST(TumSequence, JpegColourAndRealSevenScenes) {
   EXPECT_EQ(TumSequence::open(s.dir).load(0).color.type(), CV_8UC3);
 
   const std::string shared = shared_dir();
-  if (shared.empty()) GTEST_SKIP() << "../shared is absent: real 7-Scenes frames not checked";
+  if (shared.empty()) MOTIONSLAM_SKIP("../shared is absent: real 7-Scenes frames not checked");
   TumSequenceOptions opt;
   opt.depth_factor = 1000;
   opt.expected_width = 640;

@@ -283,7 +283,7 @@ TEST(LcmCameraDriver, LiveCameraFailsClearlyWithoutDevice) {
   const std::string e = motionslam::testing::error_of([] { open_openni2_source(); });
   if (have_openni2()) {
     // A machine with a camera plugged in would open it: then there is nothing to check here.
-    if (e.empty()) GTEST_SKIP() << "an OpenNI2 device is attached";
+    if (e.empty()) MOTIONSLAM_SKIP("an OpenNI2 device is attached");
     EXPECT_NE(e.find("no OpenNI2 device attached"), std::string::npos) << e;
   } else {
     EXPECT_NE(e.find("built without OpenNI2"), std::string::npos) << e;

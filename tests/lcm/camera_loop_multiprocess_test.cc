@@ -36,7 +36,7 @@ double value(const std::string& text, const std::string& label) {
 
 TEST(LcmCameraLoop, SimulatedCameraThroughSlamToMotors) {
   if (std::system((unshare_net_cmd() + " true >/dev/null 2>&1").c_str()) != 0)
-    GTEST_SKIP() << "unshare -n is not permitted here";
+    MOTIONSLAM_SKIP("unshare -n is not permitted here");
   const std::string dir = scratch_dir("lcm_camera_loop");
   const std::string bin = binary_dir() + "/bin", out = dir + "/out";
   const double follow_m = 0.8, sim_s = 30;

@@ -27,7 +27,7 @@ double number_after(const std::string& text, const std::string& label) {
 
 TEST(LcmMultiprocess, SimAndFollowerInAPrivateNetworkNamespace) {
   if (std::system((unshare_net_cmd() + " true >/dev/null 2>&1").c_str()) != 0)
-    GTEST_SKIP() << "unshare -n is not permitted here";
+    MOTIONSLAM_SKIP("unshare -n is not permitted here");
   const std::string dir = scratch_dir("lcm_multiprocess");
   const std::string bin = binary_dir() + "/bin";
   // The script refuses to run unless it sees a fresh namespace (loopback only).

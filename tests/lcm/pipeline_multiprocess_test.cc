@@ -34,9 +34,9 @@ double value(const std::string& text, const std::string& label) {
 
 TEST(LcmPipeline, CameraToMotorsInAPrivateNetworkNamespace) {
   if (std::system((unshare_net_cmd() + " true >/dev/null 2>&1").c_str()) != 0)
-    GTEST_SKIP() << "unshare -n is not permitted here";
+    MOTIONSLAM_SKIP("unshare -n is not permitted here");
   if (std::system("command -v lcm-logger >/dev/null 2>&1") != 0)
-    GTEST_SKIP() << "lcm-logger (liblcm-bin) is not installed";
+    MOTIONSLAM_SKIP("lcm-logger (liblcm-bin) is not installed");
   const std::string dir = scratch_dir("lcm_pipeline");
   const std::string bin = binary_dir() + "/bin";
   const std::string seq = dir + "/seq", out = dir + "/out";

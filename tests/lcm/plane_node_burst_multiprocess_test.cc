@@ -30,7 +30,7 @@ double value(const std::string& text, const std::string& label) {
 
 TEST(LcmPlaneNodeBurst, ThousandRequestsOverUdpInAPrivateNamespace) {
   if (std::system((unshare_net_cmd() + " true >/dev/null 2>&1").c_str()) != 0)
-    GTEST_SKIP() << "unshare -n is not permitted here";
+    MOTIONSLAM_SKIP("unshare -n is not permitted here");
   const std::string dir = scratch_dir("lcm_plane_burst");
   write_file(
       dir + "/run.sh",

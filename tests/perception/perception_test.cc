@@ -170,7 +170,7 @@ double iou(const cv::Mat& a, const cv::Mat& b) {
 
 TEST(Perception, RealNetworksFindThePeopleInTumWalkingXyz) {
   RealData data;
-  if (!data.ok()) GTEST_SKIP() << "../shared/data/tum_walking_xyz_2frames is absent";
+  if (!data.ok()) MOTIONSLAM_SKIP("../shared/data/tum_walking_xyz_2frames is absent");
   Settings s = Settings::load(source_dir() + "/config/TUM3.yaml");
   s.set("Perception.ModelDir", data.shared + "/models");
   s.set("Perception.Async", "0");  // each frame's own inference
@@ -260,7 +260,7 @@ TEST(Perception, CarriedLabelsAndBoxesFollowTheFlow) {
 // has come back, carried to it by the flow, while it is no older than Perception.MaxAgeS.
 TEST(Perception, AsyncInferenceRunsBesideTheCallerAndCarriesItsResult) {
   RealData data;
-  if (!data.ok()) GTEST_SKIP() << "../shared/data/tum_walking_xyz_2frames is absent";
+  if (!data.ok()) MOTIONSLAM_SKIP("../shared/data/tum_walking_xyz_2frames is absent");
   Settings s = Settings::load(source_dir() + "/config/TUM3.yaml");
   s.set("Perception.ModelDir", data.shared + "/models");
   const cv::Mat bgr = cv::imread(data.frames[0].string(), cv::IMREAD_COLOR);

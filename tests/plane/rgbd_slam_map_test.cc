@@ -35,7 +35,7 @@ int run(const std::string& cmd, std::string& output) {
 TEST(RgbdSlamMap, StaticRoomFloorAndWallsFoundAndLabelled) {
   const std::string bin = testing::binary_dir() + "/bin/";
   if (!fs::exists(bin + "make_sequence") || !fs::exists(bin + "rgbd_slam"))
-    GTEST_SKIP() << "make_sequence or rgbd_slam not built";
+    MOTIONSLAM_SKIP("make_sequence or rgbd_slam not built");
   const std::string d = testing::scratch_dir("plane_rgbd_slam_map");
   std::string out;
   ASSERT_EQ(

@@ -533,7 +533,7 @@ TEST_F(Composite, BadCutoutsAreClearErrors) {
 // ---- the real data of ../shared ----
 
 TEST(CompositeReal, BothKitchenSegmentsShareUpAndFloor) {
-  if (shared_dir().empty()) GTEST_SKIP() << "../shared is absent";
+  if (shared_dir().empty()) MOTIONSLAM_SKIP("../shared is absent");
   double level[2];
   Vec3 up[2];
   int k = 0;
@@ -553,7 +553,7 @@ TEST(CompositeReal, BothKitchenSegmentsShareUpAndFloor) {
 }
 
 TEST(CompositeReal, KitchenWalkingWritesTheRealGroundTruthAndACutout) {
-  if (shared_dir().empty()) GTEST_SKIP() << "../shared is absent";
+  if (shared_dir().empty()) MOTIONSLAM_SKIP("../shared is absent");
   Scenario s = load_scenario(testing::scenario_file("kitchen_walking_still"));
   s.frames = 2;
   const std::string out = scratch_dir("sim_composite_real") + "/seq";

@@ -47,7 +47,7 @@ class MakeSequence : public ::testing::Test {
  protected:
   void SetUp() override {
     if (!fs::exists(binary_dir() + "/bin/make_sequence"))
-      GTEST_SKIP() << "make_sequence is not built (MOTIONSLAM_BUILD_APPS=OFF)";
+      MOTIONSLAM_SKIP("make_sequence is not built (MOTIONSLAM_BUILD_APPS=OFF)");
   }
 };
 

@@ -78,4 +78,9 @@ double last_number_after(const std::string& text, const std::string& before, dou
   return last.empty() ? none : std::atof(last.c_str());
 }
 
+bool in_ci() {
+  const char* ci = std::getenv("CI");
+  return ci && (std::string(ci) == "true" || std::string(ci) == "1");
+}
+
 }  // namespace motionslam::testing

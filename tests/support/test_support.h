@@ -28,5 +28,18 @@ double last_number_after(const std::string& text, const std::string& before, dou
 void write_file(const std::string& path, const std::string& content);
 /// The message of the motionslam::Error that `f` throws, or "" when it throws none.
 std::string error_of(const std::function<void()>& f);
+/// True when the environment variable CI is "true" or "1" (CI systems set it; .ci/run does).
+bool in_ci();
 
 }  // namespace motionslam::testing
+
+/// Skips the test naming what is missing (`reason`, a string) -- except in CI (in_ci()), where a
+/// test that cannot run fails instead: a CI run is never green with a test that did not run.
+#define MOTIONSLAM_SKIP(reason)                                                                 \
+  do {                                                                                          \
+    if (::motionslam::testing::in_ci()) {                                                       \
+      FAIL() << "CI=true: this test cannot run here and would have been skipped: " << (reason); \
+    } else {                                                                                    \
+      GTEST_SKIP() << (reason);                                                                 \
+    }                                                                                           \
+  } while (0)

@@ -142,14 +142,14 @@ void expect_clean(const Outcome& o) {
 }
 
 TEST(MobileReal, BoxCrossingAStillCameraAtOneMetreIsTheOnlyObject) {
-  if (testing::shared_dir().empty()) GTEST_SKIP() << "../shared (7-Scenes frames) missing";
+  if (testing::shared_dir().empty()) MOTIONSLAM_SKIP("../shared (7-Scenes frames) missing");
   // 10 cm/s and 25 cm/s at 1 m: the speeds that gave one to four phantoms each.
   expect_clean(run_crossing("kitchen_box_cross", {"objects.0.speed_mps=0.1", "frames=150"}));
   expect_clean(run_crossing("kitchen_box_cross", {"objects.0.speed_mps=0.25", "frames=150"}));
 }
 
 TEST(MobileReal, BoxCrossingAStillCameraFarAwayIsOneObject) {
-  if (testing::shared_dir().empty()) GTEST_SKIP() << "../shared (7-Scenes frames) missing";
+  if (testing::shared_dir().empty()) MOTIONSLAM_SKIP("../shared (7-Scenes frames) missing");
   // 5 cm/s at 2.5 m: its sparse points gave three ids at once before groups were merged.
   expect_clean(run_crossing("kitchen_box_cross_far", {"objects.0.speed_mps=0.05", "frames=150"}));
 }
