@@ -1,7 +1,7 @@
 // Copyright (c) 2026, the motionslam developers. BSD-3-Clause.
 #include "motionslam/core/random.h"
 
-#include <opencv2/core.hpp>
+#include <algorithm>
 
 #include <cmath>
 
@@ -69,9 +69,20 @@ double Rng::normal() {
   return r * std::cos(a);
 }
 
-void seed_opencv_rng(uint64_t seed, uint64_t stream) {
-  Rng r = Rng::for_stream(seed, stream);
-  cv::setRNGSeed(static_cast<int>(r.next_u64() & 0x7fffffffu));
+void draw_distinct(Rng& rng, int n, int k, std::vector<int>& out) {
+  out.clear();
+  while (static_cast<int>(out.size()) < k) {
+    const int j = static_cast<int>(rng.uniform_int(static_cast<uint64_t>(n)));
+    if (std::find(out.begin(), out.end(), j) == out.end()) out.push_back(j);
+  }
+}
+
+int ransac_draws(double confidence, double inlier_ratio, int k, int max_draws) {
+  const double all_in = std::pow(std::clamp(inlier_ratio, 0.0, 1.0), k);
+  if (all_in <= 0) return max_draws;
+  if (all_in >= 1) return 1;
+  const double n = std::log(1.0 - confidence) / std::log(1.0 - all_in);
+  return n >= max_draws ? max_draws : std::max(1, static_cast<int>(std::ceil(n)));
 }
 
 }  // namespace motionslam

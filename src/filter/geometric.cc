@@ -160,6 +160,52 @@ GeometricResult RigidFlowTest::run(const FilterInput& in) const {
   return g;
 }
 
+namespace {
+// Distance (px) of b to the epipolar line F a.
+double epipolar_distance(const cv::Matx33d& F, const cv::Point2f& a, const cv::Point2f& b) {
+  const cv::Vec3d l = F * cv::Vec3d(a.x, a.y, 1.0);
+  const double norm = std::hypot(l[0], l[1]);
+  return norm < 1e-12 ? std::numeric_limits<double>::infinity()
+                      : std::abs(l[0] * b.x + l[1] * b.y + l[2]) / norm;
+}
+
+// RANSAC over OpenCV's 7-point solver, with samples drawn from `rng` (OpenCV's FM_RANSAC draws
+// from a fixed seed of its own). A point is an inlier when it lies within `threshold_px` of its
+// epipolar line both ways. Returns an empty Mat when no model has 8 or more inliers.
+cv::Mat fundamental_ransac(const std::vector<cv::Point2f>& a, const std::vector<cv::Point2f>& b,
+                           double threshold_px, double confidence, Rng& rng) {
+  constexpr int kMaxDraws = 1000, kSample = 7;
+  const int n = static_cast<int>(a.size());
+  cv::Matx33d best;
+  int best_inliers = 0;
+  std::vector<int> s;
+  std::vector<cv::Point2f> sa(kSample), sb(kSample);
+  for (int draw = 0, draws = kMaxDraws; draw < draws; ++draw) {
+    draw_distinct(rng, n, kSample, s);
+    for (int k = 0; k < kSample; ++k) sa[k] = a[s[k]], sb[k] = b[s[k]];
+    cv::Mat F;
+    try {
+      F = cv::findFundamentalMat(sa, sb, cv::FM_7POINT);
+    } catch (const cv::Exception&) {
+      continue;
+    }
+    for (int m = 0; m + 3 <= F.rows; m += 3) {  // up to three solutions, stacked
+      const cv::Matx33d Fm(F.rowRange(m, m + 3));
+      const cv::Matx33d Ft = Fm.t();
+      int inliers = 0;
+      for (int k = 0; k < n; ++k)
+        inliers += epipolar_distance(Fm, a[k], b[k]) <= threshold_px &&
+                   epipolar_distance(Ft, b[k], a[k]) <= threshold_px;
+      if (inliers > best_inliers) {
+        best_inliers = inliers, best = Fm;
+        draws = std::min(draws, ransac_draws(confidence, double(inliers) / n, kSample, kMaxDraws));
+      }
+    }
+  }
+  return best_inliers >= 8 ? cv::Mat(best) : cv::Mat();
+}
+}  // namespace
+
 GeometricResult EpipolarTest::run(const FilterInput& in) {
   const size_t n = in.keypoints->size();
   GeometricResult g;
@@ -219,17 +265,14 @@ GeometricResult EpipolarTest::run(const FilterInput& in) {
   }
   if (idx.size() < 8) return g;
   a = undistort(a, *in.camera);
-  cv::Mat inl;
-  seed_opencv_rng(o_.seed, calls_++);
-  cv::Mat F = cv::findFundamentalMat(a, b, cv::FM_RANSAC, o_.epi_ransac_px, 0.99, inl);
-  if (F.rows != 3 || F.cols != 3) return g;
+  Rng rng = Rng::for_stream(o_.seed, calls_++);
+  const cv::Mat F = fundamental_ransac(a, b, o_.epi_ransac_px, 0.99, rng);
+  if (F.empty()) return g;
   for (size_t k = 0; k < idx.size(); ++k) {
-    const cv::Vec3d l = cv::Matx33d(F) * cv::Vec3d(a[k].x, a[k].y, 1.0);
-    const double norm = std::hypot(l[0], l[1]);
-    if (norm < 1e-12) continue;
     // Distance of the current point to the epipolar line of its previous position:
     // |m'^T F m| / |(F m)_{1,2}|.
-    const double d = std::abs(l[0] * b[k].x + l[1] * b[k].y + l[2]) / norm;
+    const double d = epipolar_distance(cv::Matx33d(F), a[k], b[k]);
+    if (!std::isfinite(d)) continue;
     g.moves[idx[k]] = d > o_.epi_threshold_px ? 1 : 0;
     g.score[idx[k]] = static_cast<float>(d / std::max(o_.epi_threshold_px, 1e-9));
   }

@@ -528,10 +528,7 @@ bool LoopCloser::verify(const VerifyInput& in, Match& m) const {
   SE3 best_T;
   for (int it = 0; it < opt_.ransac_iterations; ++it) {
     std::vector<int> s;
-    while (s.size() < 3) {
-      const int k = static_cast<int>(rng.uniform_int(static_cast<uint64_t>(n)));
-      if (std::find(s.begin(), s.end(), k) == s.end()) s.push_back(k);
-    }
+    draw_distinct(rng, n, 3, s);
     SE3 T;
     if (!fit_rigid(pa, pb, s, T)) continue;
     inliers_of(T, inl);

@@ -84,6 +84,66 @@ void MovingClusterOptions::validate() const {
 
 namespace {
 
+// RANSAC over OpenCV's EPnP on 5-point samples drawn from `rng` (cv::solvePnPRansac draws from
+// a fixed seed of its own), then EPnP on all inliers of the best model, as cv::solvePnPRansac
+// does. A point is an inlier when it reprojects within `threshold_px`. False when no model
+// has 6 or more inliers.
+bool pnp_ransac(const std::vector<cv::Point3f>& obj, const std::vector<cv::Point2f>& img,
+                const cv::Mat& K, int max_draws, double threshold_px, double confidence, Rng& rng,
+                cv::Mat& rvec, cv::Mat& tvec, std::vector<int>& inliers) {
+  constexpr int kSample = 5;
+  const int n = static_cast<int>(obj.size());
+  if (n < kSample + 1) return false;
+  const double fx = K.at<double>(0, 0), fy = K.at<double>(1, 1);
+  const double cx = K.at<double>(0, 2), cy = K.at<double>(1, 2);
+  const auto inliers_of = [&](const cv::Mat& r, const cv::Mat& t, std::vector<int>& out) {
+    out.clear();
+    cv::Matx33d R;
+    cv::Rodrigues(r, R);
+    const cv::Vec3d tv(t.at<double>(0), t.at<double>(1), t.at<double>(2));
+    for (int k = 0; k < n; ++k) {
+      const cv::Vec3d X = R * cv::Vec3d(obj[k].x, obj[k].y, obj[k].z) + tv;
+      if (!(X[2] > 1e-6)) continue;
+      const double du = fx * X[0] / X[2] + cx - img[k].x, dv = fy * X[1] / X[2] + cy - img[k].y;
+      if (du * du + dv * dv <= threshold_px * threshold_px) out.push_back(k);
+    }
+  };
+  std::vector<int> s, inl, best;
+  std::vector<cv::Point3f> so(kSample);
+  std::vector<cv::Point2f> si(kSample);
+  cv::Mat best_r, best_t;
+  for (int draw = 0, draws = max_draws; draw < draws; ++draw) {
+    draw_distinct(rng, n, kSample, s);
+    for (int k = 0; k < kSample; ++k) so[k] = obj[s[k]], si[k] = img[s[k]];
+    cv::Mat r, t;
+    try {
+      if (!cv::solvePnP(so, si, K, cv::noArray(), r, t, false, cv::SOLVEPNP_EPNP)) continue;
+    } catch (const cv::Exception&) {
+      continue;
+    }
+    inliers_of(r, t, inl);
+    if (inl.size() > best.size()) {
+      best = inl, best_r = r.clone(), best_t = t.clone();
+      draws =
+          std::min(draws, ransac_draws(confidence, double(best.size()) / n, kSample, max_draws));
+    }
+  }
+  if (best.size() < kSample + 1) return false;
+  std::vector<cv::Point3f> bo;
+  std::vector<cv::Point2f> bi;
+  for (int k : best) bo.push_back(obj[k]), bi.push_back(img[k]);
+  cv::Mat r, t;
+  try {
+    if (cv::solvePnP(bo, bi, K, cv::noArray(), r, t, false, cv::SOLVEPNP_EPNP)) {
+      inliers_of(r, t, inl);
+      if (inl.size() >= best.size()) best = inl, best_r = r, best_t = t;
+    }
+  } catch (const cv::Exception&) {
+  }
+  rvec = best_r, tvec = best_t, inliers = best;
+  return true;
+}
+
 constexpr int kMotionModelMinMatches = 20;
 constexpr int kMinMapMatches = 10;
 constexpr int kReferenceMinMatches = 15;
@@ -616,13 +676,8 @@ bool Tracker::Impl::relocalize(Frame& f) {
     cv::Mat rvec, tvec;
     std::vector<int> inl;
     bool ok = false;
-    try {
-      seed_opencv_rng(opt.seed, f.id() * 1024 + c.kf->id() % 1024);
-      ok = cv::solvePnPRansac(obj, img, K, cv::noArray(), rvec, tvec, false, 300, 4.0f, 0.99, inl,
-                              cv::SOLVEPNP_EPNP);
-    } catch (const cv::Exception&) {
-      ok = false;
-    }
+    Rng rng = Rng::for_stream(opt.seed, f.id() * 1000003ull + c.kf->id());
+    ok = pnp_ransac(obj, img, K, 300, 4.0, 0.99, rng, rvec, tvec, inl);
     if (!ok || static_cast<int>(inl.size()) < kMinMapMatches) continue;
     cv::Mat R;
     cv::Rodrigues(rvec, R);

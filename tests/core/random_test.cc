@@ -3,8 +3,6 @@
 
 #include <gtest/gtest.h>
 
-#include <opencv2/core.hpp>
-
 #include <cmath>
 #include <set>
 
@@ -73,20 +71,36 @@ TEST(Rng, UniformIntCoversRangeOnly) {
   EXPECT_EQ(seen.size(), 7u);
 }
 
-TEST(Rng, OpenCvRansacSeedFollowsSeedAndStream) {
-  // cv::findFundamentalMat and cv::solvePnPRansac draw from the thread's cv::theRNG().
+TEST(Rng, RansacSamplesAreDistinctAndFollowTheSeed) {
   auto draws = [](uint64_t seed, uint64_t stream) {
-    seed_opencv_rng(seed, stream);
-    std::vector<unsigned> v;
-    for (int i = 0; i < 8; ++i) v.push_back(static_cast<unsigned>(cv::theRNG()));
-    return v;
+    Rng r = Rng::for_stream(seed, stream);
+    std::vector<int> all, s;
+    for (int i = 0; i < 20; ++i) {
+      draw_distinct(r, 9, 7, s);
+      EXPECT_EQ(std::set<int>(s.begin(), s.end()).size(), 7u);
+      for (int j : s) EXPECT_TRUE(j >= 0 && j < 9);
+      all.insert(all.end(), s.begin(), s.end());
+    }
+    return all;
   };
   const auto a = draws(7, 3);
-  (void)draws(99, 1);  // whatever ran in between
   EXPECT_EQ(draws(7, 3), a);
   EXPECT_NE(draws(8, 3), a);
   EXPECT_NE(draws(7, 4), a);
   EXPECT_NE(draws(4294967295u, 3), a);
+  std::vector<int> s;
+  Rng r(1);
+  draw_distinct(r, 4, 4, s);  // the whole set
+  EXPECT_EQ(std::set<int>(s.begin(), s.end()), (std::set<int>{0, 1, 2, 3}));
+}
+
+TEST(Rng, RansacDrawsAdaptToTheInlierRatio) {
+  // 7-point samples, 50 % inliers, 99 %: log(0.01) / log(1 - 0.5^7) = 587.2 -> 588.
+  EXPECT_EQ(ransac_draws(0.99, 0.5, 7, 1000), 588);
+  EXPECT_EQ(ransac_draws(0.99, 0.5, 7, 300), 300);
+  EXPECT_EQ(ransac_draws(0.99, 1.0, 7, 300), 1);
+  EXPECT_EQ(ransac_draws(0.99, 0.0, 5, 300), 300);
+  EXPECT_LT(ransac_draws(0.99, 0.9, 5, 300), ransac_draws(0.99, 0.6, 5, 300));
 }
 
 }  // namespace

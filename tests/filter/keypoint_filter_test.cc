@@ -324,6 +324,53 @@ TEST(KeypointFilter, EpipolarFindsMotionOffTheEpipolarLinesAndVotesObjects) {
   EXPECT_TRUE(voted);
 }
 
+// System.Seed reaches the epipolar test's RANSAC (ours, over OpenCV's 7-point solver: OpenCV's
+// FM_RANSAC draws from a fixed seed of its own, so a seed never reached it): the same seed gives
+// the same fundamental matrix, so the same residual for every keypoint; another seed other
+// minimal samples, so other residuals. Sensor noise makes the point motions inexact, so that
+// different samples give different matrices.
+TEST(KeypointFilter, EpipolarRansacFollowsTheSeed) {
+  const cv::Mat prev = texture(5);
+  cv::Mat cur(prev.size(), CV_8UC1);
+  for (int v = 0; v < 240; ++v)
+    for (int u = 0; u < 320; ++u) {
+      const float shift = u < 160 ? 2.0f : 5.0f;
+      cur.at<uint8_t>(v, u) = prev.at<uint8_t>(v, std::clamp(static_cast<int>(u + shift), 0, 319));
+    }
+  cv::Mat noise(cur.size(), CV_16SC1);
+  cv::RNG(11).fill(noise, cv::RNG::NORMAL, 0, 6);
+  cv::Mat noisy;
+  cur.convertTo(noisy, CV_16S);
+  noisy += noise;
+  noisy.convertTo(cur, CV_8U);
+  const PinholeRgbd cam = test_camera();
+  PerceptionResult seen;
+  Points p;
+  for (int v = 20; v < 220; v += 10)
+    for (int u = 20; u < 300; u += 10)
+      if (std::abs(u - 160) >= 10) p.add(static_cast<float>(u), static_cast<float>(v), 2.0f);
+  FilterInput in = input_of(p, seen, cam);
+  in.gray = cur;
+  in.prev_gray = prev;
+  const auto scores = [&](uint64_t seed) {
+    FilterOptions o;
+    o.vote_fraction = 1.0;
+    o.types = {"epipolar"};
+    o.epi_threshold_px = 0.05;  // a residual for (nearly) every keypoint
+    o.seed = seed;
+    FilterVerdicts v;
+    v.reset(p.kps.size());
+    make_keypoint_filter(o)->apply(in, v);
+    return v.score;
+  };
+  const std::vector<float> a = scores(1), again = scores(1), b = scores(2);
+  size_t nonzero = 0;
+  for (float x : a) nonzero += x > 0;
+  ASSERT_GT(nonzero, p.kps.size() / 4);
+  EXPECT_EQ(a, again);
+  EXPECT_NE(a, b);
+}
+
 TEST(KeypointFilter, CombinedCatchesAMovedObjectNobodySegmentedButNotIsolatedNoise) {
   // A "pushed box" moves (extra flow) but is neither detected nor segmented as dynamic.
   const SE3 T(Eigen::AngleAxisd(0.01, Vec3::UnitY()).toRotationMatrix(), Vec3(0.01, 0, 0));

@@ -256,6 +256,37 @@ TEST(System, DeterministicModeGivesIdenticalTrajectories) {
   EXPECT_EQ(a, b);
 }
 
+// Deterministic mode with the epipolar filter (OpenCV's fundamental-matrix RANSAC every frame)
+// and a relocalisation (OpenCV's PnP RANSAC): both are seeded from System.Seed, so two runs give
+// the same trajectory bit for bit, whatever ran before in the process.
+TEST(System, DeterministicEpipolarAndRelocalisationAreBitIdentical) {
+  constexpr int kFrames = 70, kGapBegin = 40, kGapEnd = 50;
+  Scene scene("static_room", kFrames);
+  const auto run = [&] {
+    Settings s = synthetic_settings(true);
+    s.set("Filters.Type", "epipolar");
+    System slam(s);
+    bool relocalised = false;
+    for (int i = 0; i < kFrames; ++i) {
+      RgbdImage img = scene.frame(i);
+      if (i >= kGapBegin && i < kGapEnd) {
+        img.color.setTo(cv::Scalar::all(0));
+        img.depth_m.setTo(0.0f);
+      }
+      relocalised |= slam.track(img).state == TrackingState::Relocalized;
+    }
+    slam.shutdown();
+    EXPECT_TRUE(relocalised);
+    std::string text;
+    const Trajectory t = slam.camera_trajectory();
+    for (size_t i = 0; i < t.size(); ++i) text += format_tum_pose(t.stamps[i], t.poses[i]) + "\n";
+    return text;
+  };
+  const std::string a = run(), b = run();
+  ASSERT_FALSE(a.empty());
+  EXPECT_EQ(a, b);
+}
+
 // Threaded mode as robots run it: local mapping, loop closing and plane segmentation on their
 // own threads while the caller tracks and, between frames, reads the map, the trajectory and the
 // mapping log (the ThreadSanitizer run, scripts/test.sh --tsan, runs this one). Every frame

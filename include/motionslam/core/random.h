@@ -3,9 +3,13 @@
 /// \file
 /// A seeded random number generator whose sequence is the same on every platform and compiler
 /// (xoshiro256** seeded through splitmix64; our own uniform and normal transforms), so that
-/// seeded runs and generated sequences are reproducible bit for bit.
+/// seeded runs and generated sequences are reproducible bit for bit. OpenCV's own RANSACs
+/// (cv::findFundamentalMat, cv::solvePnPRansac) draw from a fixed internal seed that nothing
+/// reaches, so the library runs its RANSAC loops itself with these draws around OpenCV's minimal
+/// solvers.
 
 #include <cstdint>
+#include <vector>
 
 namespace motionslam {
 
@@ -35,9 +39,13 @@ class Rng {
   double spare_ = 0.0;
 };
 
-/// Seeds OpenCV's random generator of the calling thread (cv::setRNGSeed, used by its RANSACs:
-/// cv::findFundamentalMat, cv::solvePnPRansac) from (seed, stream), e.g. System.Seed and the
-/// frame id, so that their samples follow System.Seed and do not depend on what ran before.
-void seed_opencv_rng(uint64_t seed, uint64_t stream);
+/// `k` distinct indices drawn from [0, n) (0 < k <= n) into `out`, in draw order: a RANSAC
+/// sample (uniform draws, a repeat drawn again).
+void draw_distinct(Rng& rng, int n, int k, std::vector<int>& out);
+
+/// RANSAC's adaptive number of draws: enough to pick one all-inlier sample of `k` points with
+/// probability `confidence` when a fraction `inlier_ratio` of the points are inliers, at most
+/// `max_draws`.
+int ransac_draws(double confidence, double inlier_ratio, int k, int max_draws);
 
 }  // namespace motionslam
