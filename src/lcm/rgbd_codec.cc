@@ -91,6 +91,12 @@ bool fail(std::string* why, const std::string& msg) {
 }
 }  // namespace
 
+namespace {
+const char* bytes_format_name(ImageHeader::Format f) {
+  return f == ImageHeader::Format::Jpeg ? "JPEG" : "PNG";
+}
+}  // namespace
+
 bool check_images(const rgbd_frame_t& f, std::string* why) {
   if (f.width < 1 || f.height < 1 || f.width > 16384 || f.height > 16384)
     return fail(why, cat("image size ", f.width, "x", f.height, " out of range"));
@@ -113,25 +119,26 @@ bool check_images(const rgbd_frame_t& f, std::string* why) {
                          kMaxImagePixels, " pixels read at most"));
   // The compressed images' own headers, before anything is decoded: they must declare the
   // frame's size (a few bytes can declare a 2^30-pixel image), and the depth PNG 16-bit grey.
-  ImageHeader h;
-  std::string bad;
-  if (jpeg) {
-    if (!read_image_header(f.color.data(), f.color.size(), h, &bad))
-      return fail(why, cat("colour: ", bad));
-    if (h.format != ImageHeader::Format::Jpeg) return fail(why, "colour is not a JPEG");
+  // One image's header: of `format`, declaring the frame's size.
+  const auto header = [&](const std::vector<uint8_t>& bytes, ImageHeader::Format format,
+                          const char* what, ImageHeader& h) {
+    std::string bad;
+    if (!read_image_header(bytes.data(), bytes.size(), h, &bad))
+      return fail(why, cat(what, ": ", bad));
+    if (h.format != format) return fail(why, cat(what, " is not a ", bytes_format_name(format)));
     if (h.width != f.width || h.height != f.height)
-      return fail(why, cat("colour JPEG declares ", h.width, "x", h.height, ", the frame ", f.width,
-                           "x", f.height));
+      return fail(why, cat(what, " declares ", h.width, "x", h.height, ", the frame ", f.width, "x",
+                           f.height));
+    return true;
+  };
+  ImageHeader h;
+  if (jpeg) {
+    if (!header(f.color, ImageHeader::Format::Jpeg, "colour JPEG", h)) return false;
     if (h.channels != 1 && h.channels != 3)
       return fail(why, cat("colour JPEG has ", h.channels, " components"));
   }
   if (png) {
-    if (!read_image_header(f.depth.data(), f.depth.size(), h, &bad))
-      return fail(why, cat("depth: ", bad));
-    if (h.format != ImageHeader::Format::Png) return fail(why, "depth is not a PNG");
-    if (h.width != f.width || h.height != f.height)
-      return fail(why, cat("depth PNG declares ", h.width, "x", h.height, ", the frame ", f.width,
-                           "x", f.height));
+    if (!header(f.depth, ImageHeader::Format::Png, "depth PNG", h)) return false;
     if (h.bit_depth != 16 || h.channels != 1)
       return fail(why, cat("depth PNG is ", h.bit_depth, "-bit with ", h.channels,
                            " channels; 16-bit grey expected"));

@@ -15,6 +15,8 @@
 namespace motionslam {
 namespace {
 using testing::error_of;
+using testing::jpeg_header_only;
+using testing::png_header_only;
 using testing::scratch_dir;
 using testing::write_file;
 
@@ -24,18 +26,8 @@ std::vector<uint8_t> encode(const cv::Mat& m, const std::string& ext) {
   return b;
 }
 
-std::vector<uint8_t> png_header_only(uint32_t w, uint32_t h, uint8_t bits, uint8_t type) {
-  std::vector<uint8_t> b = {0x89, 'P', 'N', 'G', 0x0D, 0x0A, 0x1A, 0x0A,
-                            0,    0,   0,   13,  'I',  'H',  'D',  'R'};
-  for (uint32_t v : {w, h})
-    for (int s = 24; s >= 0; s -= 8) b.push_back(uint8_t(v >> s));
-  for (uint8_t v : {bits, type, uint8_t(0), uint8_t(0), uint8_t(0), uint8_t(0), uint8_t(0),
-                    uint8_t(0), uint8_t(0)})
-    b.push_back(v);
-  return b;
-}
-
-std::vector<uint8_t> jpeg_header_only(int w, int h) {
+// A progressive JPEG's frame header (SOF2) after an APP0 segment.
+std::vector<uint8_t> progressive_header_only(int w, int h) {
   return {0xFF,       0xD8,
           0xFF,       0xE0,
           0,          4,
@@ -81,9 +73,8 @@ TEST(ImageFile, HeadersOfEncodedImages) {
     EXPECT_EQ(h.bit_depth, c.bits);
     EXPECT_EQ(decode_image(c.bytes, cv::IMREAD_UNCHANGED, &why).size(), cv::Size(64, 48)) << why;
   }
-  // A progressive JPEG's frame header (SOF2) after an APP0 segment.
   ImageHeader h;
-  const auto prog = jpeg_header_only(300, 200);
+  const auto prog = progressive_header_only(300, 200);
   ASSERT_TRUE(read_image_header(prog.data(), prog.size(), h, nullptr));
   EXPECT_EQ(h.width, 300);
   EXPECT_EQ(h.height, 200);
@@ -103,7 +94,7 @@ TEST(ImageFile, BadHeadersAreRefused) {
   EXPECT_NE(why_of(png_header_only(5, 0x80000000u, 8, 0)).find("pixels"), std::string::npos);
   EXPECT_NE(why_of(png_header_only(5, 5, 8, 5)).find("colour type 5"), std::string::npos);
   EXPECT_NE(why_of(png_header_only(5, 5, 7, 0)).find("bit depth 7"), std::string::npos);
-  EXPECT_NE(why_of(jpeg_header_only(0, 10)).find("0x10"), std::string::npos);
+  EXPECT_NE(why_of(jpeg_header_only(0, 10, 1)).find("0x10"), std::string::npos);
   // Scan data before any frame header.
   EXPECT_NE(why_of({0xFF, 0xD8, 0xFF, 0xDA, 0, 2}).find("no frame header"), std::string::npos);
 }
@@ -115,7 +106,7 @@ TEST(ImageFile, DecodingIsRefusedFromTheHeaderBeforeAnyPixel) {
       decode_image(png_header_only(100000, 100000, 16, 0), cv::IMREAD_UNCHANGED, &why).empty());
   EXPECT_NE(why.find("100000x100000"), std::string::npos) << why;
   EXPECT_NE(why.find("more than"), std::string::npos) << why;
-  EXPECT_TRUE(decode_image(jpeg_header_only(20000, 20000), cv::IMREAD_COLOR, &why).empty());
+  EXPECT_TRUE(decode_image(jpeg_header_only(20000, 20000, 3), cv::IMREAD_COLOR, &why).empty());
   EXPECT_NE(why.find("more than"), std::string::npos) << why;
   // Within the limit but not the size the caller expects.
   const std::vector<uint8_t> png = encode(cv::Mat(48, 64, CV_16UC1, cv::Scalar(9)), ".png");

@@ -21,6 +21,7 @@
 #include "motionslam_lcm/follow_target_t.hpp"
 #include "motionslam_lcm/map_points_t.hpp"
 #include "motionslam_lcm/slam_pose_t.hpp"
+#include "test_support.h"
 
 namespace motionslam::lcmio {
 namespace {
@@ -93,30 +94,6 @@ rgbd_frame_t frame(int64_t seq, int w = 32, int h = 24, uint16_t depth_raw = 500
   return f;
 }
 
-// A few bytes of JPEG (SOI, a baseline frame header, EOI) that declare a w x h colour image.
-std::vector<uint8_t> jpeg_header_only(int w, int h) {
-  return {0xFF,       0xD8,
-          0xFF,       0xC0,
-          0,          17,
-          8,          uint8_t(h >> 8),
-          uint8_t(h), uint8_t(w >> 8),
-          uint8_t(w), 3,
-          1,          0x22,
-          0,          2,
-          0x11,       1,
-          3,          0x11,
-          1,          0xFF,
-          0xD9};
-}
-// A PNG signature and IHDR that declare a w x h 16-bit grey image, and nothing else.
-std::vector<uint8_t> png_header_only(int w, int h) {
-  std::vector<uint8_t> b = {0x89, 'P', 'N', 'G', 0x0D, 0x0A, 0x1A, 0x0A,
-                            0,    0,   0,   13,  'I',  'H',  'D',  'R'};
-  for (int v : {w, h})
-    for (int s = 24; s >= 0; s -= 8) b.push_back(uint8_t(v >> s));
-  for (uint8_t v : {16, 0, 0, 0, 0, 0, 0, 0, 0}) b.push_back(v);  // 16-bit grey, CRC (wrong)
-  return b;
-}
 // `f` with its images as a JPEG whose quantisation table was renamed away (valid headers, an
 // error in libjpeg) and a PNG whose image data is flipped (valid IHDR, a CRC error in libpng).
 rgbd_frame_t with_corrupt_images(rgbd_frame_t f, bool color, bool depth) {
@@ -343,20 +320,20 @@ TEST(LcmSlamNode, MalformedFramesAreCountedAndSkipped) {
   f.depth_size = 80;
   fx.send(f);
   // Decompression bombs: 23 bytes of JPEG that declare 30000 x 30000 (2.7 GB decoded) in a
-  // 32 x 24 frame; a frame that declares 16384 x 16384 with images that say so too (27 bytes of
+  // 32 x 24 frame; a frame that declares 16384 x 16384 with images that say so too (33 bytes of
   // PNG: 512 MB); both were decoded (allocated) before their headers were read.
   f = good;
   f.color_encoding = rgbd_frame_t::COLOR_JPEG;
-  f.color = jpeg_header_only(30000, 30000);
+  f.color = ::motionslam::testing::jpeg_header_only(30000, 30000, 3);
   f.color_size = int32_t(f.color.size());
   fx.send(f);
   f = good;
   f.width = f.height = 16384;
   f.color_encoding = rgbd_frame_t::COLOR_JPEG;
-  f.color = jpeg_header_only(16384, 16384);
+  f.color = ::motionslam::testing::jpeg_header_only(16384, 16384, 3);
   f.color_size = int32_t(f.color.size());
   f.depth_encoding = rgbd_frame_t::DEPTH_PNG16;
-  f.depth = png_header_only(16384, 16384);
+  f.depth = ::motionslam::testing::png_header_only(16384, 16384, 16, 0);
   f.depth_size = int32_t(f.depth.size());
   fx.send(f);
   deliver(*fx.lc);

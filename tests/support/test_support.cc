@@ -83,4 +83,27 @@ bool in_ci() {
   return ci && (std::string(ci) == "true" || std::string(ci) == "1");
 }
 
+std::vector<uint8_t> png_header_only(uint32_t w, uint32_t h, uint8_t bits, uint8_t type) {
+  std::vector<uint8_t> b = {0x89, 'P', 'N', 'G', 0x0D, 0x0A, 0x1A, 0x0A,
+                            0,    0,   0,   13,  'I',  'H',  'D',  'R'};
+  for (uint32_t v : {w, h})
+    for (int s = 24; s >= 0; s -= 8) b.push_back(uint8_t(v >> s));
+  b.push_back(bits);
+  b.push_back(type);
+  b.insert(b.end(), 7, 0);  // compression, filter, interlace; CRC
+  return b;
+}
+
+std::vector<uint8_t> jpeg_header_only(int w, int h, int components) {
+  std::vector<uint8_t> b = {0xFF,       0xD8,
+                            0xFF,       0xC0,
+                            0,          uint8_t(8 + 3 * components),
+                            8,          uint8_t(h >> 8),
+                            uint8_t(h), uint8_t(w >> 8),
+                            uint8_t(w), uint8_t(components)};
+  for (int c = 1; c <= components; ++c) b.insert(b.end(), {uint8_t(c), 0x11, 0});
+  b.insert(b.end(), {0xFF, 0xD9});
+  return b;
+}
+
 }  // namespace motionslam::testing

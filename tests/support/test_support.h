@@ -2,8 +2,10 @@
 #pragma once
 // Helpers shared by the tests: where the source tree and ../shared are, scratch folders.
 
+#include <cstdint>
 #include <functional>
 #include <string>
+#include <vector>
 
 namespace motionslam::testing {
 
@@ -30,6 +32,12 @@ void write_file(const std::string& path, const std::string& content);
 std::string error_of(const std::function<void()>& f);
 /// True when the environment variable CI is "true" or "1" (CI systems set it; .ci/run does).
 bool in_ci();
+/// A PNG signature and IHDR chunk (CRC left 0) declaring a w x h image of `bits` per sample and
+/// colour type `type` (0 grey, 2 RGB, ...), and nothing else: a decompression bomb's header.
+std::vector<uint8_t> png_header_only(uint32_t w, uint32_t h, uint8_t bits, uint8_t type);
+/// A few bytes of JPEG: SOI, a baseline frame header (SOF0) declaring w x h with `components`
+/// (1 or 3), EOI.
+std::vector<uint8_t> jpeg_header_only(int w, int h, int components);
 
 }  // namespace motionslam::testing
 
