@@ -2,12 +2,12 @@
 #include "motionslam/core/image_file.h"
 
 #include <cstring>
-#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <opencv2/imgcodecs.hpp>
 
 #include "motionslam/core/error.h"
+#include "motionslam/core/file_limits.h"
 
 namespace motionslam {
 namespace {
@@ -149,15 +149,7 @@ cv::Mat decode_image(const std::vector<uint8_t>& bytes, int flags, std::string* 
 
 cv::Mat read_image_file(const std::string& path, int flags, const std::string& what,
                         int64_t max_pixels, std::vector<uint8_t>* bytes_out) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  if (!fs::is_regular_file(path, ec)) throw Error::at(path, 0, cat(what, " does not exist"));
-  const auto size = fs::file_size(path, ec);
-  if (ec) throw Error::at(path, 0, cat("cannot read ", what, ": ", ec.message()));
-  if (size > uint64_t(kMaxImageFileBytes))
-    throw Error::at(path, 0,
-                    cat(what, " is ", size, " bytes; the largest image file read is ",
-                        kMaxImageFileBytes, " bytes"));
+  const uint64_t size = checked_file_size(path, uint64_t(kMaxImageFileBytes), what);
   std::vector<uint8_t> bytes(size);
   std::ifstream in(path, std::ios::binary);
   if (!in || !in.read(reinterpret_cast<char*>(bytes.data()), std::streamsize(size)))

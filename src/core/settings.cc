@@ -4,12 +4,12 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
-#include <filesystem>
 #include <sstream>
 
 #include <opencv2/core.hpp>
 
 #include "motionslam/core/error.h"
+#include "motionslam/core/file_limits.h"
 #include "motionslam/core/text.h"
 
 namespace motionslam {
@@ -194,8 +194,7 @@ void Settings::store(const KeySpec& spec, Value v, const std::string& origin) {
 Settings Settings::load(const std::string& path) {
   Settings s;
   s.source_ = path;
-  if (!std::filesystem::is_regular_file(path))
-    throw Error::at(path, 0, "settings file does not exist or is not a file");
+  checked_file_size(path, uint64_t(16) << 20, "settings file");
   cv::FileStorage fs;
   try {
     if (!fs.open(path, cv::FileStorage::READ | cv::FileStorage::FORMAT_AUTO))

@@ -3,12 +3,12 @@
 
 #include <cmath>
 #include <cstring>
-#include <filesystem>
 #include <fstream>
 #include <limits>
 
 #include "motionslam/core/atomic_file.h"
 #include "motionslam/core/error.h"
+#include "motionslam/core/file_limits.h"
 
 namespace motionslam {
 namespace {
@@ -17,8 +17,7 @@ constexpr float kUnknownThreshold = 1e9f;
 }  // namespace
 
 cv::Mat read_flo(const std::string& path) {
-  if (!std::filesystem::is_regular_file(path)) throw Error::at(path, 0, "flow file does not exist");
-  const auto size = std::filesystem::file_size(path);
+  const uint64_t size = checked_file_size(path, uint64_t(1) << 30, "flow file");
   std::ifstream in(path, std::ios::binary);
   float tag = 0;
   int32_t w = 0, h = 0;

@@ -3,13 +3,13 @@
 
 #include <cmath>
 #include <cstring>
-#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <sstream>
 
 #include "motionslam/core/atomic_file.h"
 #include "motionslam/core/error.h"
+#include "motionslam/core/file_limits.h"
 
 namespace motionslam {
 namespace {
@@ -105,7 +105,7 @@ struct Element {
 }  // namespace
 
 PointCloud read_ply(const std::string& path) {
-  if (!std::filesystem::is_regular_file(path)) throw Error::at(path, 0, "PLY file does not exist");
+  const uint64_t file_size = checked_file_size(path, uint64_t(4) << 30, "PLY file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error::at(path, 0, "cannot open PLY file");
   std::string line;
@@ -179,7 +179,6 @@ PointCloud read_ply(const std::string& path) {
   if (ix < 0 || iy < 0 || iz < 0) throw Error::at(path, 0, "vertex element has no x, y and z");
   const bool has_rgb = ir >= 0 && ig >= 0 && ib >= 0;
   // Guard against absurd counts before allocating (a corrupt header must not exhaust memory).
-  const auto file_size = std::filesystem::file_size(path);
   size_t row_bytes = 0;
   for (const auto& p : v.props) row_bytes += type_size(p.type);
   if (!ascii && v.count > file_size / std::max<size_t>(row_bytes, 1))

@@ -1,17 +1,16 @@
 // Copyright (c) 2026, the motionslam developers. BSD-3-Clause.
 #include "text_lines.h"
 
-#include <filesystem>
 #include <fstream>
 #include <sstream>
 
 #include "motionslam/core/error.h"
+#include "motionslam/core/file_limits.h"
 
 namespace motionslam::io_detail {
 
 std::vector<TextLine> read_text_lines(const std::string& path) {
-  if (!std::filesystem::is_regular_file(path))
-    throw Error::at(path, 0, "file does not exist or is not a regular file");
+  checked_file_size(path, uint64_t(1) << 30, "file");
   std::ifstream in(path);
   if (!in) throw Error::at(path, 0, "cannot open for reading");
   std::vector<TextLine> lines;

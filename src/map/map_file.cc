@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <map>
@@ -13,6 +12,7 @@
 
 #include "motionslam/core/atomic_file.h"
 #include "motionslam/core/error.h"
+#include "motionslam/core/file_limits.h"
 
 namespace motionslam {
 namespace {
@@ -442,13 +442,9 @@ void load_map_file(const std::string& path, Map& map, const PinholeRgbd& cam,
                    LoopEdges& loop_edges) {
   if (!map.keyframes().empty() || !map.points().empty())
     throw Error(cat(path, ": a map file loads only into an empty map"));
-  std::error_code ec;
-  const uint64_t file_size = std::filesystem::file_size(path, ec);
+  const uint64_t file_size = checked_file_size(path, kMaxMapFileBytes, "map file");
   std::ifstream in(path, std::ios::binary);
-  if (ec || !in) throw Error(cat(path, ": cannot open the map file"));
-  if (file_size > kMaxMapFileBytes)
-    throw Error(cat(path, ": map file is ", file_size, " bytes; the largest read is ",
-                    kMaxMapFileBytes, " bytes"));
+  if (!in) throw Error(cat(path, ": cannot open the map file"));
   char head[kHeader];
   in.read(head, std::streamsize(std::min<uint64_t>(file_size, kHeader)));
   if (file_size < 8 || std::memcmp(head, kMagic, 8) != 0)

@@ -141,7 +141,9 @@ TEST(ImageFile, FilesNameWhatWasWrong) {
   write_file(big, "");
   std::filesystem::resize_file(big, uint64_t(kMaxImageFileBytes) + 1);
   const std::string e = error_of([&] { read_image_file(big, cv::IMREAD_UNCHANGED, "image"); });
-  EXPECT_NE(e.find("the largest image file read is"), std::string::npos) << e;
+  EXPECT_NE(e.find("image is 268435457 bytes; the largest read is 268435456 bytes"),
+            std::string::npos)
+      << e;
   std::vector<uint8_t> bytes;
   const cv::Mat m(10, 12, CV_8UC3, cv::Scalar(4, 5, 6));
   cv::imwrite(d + "/ok.png", m);

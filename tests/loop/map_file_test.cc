@@ -163,9 +163,10 @@ TEST_F(MapFile, RoundTripIsExact) {
 TEST_F(MapFile, BadFilesAreClearErrors) {
   Map m;
   LoopEdges e;
-  EXPECT_NE(
-      error_of([&] { load_map_file(dir_ + "/missing.msmap", m, camera(), e); }).find("cannot open"),
-      std::string::npos);
+  EXPECT_NE(error_of([&] {
+              load_map_file(dir_ + "/missing.msmap", m, camera(), e);
+            }).find("does not exist"),
+            std::string::npos);
   std::string b = bytes_;
   b[1] = 'X';
   EXPECT_NE(load_bytes(b).find("wrong magic"), std::string::npos);

@@ -16,7 +16,7 @@ namespace motionslam {
 /// The most pixels any reader in the library decodes from one image (8192 x 8192: 64 Mpx,
 /// 192 MB as BGR8). Sensors give 0.3-2 Mpx.
 constexpr int64_t kMaxImagePixels = int64_t(8192) * 8192;
-/// The largest image file read (bytes).
+/// The largest image file read (bytes; core/file_limits.h lists every reader's).
 constexpr int64_t kMaxImageFileBytes = int64_t(256) << 20;
 
 /// What an encoded image's header declares.
