@@ -1,6 +1,6 @@
 # Tests of the lcm module: conversions, the node base (decoding, counters, mailbox), the follower
 # and simulated-MBot nodes in-process over memq://, and one multi-process run inside a private
-# network namespace (integration; skipped where unshare is not allowed).
+# network namespace (integration; skipped where unshare is not allowed, failed instead with CI=true).
 if(TARGET motionslam::lcm)
   motionslam_add_test(lcm node LABEL unit THREADS LIBS motionslam::lcm)
   motionslam_add_test(lcm follower_node LABEL unit THREADS LIBS motionslam::lcm)
