@@ -33,6 +33,12 @@
 #                     one machine, replaying the files otherwise takes about a core at 30 Hz)
 #   --netns           run everything inside a private network namespace (unshare -n; loopback
 #                     only, multicast routed to it): nothing leaves the namespace
+#   --hosts           the robot's three computers, simulated (root): inside a private network
+#                     namespace, three more for pi (camera_driver), laptop (slam_node,
+#                     plane_node, lcm-logger, --also commands) and mbot (mbot_follower, mbot_sim),
+#                     joined by a Linux bridge through veth pairs, addresses 169.254.76.11-13/24,
+#                     MTU 1500, multicast routed to each host's eth0; default URL with ttl=1.
+#                     Nothing touches the machine's own network
 #   --url URL         LCM provider (default udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304)
 #   --bin DIR         the programs (default build/bin)
 #   --out DIR         logs and recording (default pipeline-<date>)
@@ -49,6 +55,7 @@ bin=$root/build/bin
 url='udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304'
 raw_depth=0 preload=0 sequence="" sim_camera=0 sim_compressed=0 sim_duration="" sim_speed=1 settings="" duration="" rate=1 loop=0 netns=0 out="" log=1
 sets=() also=()
+url_given=0
 orig_args=("$@")
 
 usage() { sed -n '3,/^set -u/p' "${BASH_SOURCE[0]}" | grep '^#' | sed 's/^# \{0,1\}//'; }
@@ -70,7 +77,9 @@ while (($#)); do
     --preload) preload=1 ;;
     --netns) netns=1 ;;
     --in-netns) netns=2 ;;  # internal: already inside the namespace
-    --url) url=${2:?--url needs a URL}; shift ;;
+    --hosts) netns=3 ;;
+    --in-hosts) netns=4 ;;  # internal: inside the outer namespace of --hosts
+    --url) url=${2:?--url needs a URL}; url_given=1; shift ;;
     --bin) bin=${2:?--bin needs a folder}; shift ;;
     --out) out=${2:?--out needs a folder}; shift ;;
     --no-log) log=0 ;;
@@ -102,6 +111,39 @@ if ((netns == 1)); then
   if [[ $(id -u) = 0 ]]; then ns=(unshare -n); else ns=(unshare -rn); fi
   exec "${ns[@]}" bash "${BASH_SOURCE[0]}" "${orig_args[@]/#--netns/--in-netns}"
 fi
+if ((netns == 3)); then
+  [[ $(id -u) = 0 ]] || die "--hosts needs root (veth pairs, a bridge and nsenter)"
+  command -v unshare >/dev/null && command -v nsenter >/dev/null || die "unshare/nsenter not found (util-linux)"
+  exec unshare -n bash "${BASH_SOURCE[0]}" "${orig_args[@]/#--hosts/--in-hosts}"
+fi
+declare -A host_pid=()
+if ((netns == 4)); then
+  [[ $(ip -o link | wc -l) = 1 ]] || die "--in-hosts: this is not a fresh network namespace"
+  ((url_given)) || url='udpm://239.255.76.67:7667?ttl=1&recv_buf_size=4194304'
+  ip link set lo up && ip link add br0 type bridge mcast_snooping 0 && ip link set br0 up ||
+    die "cannot create the bridge"
+  i=11
+  for h in pi laptop mbot; do
+    # Each host: a network namespace held by a sleeping process (no /run/netns entry anywhere).
+    unshare -n sleep infinity &
+    host_pid[$h]=$!
+    sleep 0.1
+    ip link add "v-$h" type veth peer name "e-$h" && ip link set "e-$h" netns "${host_pid[$h]}" &&
+      ip link set "v-$h" master br0 up || die "cannot create the veth pair of $h"
+    nsenter -t "${host_pid[$h]}" -n sh -c "ip link set lo up && ip link set e-$h name eth0 &&
+      ip addr add 169.254.76.$i/24 dev eth0 && ip link set eth0 mtu 1500 up &&
+      ip route add 224.0.0.0/4 dev eth0" || die "cannot configure host $h"
+    i=$((i + 1))
+  done
+  echo "run_pipeline: hosts pi 169.254.76.11, laptop .12, mbot .13 on a bridge; $url"
+fi
+host_of() {  # the --hosts computer a program runs on
+  case $1 in
+    camera_driver) echo pi ;;
+    mbot_follower | mbot_sim) echo mbot ;;
+    *) echo laptop ;;
+  esac
+}
 if ((netns == 2)); then
   [[ $(ip -o link | wc -l) = 1 ]] || die "--in-netns: this is not a fresh network namespace"
   ip link set lo up && ip route add 224.0.0.0/4 dev lo || die "cannot set up loopback multicast"
@@ -113,9 +155,16 @@ common=(--lcm-url "$url")
 common+=("${sets[@]}")
 
 names=() pids=()
-start() {  # start NAME CMD...: in the background, output to OUT/NAME.log
+start() {  # start NAME CMD...: in the background, output to OUT/NAME.log (--hosts: on its host)
   local name=$1; shift
-  "$@" >"$out/$name.log" 2>&1 &
+  local on=()
+  if ((netns == 4)); then
+    local h
+    h=$(host_of "$name")
+    on=(nsenter -t "${host_pid[$h]}" -n --)
+    echo "host $name $h"
+  fi
+  "${on[@]}" "$@" >"$out/$name.log" 2>&1 &
   names+=("$name"); pids+=($!)
 }
 
@@ -218,6 +267,7 @@ for i in "${!pids[@]}"; do
   if [[ $ended_ok = 0 && ${alive[$n]} = 0 && $stopping = 0 ]]; then status=1; fi
   if ((rc != 0)); then status=1; fi
 done
+for h in "${!host_pid[@]}"; do kill "${host_pid[$h]}" 2>/dev/null; done
 if ((log)) && [[ -f $out/pipeline.lcmlog.part ]]; then
   mv -f "$out/pipeline.lcmlog.part" "$out/pipeline.lcmlog" && echo "recording $out/pipeline.lcmlog"
 fi

@@ -23,8 +23,9 @@ if(TARGET motionslam::lcm)
     endif()
     if(TARGET camera_driver AND TARGET slam_node AND TARGET plane_node AND TARGET make_sequence
        AND TARGET mbot_sim AND TARGET mbot_follower)
+      # Two pipelines: one namespace over loopback, and three simulated hosts on a bridge.
       motionslam_add_test(lcm pipeline_multiprocess LABEL integration LIBS motionslam::core
-                          TIMEOUT 240)
+                          TIMEOUT 400)
       add_dependencies(test_lcm_pipeline_multiprocess camera_driver slam_node plane_node
                        make_sequence mbot_sim mbot_follower lcm_pipeline_probe)
     endif()

@@ -6,7 +6,8 @@
 // frame, so that the driver does not compete with slam_node for the CPU) -> slam_node -> plane_node
 // -> mbot_follower -> mbot_sim, with lcm-logger recording and pipeline_probe listening. Asserts
 // poses for >= 95 % of the frames, planes answered, motor commands issued, every program alive at
-// the end and a clean exit. Skipped where unshare is not permitted.
+// the end and a clean exit. The same across three simulated hosts (run_pipeline.sh --hosts).
+// Skipped where unshare is not permitted (failed with CI=true).
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -32,12 +33,10 @@ double value(const std::string& text, const std::string& label) {
   return last_number_after(text, "(^|\\n)" + label + " ", -1e9);
 }
 
-TEST(LcmPipeline, CameraToMotorsInAPrivateNetworkNamespace) {
-  if (std::system((unshare_net_cmd() + " true >/dev/null 2>&1").c_str()) != 0)
-    MOTIONSLAM_SKIP("unshare -n is not permitted here");
-  if (std::system("command -v lcm-logger >/dev/null 2>&1") != 0)
-    MOTIONSLAM_SKIP("lcm-logger (liblcm-bin) is not installed");
-  const std::string dir = scratch_dir("lcm_pipeline");
+// Runs the pipeline through scripts/run_pipeline.sh `mode` (--netns or --hosts) with LCM `url`
+// and checks everything the header says.
+void run_and_check(const std::string& name, const std::string& mode, const std::string& url) {
+  const std::string dir = scratch_dir(name);
   const std::string bin = binary_dir() + "/bin";
   const std::string seq = dir + "/seq", out = dir + "/out";
   ASSERT_EQ(std::system(("'" + bin + "/make_sequence' --scenario static_room --frames 60 --out '" +
@@ -45,12 +44,11 @@ TEST(LcmPipeline, CameraToMotorsInAPrivateNetworkNamespace) {
                             .c_str()),
             0)
       << read_file(dir + "/make_sequence.log");
-  const std::string url = "udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304";
   const std::string probe = "'" + binary_dir() + "/tests/lcm_pipeline_probe' --lcm-url '" + url +
                             "' > '" + out + "/probe.txt'";
   const std::string cmd = "cd '" + dir + "' && timeout 150 '" + source_dir() +
-                          "/scripts/run_pipeline.sh' --netns --bin '" + bin + "' --sequence '" +
-                          seq + "' --rate 0.25 --preload --out '" + out +
+                          "/scripts/run_pipeline.sh' " + mode + " --bin '" + bin +
+                          "' --sequence '" + seq + "' --rate 0.25 --preload --out '" + out +
                           "' --set Planes.UpHint=0,-1,0 --also \"" + probe + "\" > result.txt 2>&1";
   const int rc = std::system(cmd.c_str());
   const std::string result = read_file(dir + "/result.txt");
@@ -80,6 +78,28 @@ TEST(LcmPipeline, CameraToMotorsInAPrivateNetworkNamespace) {
               value(p, "pose_latency_median_ms"), value(p, "pose_latency_p90_ms"),
               value(p, "tracking_median_ms"));
   std::filesystem::remove(out + "/pipeline.lcmlog");  // 30 MB
+}
+
+TEST(LcmPipeline, CameraToMotorsInAPrivateNetworkNamespace) {
+  if (std::system((unshare_net_cmd() + " true >/dev/null 2>&1").c_str()) != 0)
+    MOTIONSLAM_SKIP("unshare -n is not permitted here");
+  if (std::system("command -v lcm-logger >/dev/null 2>&1") != 0)
+    MOTIONSLAM_SKIP("lcm-logger (liblcm-bin) is not installed");
+  run_and_check("lcm_pipeline", "--netns", "udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304");
+}
+
+// The robot's three computers (issue 20): camera_driver on `pi`, slam_node and plane_node on
+// `laptop`, mbot_follower and mbot_sim on `mbot`, each its own network namespace joined by a
+// bridge (MTU 1500: every frame crosses in IP fragments), multicast with ttl=1; the probe
+// listens on the laptop. All of it inside one private namespace (run_pipeline.sh --hosts).
+TEST(LcmPipeline, CameraToMotorsAcrossThreeHosts) {
+  if (getuid() != 0) MOTIONSLAM_SKIP("--hosts needs root (veth pairs, a bridge, nsenter)");
+  if (std::system("unshare -n true >/dev/null 2>&1") != 0)
+    MOTIONSLAM_SKIP("unshare -n is not permitted here");
+  if (std::system("command -v lcm-logger >/dev/null 2>&1") != 0)
+    MOTIONSLAM_SKIP("lcm-logger (liblcm-bin) is not installed");
+  run_and_check("lcm_three_hosts", "--hosts",
+                "udpm://239.255.76.67:7667?ttl=1&recv_buf_size=4194304");
 }
 
 }  // namespace
