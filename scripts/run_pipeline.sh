@@ -124,8 +124,9 @@ if ((netns == 4)); then
     die "cannot create the bridge"
   i=11
   for h in pi laptop mbot; do
-    # Each host: a network namespace held by a sleeping process (no /run/netns entry anywhere).
-    unshare -n sleep infinity &
+    # Each host: a network namespace held by a waiting process (no /run/netns entry anywhere)
+    # that ends with this script, however this script ends.
+    unshare -n sh -c "while kill -0 $$ 2>/dev/null; do sleep 1; done" &
     host_pid[$h]=$!
     sleep 0.1
     ip link add "v-$h" type veth peer name "e-$h" && ip link set "e-$h" netns "${host_pid[$h]}" &&
