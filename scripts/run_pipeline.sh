@@ -43,8 +43,9 @@
 #   --bin DIR         the programs (default build/bin)
 #   --out DIR         logs and recording (default pipeline-<date>)
 #   --no-log          no lcm-logger
-#   --also CMD        one more command to run alongside (same namespace, stopped like the others;
-#                     repeatable)
+#   --also CMD        one more command to run alongside (same namespace, with --hosts on the
+#                     laptop; stopped like the others; repeatable). Every program's PID is in
+#                     OUT/<program>.pid, so that such a command can inject faults (kill one)
 #
 # Prints "alive <program> 1|0" and "rc <program> N" for every program at the end, and exits
 # non-zero when a program died before the end or exited with an error.
@@ -167,6 +168,7 @@ start() {  # start NAME CMD...: in the background, output to OUT/NAME.log (--hos
   fi
   "${on[@]}" "$@" >"$out/$name.log" 2>&1 &
   names+=("$name"); pids+=($!)
+  echo $! >"$out/$name.pid"  # for fault injection (--also commands)
 }
 
 stop_all() {

@@ -15,6 +15,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <regex>
+#include <sstream>
 #include <string>
 
 #include "test_support.h"
@@ -27,6 +28,7 @@ using motionslam::testing::read_file;
 using motionslam::testing::scratch_dir;
 using motionslam::testing::source_dir;
 using motionslam::testing::unshare_net_cmd;
+using motionslam::testing::write_file;
 
 /// The number after "label " on the last line that has it; -1e9 when none.
 double value(const std::string& text, const std::string& label) {
@@ -100,6 +102,74 @@ TEST(LcmPipeline, CameraToMotorsAcrossThreeHosts) {
     MOTIONSLAM_SKIP("lcm-logger (liblcm-bin) is not installed");
   run_and_check("lcm_three_hosts", "--hosts",
                 "udpm://239.255.76.67:7667?ttl=1&recv_buf_size=4194304");
+}
+
+// A fault on the three hosts (issue 20): slam_node on the laptop is killed (SIGKILL) 6 s into a
+// 16 s replay and a new one started 3 s later. The follower's watchdog must stop the motors
+// within 0.6 s (every command from then until the restart has zero speed), and the new
+// slam_node must track (poses again) and the robot be driven again.
+TEST(LcmPipeline, SlamNodeKilledAndRestartedAcrossThreeHosts) {
+  if (getuid() != 0) MOTIONSLAM_SKIP("--hosts needs root (veth pairs, a bridge, nsenter)");
+  if (std::system("unshare -n true >/dev/null 2>&1") != 0)
+    MOTIONSLAM_SKIP("unshare -n is not permitted here");
+  const std::string dir = scratch_dir("lcm_three_hosts_kill");
+  const std::string bin = binary_dir() + "/bin";
+  const std::string seq = dir + "/seq", out = dir + "/out";
+  const std::string url = "udpm://239.255.76.67:7667?ttl=1&recv_buf_size=4194304";
+  ASSERT_EQ(std::system(("'" + bin + "/make_sequence' --scenario static_room --frames 120 --out '" +
+                         seq + "' > '" + dir + "/make_sequence.log' 2>&1")
+                            .c_str()),
+            0);
+  write_file(dir + "/fault.sh", "sleep 6\nkill -KILL $(cat '" + out +
+                                    "/slam_node.pid')\necho kill $(date +%s%6N) > '" + out +
+                                    "/faults.txt'\nsleep 3\necho restart $(date +%s%6N) >> '" +
+                                    out + "/faults.txt'\nexec '" + bin + "/slam_node' --lcm-url '" +
+                                    url + "' --settings '" + seq +
+                                    "/settings.yaml' --set Planes.UpHint=0,-1,0\n");
+  const std::string probe = "'" + binary_dir() + "/tests/lcm_pipeline_probe' --lcm-url '" + url +
+                            "' --events '" + out + "/events.txt' > '" + out + "/probe.txt'";
+  const std::string cmd = "cd '" + dir + "' && timeout 150 '" + source_dir() +
+                          "/scripts/run_pipeline.sh' --hosts --no-log --bin '" + bin +
+                          "' --sequence '" + seq + "' --rate 0.25 --preload --out '" + out +
+                          "' --set Planes.UpHint=0,-1,0 --also \"" + probe + "\" --also \"sh '" +
+                          dir + "/fault.sh'\" > result.txt 2>&1";
+  std::system(cmd.c_str());  // non-zero: the first slam_node died, as it should
+  const std::string result = read_file(dir + "/result.txt");
+  std::printf("%s--- faults\n%s", result.c_str(), read_file(out + "/faults.txt").c_str());
+  EXPECT_EQ(value(result, "alive also2"), 1) << "the restarted slam_node";
+  EXPECT_EQ(value(result, "alive mbot_follower"), 1);
+  EXPECT_EQ(value(result, "alive mbot_sim"), 1);
+  const double t_kill = value(read_file(out + "/faults.txt"), "kill");
+  const double t_restart = value(read_file(out + "/faults.txt"), "restart");
+  ASSERT_GT(t_kill, 0);
+  ASSERT_GT(t_restart, t_kill);
+  std::istringstream ev(read_file(out + "/events.txt"));
+  std::string kind;
+  double t = 0;
+  int before_moving = 0, stopped = 0, moving_after_stop = 0, poses_after = 0, moving_after = 0;
+  double last_moving_after_kill = t_kill;
+  for (std::string line; std::getline(ev, line);) {
+    std::istringstream ls(line);
+    int a = 0;
+    ls >> kind >> t >> a;
+    if (kind == "motor") {
+      if (t < t_kill) before_moving += a;
+      if (t >= t_kill && t < t_restart && a) last_moving_after_kill = t;
+      if (t > t_kill + 0.6e6 && t < t_restart) a ? ++moving_after_stop : ++stopped;
+      if (t > t_restart) moving_after += a;
+    } else if (kind == "pose" && t > t_restart) {
+      ++poses_after;
+    }
+  }
+  std::printf(
+      "motors stopped %.3f s after the kill; %d zero commands until the restart; %d poses "
+      "and %d moving commands after it\n",
+      (last_moving_after_kill - t_kill) * 1e-6, stopped, poses_after, moving_after);
+  EXPECT_GT(before_moving, 0);
+  EXPECT_EQ(moving_after_stop, 0) << "motors still driven more than 0.6 s after slam_node died";
+  EXPECT_GT(stopped, 20);  // the follower keeps commanding (zero) at its rate
+  EXPECT_GE(poses_after, 10);
+  EXPECT_GT(moving_after, 0);
 }
 
 }  // namespace

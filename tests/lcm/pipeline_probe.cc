@@ -8,9 +8,12 @@
 #include <cstdio>
 #include <random>
 #include <set>
+#include <string>
 #include <vector>
 
+#include "motionslam/core/atomic_file.h"
 #include "motionslam/core/cli.h"
+#include "motionslam/core/error.h"
 #include "motionslam/lcm/channels.h"
 #include "motionslam/lcm/nested_types.h"
 #include "motionslam/lcm/node.h"
@@ -43,6 +46,7 @@ class Probe : public Node {
             posed.insert(m.frame_seq);
           frames_dropped = m.frames_dropped;
           maps = std::max(maps, m.map_id + 1);
+          events.push_back(cat("pose ", wall_utime(), " ", int(m.state), " ", m.map_id));
           if (pose_samples.empty() || m.utime - pose_samples.back().utime >= 500000 ||
               m.state != pose_samples.back().state)
             pose_samples.push_back(m);
@@ -74,10 +78,14 @@ class Probe : public Node {
         channels::kMotorCommand, [this](const motionslam_lcm::mbot_motor_command_t& m, int64_t) {
           ++commands;
           moving += m.trans_v != 0 || m.angular_v != 0;
+          events.push_back(
+              cat("motor ", wall_utime(), " ", int(m.trans_v != 0 || m.angular_v != 0)));
           return true;
         });
   }
   std::set<int64_t> frame_utimes, posed, requests;
+  /// "pose T state map_id" and "motor T moving" lines, T = wall-clock receive time (us).
+  std::vector<std::string> events;
   std::vector<double> pose_latency_ms, target_latency_ms, tracking_ms;
   int32_t maps = 0;                                       // maps SLAM_POSE named (map_id + 1)
   std::vector<motionslam_lcm::slam_pose_t> pose_samples;  // every 0.5 s and at state changes
@@ -105,6 +113,10 @@ int main(int argc, char** argv) {
         args.option("burst", "N", "after 0.5 s, publish N SLAM_MAP_POINTS as fast as possible",
                     "0");
         args.option("points", "P", "points per burst request", "2000");
+        args.option("events", "FILE",
+                    "write every SLAM_POSE and MBOT_MOTOR_COMMAND with its receive time (wall "
+                    "clock, us) to FILE at the end",
+                    "");
         args.option("garbage", "N",
                     "after 0.5 s, publish N random and N truncated messages on each pipeline "
                     "channel (never on MBOT_MOTOR_COMMAND)",
@@ -174,6 +186,11 @@ int main(int argc, char** argv) {
         std::printf("frame_transport_median_ms %.2f\n", quantile(p.frame_transport_ms, 0.5));
         std::printf("tracking_median_ms %.2f\ntracking_p90_ms %.2f\n", quantile(p.tracking_ms, 0.5),
                     quantile(p.tracking_ms, 0.9));
+        if (!args.get("events").empty()) {
+          std::string text;
+          for (const std::string& e : p.events) text += e + "\n";
+          write_text_atomically(args.get("events"), text);
+        }
         // Seconds of the frames' clock since the first sample.
         for (const auto& m : p.target_samples)
           std::printf("target_sample %.3f has %d id %d x %.2f y %.2f vx %.2f vy %.2f obstacle %d\n",
