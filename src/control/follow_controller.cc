@@ -207,7 +207,7 @@ Twist2 FollowController::follow_command(double now_s, double dt) {
   // Face the target before driving at it: no forward motion when it is beside or behind us.
   want.v *= std::max(0.0, std::cos(eh));
   if (!o_.allow_reverse) want.v = std::max(want.v, 0.0);
-  if (o_.follow_stops_at_obstacle && target_.obstacle_ahead) want.v = std::min(want.v, 0.0);
+  if (o_.follow_stops_at_obstacle && target_.blocked()) want.v = std::min(want.v, 0.0);
   return want;
 }
 
@@ -235,8 +235,7 @@ Twist2 FollowController::step(double now_s) {
   if (status_.state == FollowState::Search) {
     want = {0.0, search_dir_ * o_.search_turn_rate};
   } else if (status_.state == FollowState::Explore) {
-    status_.explore =
-        target_.obstacle_ahead ? ExploreSubstate::TurnRight : ExploreSubstate::Forward;
+    status_.explore = target_.blocked() ? ExploreSubstate::TurnRight : ExploreSubstate::Forward;
     if (status_.explore == ExploreSubstate::Forward)
       want = {o_.explore_speed, 0.0};
     else

@@ -25,6 +25,7 @@ motionslam_lcm::follow_target_t to_lcm(const control::FollowTarget& t, int64_t u
   m.vx = static_cast<float>(t.vx);
   m.vy = static_cast<float>(t.vy);
   m.obstacle_ahead = t.obstacle_ahead;
+  m.obstacle_stale = t.obstacle_stale;
   return m;
 }
 
@@ -38,6 +39,7 @@ control::FollowTarget from_lcm(const motionslam_lcm::follow_target_t& m) {
   t.vx = m.vx;
   t.vy = m.vy;
   t.obstacle_ahead = m.obstacle_ahead;
+  t.obstacle_stale = m.obstacle_stale;
   return t;
 }
 

@@ -504,6 +504,14 @@ void SlamNode::process(const PendingFrame& m) {
         obstacle_ahead(f, t, mo.objects, m, decoded.depth,
                        ft.has_target ? double(ft.x) : std::numeric_limits<double>::infinity());
     if (ft.obstacle_ahead) ++obstacle_frames_;
+    // Without a planes answer recent enough, "no obstacle" would be a guess: say so (never a
+    // false clear when plane_node is down or behind).
+    {
+      std::lock_guard<std::mutex> lock(map_mutex_);
+      ft.obstacle_stale =
+          !answer_ || t - answer_->recv_utime > static_cast<int64_t>(o_.obstacle_max_age_s * 1e6);
+    }
+    if (ft.obstacle_stale) ++obstacle_stale_frames_;
     publish_locked(channels::kFollowTarget, ft);
   }
   if (f.map_changed) {
@@ -647,6 +655,7 @@ SlamNodeStats SlamNode::stats() const {
   s.map_timeouts = map_timeouts_;
   s.stale_answers = stale_answers_;
   s.obstacle_frames = obstacle_frames_;
+  s.obstacle_stale_frames = obstacle_stale_frames_;
   s.mobile_frames = mobile_frames_;
   s.target_frames = target_frames_;
   s.new_maps = new_maps_;
@@ -681,8 +690,9 @@ std::string SlamNode::summary() const {
              s.frames_dropped, " dropped, ", s.frames_undecodable, " undecodable, ",
              s.frames_refused, " refused; map requests ", s.map_requests, ", answered ",
              s.map_answers, ", timed out ", s.map_timeouts, ", stale answers ", s.stale_answers,
-             "; obstacle frames ", s.obstacle_frames, ", with mobile objects ", s.mobile_frames,
-             ", with a target ", s.target_frames, ", new maps ", s.new_maps, "; per frame: wait ",
+             "; obstacle frames ", s.obstacle_frames, " (stale ", s.obstacle_stale_frames, ")",
+             ", with mobile objects ", s.mobile_frames, ", with a target ", s.target_frames,
+             ", new maps ", s.new_maps, "; per frame: wait ",
              format_number(std::round(s.wait_ms_mean * 100) / 100), " ms, decode ",
              format_number(std::round(s.decode_ms_mean * 100) / 100), " ms, track ",
              format_number(std::round(s.track_ms_mean * 100) / 100),

@@ -78,6 +78,12 @@ TEST(FollowController, ExploreForwardThenTurnRightWhileBlocked) {
   cmd = hold(c, t, 1.0, none(false));
   EXPECT_EQ(c.status().explore, ExploreSubstate::Forward);
   EXPECT_NEAR(cmd.w, 0.0, 1e-12);
+  // Stale obstacle information (no recent planes) is no "clear": it turns as if blocked.
+  FollowTarget stale = none(false);
+  stale.obstacle_stale = true;
+  cmd = hold(c, t, 1.0, stale);
+  EXPECT_EQ(c.status().explore, ExploreSubstate::TurnRight);
+  EXPECT_NEAR(cmd.v, 0.0, 1e-12);
 }
 
 TEST(FollowController, FollowTurnsTowardsAndDrivesToTheTarget) {
@@ -204,6 +210,10 @@ TEST(FollowController, FollowStopsAtObstacleAndLosesTheTargetAfterTheHold) {
   FollowTarget blocked = at(2.0, 0);
   blocked.obstacle_ahead = true;
   EXPECT_LE(hold(c, t, 1.0, blocked).v, 0.0);
+  EXPECT_GT(hold(c, t, 1.0, at(2.0, 0)).v, 0.0);
+  FollowTarget stale = at(2.0, 0);
+  stale.obstacle_stale = true;  // no recent planes: no forward motion either
+  EXPECT_LE(hold(c, t, 1.0, stale).v, 0.0);
   // Without target: Follow is kept for target_lost_hold_s, then Search, then Explore.
   hold(c, t, o.target_lost_hold_s * 0.5, none());
   EXPECT_EQ(c.state(), FollowState::Follow);

@@ -17,6 +17,7 @@
 #include <regex>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "test_support.h"
 
@@ -104,72 +105,137 @@ TEST(LcmPipeline, CameraToMotorsAcrossThreeHosts) {
                 "udpm://239.255.76.67:7667?ttl=1&recv_buf_size=4194304");
 }
 
-// A fault on the three hosts (issue 20): slam_node on the laptop is killed (SIGKILL) 6 s into a
-// 16 s replay and a new one started 3 s later. The follower's watchdog must stop the motors
-// within 0.6 s (every command from then until the restart has zero speed), and the new
-// slam_node must track (poses again) and the robot be driven again.
-TEST(LcmPipeline, SlamNodeKilledAndRestartedAcrossThreeHosts) {
-  if (getuid() != 0) MOTIONSLAM_SKIP("--hosts needs root (veth pairs, a bridge, nsenter)");
-  if (std::system("unshare -n true >/dev/null 2>&1") != 0)
-    MOTIONSLAM_SKIP("unshare -n is not permitted here");
-  const std::string dir = scratch_dir("lcm_three_hosts_kill");
+// One event of pipeline_probe --events: kind, wall-clock receive time (us), two values.
+struct Event {
+  std::string kind;
+  double t = 0;
+  int a = 0, b = 0;
+};
+
+// A fault on the three hosts: a 16 s replay of 120 frames at 7.5 Hz; 6 s in, `program` (on the
+// laptop) is killed with SIGKILL, and `restart_s` later started again with the same options.
+struct FaultRun {
+  std::string result;                // run_pipeline.sh's output
+  double t_kill = 0, t_restart = 0;  // wall clock, us
+  std::vector<Event> events;
+};
+FaultRun run_fault(const std::string& name, const std::string& program, double restart_s,
+                   const std::string& sets) {
+  FaultRun r;
+  const std::string dir = scratch_dir(name);
   const std::string bin = binary_dir() + "/bin";
   const std::string seq = dir + "/seq", out = dir + "/out";
   const std::string url = "udpm://239.255.76.67:7667?ttl=1&recv_buf_size=4194304";
-  ASSERT_EQ(std::system(("'" + bin + "/make_sequence' --scenario static_room --frames 120 --out '" +
-                         seq + "' > '" + dir + "/make_sequence.log' 2>&1")
-                            .c_str()),
-            0);
-  write_file(dir + "/fault.sh", "sleep 6\nkill -KILL $(cat '" + out +
-                                    "/slam_node.pid')\necho kill $(date +%s%6N) > '" + out +
-                                    "/faults.txt'\nsleep 3\necho restart $(date +%s%6N) >> '" +
-                                    out + "/faults.txt'\nexec '" + bin + "/slam_node' --lcm-url '" +
-                                    url + "' --settings '" + seq +
-                                    "/settings.yaml' --set Planes.UpHint=0,-1,0\n");
+  if (std::system(("'" + bin + "/make_sequence' --scenario static_room --frames 120 --out '" + seq +
+                   "' > '" + dir + "/make_sequence.log' 2>&1")
+                      .c_str()) != 0) {
+    ADD_FAILURE() << read_file(dir + "/make_sequence.log");
+    return r;
+  }
+  write_file(dir + "/fault.sh",
+             "sleep 6\nkill -KILL $(cat '" + out + "/" + program +
+                 ".pid')\necho kill $(date +%s%6N) > '" + out + "/faults.txt'\nsleep " +
+                 std::to_string(restart_s) + "\necho restart $(date +%s%6N) >> '" + out +
+                 "/faults.txt'\nexec '" + bin + "/" + program + "' --lcm-url '" + url +
+                 "' --settings '" + seq + "/settings.yaml' " + sets + "\n");
   const std::string probe = "'" + binary_dir() + "/tests/lcm_pipeline_probe' --lcm-url '" + url +
                             "' --events '" + out + "/events.txt' > '" + out + "/probe.txt'";
   const std::string cmd = "cd '" + dir + "' && timeout 150 '" + source_dir() +
                           "/scripts/run_pipeline.sh' --hosts --no-log --bin '" + bin +
-                          "' --sequence '" + seq + "' --rate 0.25 --preload --out '" + out +
-                          "' --set Planes.UpHint=0,-1,0 --also \"" + probe + "\" --also \"sh '" +
-                          dir + "/fault.sh'\" > result.txt 2>&1";
-  std::system(cmd.c_str());  // non-zero: the first slam_node died, as it should
-  const std::string result = read_file(dir + "/result.txt");
-  std::printf("%s--- faults\n%s", result.c_str(), read_file(out + "/faults.txt").c_str());
-  EXPECT_EQ(value(result, "alive also2"), 1) << "the restarted slam_node";
-  EXPECT_EQ(value(result, "alive mbot_follower"), 1);
-  EXPECT_EQ(value(result, "alive mbot_sim"), 1);
-  const double t_kill = value(read_file(out + "/faults.txt"), "kill");
-  const double t_restart = value(read_file(out + "/faults.txt"), "restart");
-  ASSERT_GT(t_kill, 0);
-  ASSERT_GT(t_restart, t_kill);
+                          "' --sequence '" + seq + "' --rate 0.25 --preload --out '" + out + "' " +
+                          sets + " --also \"" + probe + "\" --also \"sh '" + dir +
+                          "/fault.sh'\" > result.txt 2>&1";
+  std::system(cmd.c_str());  // non-zero: a program died, as it should
+  r.result = read_file(dir + "/result.txt");
+  const std::string faults = read_file(out + "/faults.txt");
+  std::printf("%s--- faults\n%s", r.result.c_str(), faults.c_str());
+  r.t_kill = value(faults, "kill");
+  r.t_restart = value(faults, "restart");
   std::istringstream ev(read_file(out + "/events.txt"));
-  std::string kind;
-  double t = 0;
-  int before_moving = 0, stopped = 0, moving_after_stop = 0, poses_after = 0, moving_after = 0;
-  double last_moving_after_kill = t_kill;
   for (std::string line; std::getline(ev, line);) {
     std::istringstream ls(line);
-    int a = 0;
-    ls >> kind >> t >> a;
-    if (kind == "motor") {
-      if (t < t_kill) before_moving += a;
-      if (t >= t_kill && t < t_restart && a) last_moving_after_kill = t;
-      if (t > t_kill + 0.6e6 && t < t_restart) a ? ++moving_after_stop : ++stopped;
-      if (t > t_restart) moving_after += a;
-    } else if (kind == "pose" && t > t_restart) {
+    Event e;
+    ls >> e.kind >> e.t >> e.a >> e.b;
+    r.events.push_back(e);
+  }
+  return r;
+}
+
+#define MOTIONSLAM_SKIP_UNLESS_HOSTS()                                                        \
+  do {                                                                                        \
+    if (getuid() != 0) MOTIONSLAM_SKIP("--hosts needs root (veth pairs, a bridge, nsenter)"); \
+    if (std::system("unshare -n true >/dev/null 2>&1") != 0)                                  \
+      MOTIONSLAM_SKIP("unshare -n is not permitted here");                                    \
+  } while (0)
+
+// slam_node killed and restarted 3 s later (issue 20): the follower's watchdog must stop the
+// motors within 0.6 s (every command from then until the restart has zero speed), and the new
+// slam_node must track (poses again) and the robot be driven again.
+TEST(LcmPipeline, SlamNodeKilledAndRestartedAcrossThreeHosts) {
+  MOTIONSLAM_SKIP_UNLESS_HOSTS();
+  const FaultRun r =
+      run_fault("lcm_three_hosts_kill", "slam_node", 3, "--set Planes.UpHint=0,-1,0");
+  EXPECT_EQ(value(r.result, "alive also2"), 1) << "the restarted slam_node";
+  EXPECT_EQ(value(r.result, "alive mbot_follower"), 1);
+  EXPECT_EQ(value(r.result, "alive mbot_sim"), 1);
+  ASSERT_GT(r.t_kill, 0);
+  ASSERT_GT(r.t_restart, r.t_kill);
+  int before_moving = 0, stopped = 0, moving_after_stop = 0, poses_after = 0, moving_after = 0;
+  double last_moving_after_kill = r.t_kill;
+  for (const Event& e : r.events) {
+    if (e.kind == "motor") {
+      if (e.t < r.t_kill) before_moving += e.a;
+      if (e.t >= r.t_kill && e.t < r.t_restart && e.a) last_moving_after_kill = e.t;
+      if (e.t > r.t_kill + 0.6e6 && e.t < r.t_restart) e.a ? ++moving_after_stop : ++stopped;
+      if (e.t > r.t_restart) moving_after += e.a;
+    } else if (e.kind == "pose" && e.t > r.t_restart) {
       ++poses_after;
     }
   }
   std::printf(
       "motors stopped %.3f s after the kill; %d zero commands until the restart; %d poses "
       "and %d moving commands after it\n",
-      (last_moving_after_kill - t_kill) * 1e-6, stopped, poses_after, moving_after);
+      (last_moving_after_kill - r.t_kill) * 1e-6, stopped, poses_after, moving_after);
   EXPECT_GT(before_moving, 0);
   EXPECT_EQ(moving_after_stop, 0) << "motors still driven more than 0.6 s after slam_node died";
   EXPECT_GT(stopped, 20);  // the follower keeps commanding (zero) at its rate
   EXPECT_GE(poses_after, 10);
   EXPECT_GT(moving_after, 0);
+}
+
+// plane_node killed and restarted 4 s later (issue 20): slam_node keeps tracking, and once its
+// last planes answer is older than Lcm.Slam.ObstacleMaxAgeS (1.5 s here) every FOLLOW_TARGET says
+// the obstacle information is stale -- never a false "clear" -- until the new plane_node answers.
+TEST(LcmPipeline, PlaneNodeKilledAndRestartedAcrossThreeHosts) {
+  MOTIONSLAM_SKIP_UNLESS_HOSTS();
+  const FaultRun r = run_fault("lcm_three_hosts_planes", "plane_node", 4,
+                               "--set Planes.UpHint=0,-1,0 --set Lcm.Slam.ObstacleMaxAgeS=1.5");
+  EXPECT_EQ(value(r.result, "alive slam_node"), 1);
+  EXPECT_EQ(value(r.result, "alive also2"), 1) << "the restarted plane_node";
+  ASSERT_GT(r.t_kill, 0);
+  ASSERT_GT(r.t_restart, r.t_kill);
+  int fresh_before = 0, poses_down = 0, stale_down = 0, false_clear = 0, planes_after = 0,
+      fresh_after = 0;
+  for (const Event& e : r.events) {
+    if (e.kind == "pose" && e.t > r.t_kill && e.t < r.t_restart && (e.a == 1 || e.a == 3))
+      ++poses_down;
+    if (e.kind == "planes" && e.t > r.t_restart) ++planes_after;
+    if (e.kind != "target") continue;
+    if (e.t < r.t_kill) fresh_before += e.a == 0;
+    // The last answer came at the kill at the latest; allow 0.3 s for messages in flight.
+    if (e.t > r.t_kill + 1.8e6 && e.t < r.t_restart) e.a ? ++stale_down : ++false_clear;
+    if (e.t > r.t_restart) fresh_after += e.a == 0;
+  }
+  std::printf(
+      "plane_node down: %d poses, %d targets stale, %d not; after the restart %d answers, "
+      "%d fresh targets\n",
+      poses_down, stale_down, false_clear, planes_after, fresh_after);
+  EXPECT_GT(fresh_before, 0);
+  EXPECT_GE(poses_down, 10) << "slam_node keeps tracking without plane_node";
+  EXPECT_GT(stale_down, 5);
+  EXPECT_EQ(false_clear, 0) << "obstacle information not marked stale";
+  EXPECT_GE(planes_after, 1);
+  EXPECT_GT(fresh_after, 0);
 }
 
 }  // namespace

@@ -58,6 +58,9 @@ class Probe : public Node {
             target_latency_ms.push_back((wall_utime() - m.utime) * 1e-3);
           ++targets;
           obstacles += m.obstacle_ahead;
+          stale_obstacles += m.obstacle_stale;
+          events.push_back(
+              cat("target ", wall_utime(), " ", int(m.obstacle_stale), " ", int(m.obstacle_ahead)));
           if (target_samples.empty() || m.utime - target_samples.back().utime >= 2000000)
             target_samples.push_back(m);
           return true;
@@ -67,13 +70,14 @@ class Probe : public Node {
                                               requests.insert(m.seq);
                                               return true;
                                             });
-    subscribe<motionslam_lcm::planes_t>(channels::kSlamPlanes,
-                                        [this](const motionslam_lcm::planes_t& m, int64_t) {
-                                          if (requests.count(m.seq)) ++answers;
-                                          planes_last = m.n_planes;
-                                          planes_last_seq = m.seq;
-                                          return true;
-                                        });
+    subscribe<motionslam_lcm::planes_t>(
+        channels::kSlamPlanes, [this](const motionslam_lcm::planes_t& m, int64_t) {
+          if (requests.count(m.seq)) ++answers;
+          planes_last = m.n_planes;
+          events.push_back(cat("planes ", wall_utime(), " ", m.n_planes));
+          planes_last_seq = m.seq;
+          return true;
+        });
     subscribe<motionslam_lcm::mbot_motor_command_t>(
         channels::kMotorCommand, [this](const motionslam_lcm::mbot_motor_command_t& m, int64_t) {
           ++commands;
@@ -84,12 +88,14 @@ class Probe : public Node {
         });
   }
   std::set<int64_t> frame_utimes, posed, requests;
-  /// "pose T state map_id" and "motor T moving" lines, T = wall-clock receive time (us).
+  /// "pose T state map_id", "motor T moving", "target T obstacle_stale obstacle_ahead" and
+  /// "planes T n_planes" lines, T = wall-clock receive time (us).
   std::vector<std::string> events;
   std::vector<double> pose_latency_ms, target_latency_ms, tracking_ms;
   int32_t maps = 0;                                       // maps SLAM_POSE named (map_id + 1)
   std::vector<motionslam_lcm::slam_pose_t> pose_samples;  // every 0.5 s and at state changes
   std::vector<double> frame_transport_ms;                 // RGBD_FRAME publish to its arrival here
+  int64_t stale_obstacles = 0;
   int64_t targets = 0, obstacles = 0, answers = 0, commands = 0, moving = 0, planes_last = -1;
   int64_t planes_last_seq = -1;
   int64_t frames_dropped = 0;
@@ -171,6 +177,7 @@ int main(int argc, char** argv) {
         std::printf("frames %zu\nframes_with_pose %zu\nposes %zu\nframes_dropped %lld\n",
                     p.frame_utimes.size(), p.posed.size(), p.tracking_ms.size(),
                     static_cast<long long>(p.frames_dropped));
+        std::printf("stale_obstacle_frames %lld\n", static_cast<long long>(p.stale_obstacles));
         std::printf("targets %lld\nobstacle_frames %lld\nmap_requests %zu\nplanes_answers %lld\n",
                     static_cast<long long>(p.targets), static_cast<long long>(p.obstacles),
                     p.requests.size(), static_cast<long long>(p.answers));

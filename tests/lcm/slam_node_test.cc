@@ -464,6 +464,8 @@ TEST(LcmSlamNode, ObstacleAheadFromThePlanesAnswer) {
   fx.track(frame(0));
   ASSERT_EQ(fx.requests.got.size(), 1u);
   EXPECT_FALSE(fx.targets.got.back().obstacle_ahead);
+  // No planes answer yet: nothing is known to be clear.
+  EXPECT_TRUE(fx.targets.got.back().obstacle_stale);
   // An answer with an inlier index outside the request is refused (malformed).
   fx.answer(1, {plane_msg({0, 1, 5000}, motionslam_lcm::plane_t::LABEL_GROUND)});
   deliver(*fx.lc);
@@ -476,6 +478,7 @@ TEST(LcmSlamNode, ObstacleAheadFromThePlanesAnswer) {
   // sees something at 0.4 m there (it does not see through them).
   fx.track(frame(1, 32, 24, 2000));
   EXPECT_TRUE(fx.targets.got.back().obstacle_ahead);
+  EXPECT_FALSE(fx.targets.got.back().obstacle_stale);
   EXPECT_FALSE(fx.targets.got.back().has_target);
   EXPECT_EQ(fx.node->stats().obstacle_frames, 1u);
   // A depth image that reads 1 m where the points are sees through them: stale map points (where
@@ -530,10 +533,14 @@ TEST(LcmSlamNode, ObstacleAheadFromThePlanesAnswer) {
     EXPECT_EQ(fx.targets.got.back().obstacle_ahead, z > 1) << "target at camera z " << z;
   }
   EXPECT_EQ(fx.node->stats().obstacle_frames, 3u);
-  // Once the answer is older than Lcm.Slam.ObstacleMaxAgeS it no longer counts.
+  EXPECT_FALSE(fx.targets.got.back().obstacle_stale);
+  // Once the answer is older than Lcm.Slam.ObstacleMaxAgeS it no longer counts, and the
+  // information is stale (plane_node down or behind): never a false "clear".
   fx.clock.advance_s(6);
   fx.track(frame(12, 32, 24, 2000));
   EXPECT_FALSE(fx.targets.got.back().obstacle_ahead);
+  EXPECT_TRUE(fx.targets.got.back().obstacle_stale);
+  EXPECT_EQ(fx.node->stats().obstacle_stale_frames, 2u);
 }
 
 TEST(LcmSlamNode, PointsNearerThanTheDepthRangeBlockWithoutAReading) {

@@ -33,6 +33,10 @@ struct FollowTarget {
   double angle = 0;             ///< bearing atan2(y, x) (rad)
   double vx = 0, vy = 0;        ///< target's velocity over the ground, in robot-frame axes (m/s)
   bool obstacle_ahead = false;  ///< something blocks the corridor ahead of the robot
+  /// The obstacle information is out of date (no recent planes): nothing is known to be clear.
+  bool obstacle_stale = false;
+  /// Forward motion is not known to be safe: an obstacle ahead, or no recent information.
+  bool blocked() const { return obstacle_ahead || obstacle_stale; }
 
   /// Every number finite (a message that is not is refused).
   bool is_finite() const;

@@ -180,24 +180,25 @@ struct SlamNodeOptions {
 
 /// Counters (all since start).
 struct SlamNodeStats {
-  uint64_t frames_received = 0;     ///< RGBD_FRAME messages decoded into the mailbox
-  uint64_t frames_dropped = 0;      ///< replaced in the mailbox before the worker took them
-  uint64_t frames_processed = 0;    ///< tracked (a SLAM_POSE each)
-  uint64_t frames_undecodable = 0;  ///< JPEG/PNG that did not decode, or a wrong image size
-  uint64_t frames_refused = 0;      ///< the backend refused them (e.g. other intrinsics)
-  uint64_t map_requests = 0;        ///< SLAM_MAP_POINTS sent
-  uint64_t map_answers = 0;         ///< SLAM_PLANES answering the outstanding request
-  uint64_t map_timeouts = 0;        ///< requests given up after the timeout
-  uint64_t stale_answers = 0;       ///< SLAM_PLANES with another seq (late or foreign)
-  uint64_t obstacle_frames = 0;     ///< FOLLOW_TARGET with obstacle_ahead raised
-  uint64_t mobile_frames = 0;       ///< MOBILE_OBJECTS with at least one object
-  uint64_t target_frames = 0;       ///< FOLLOW_TARGET with has_target
-  uint64_t new_maps = 0;            ///< maps started after tracking was lost (new_map())
-  double wait_ms_mean = 0;          ///< processed frames: receive -> worker start (mailbox), ms
-  double decode_ms_mean = 0;        ///< processed frames: JPEG/PNG decoding (both images), ms
-  double track_ms_mean = 0;         ///< processed frames: the backend's track() call, ms
-  double depth_wait_ms_mean = 0;    ///< processed frames: of that, waiting for the depth, ms
-  std::string last_refusal;         ///< why the backend refused the last refused frame
+  uint64_t frames_received = 0;        ///< RGBD_FRAME messages decoded into the mailbox
+  uint64_t frames_dropped = 0;         ///< replaced in the mailbox before the worker took them
+  uint64_t frames_processed = 0;       ///< tracked (a SLAM_POSE each)
+  uint64_t frames_undecodable = 0;     ///< JPEG/PNG that did not decode, or a wrong image size
+  uint64_t frames_refused = 0;         ///< the backend refused them (e.g. other intrinsics)
+  uint64_t map_requests = 0;           ///< SLAM_MAP_POINTS sent
+  uint64_t map_answers = 0;            ///< SLAM_PLANES answering the outstanding request
+  uint64_t map_timeouts = 0;           ///< requests given up after the timeout
+  uint64_t stale_answers = 0;          ///< SLAM_PLANES with another seq (late or foreign)
+  uint64_t obstacle_frames = 0;        ///< FOLLOW_TARGET with obstacle_ahead raised
+  uint64_t obstacle_stale_frames = 0;  ///< FOLLOW_TARGET with obstacle_stale raised
+  uint64_t mobile_frames = 0;          ///< MOBILE_OBJECTS with at least one object
+  uint64_t target_frames = 0;          ///< FOLLOW_TARGET with has_target
+  uint64_t new_maps = 0;               ///< maps started after tracking was lost (new_map())
+  double wait_ms_mean = 0;             ///< processed frames: receive -> worker start (mailbox), ms
+  double decode_ms_mean = 0;           ///< processed frames: JPEG/PNG decoding (both images), ms
+  double track_ms_mean = 0;            ///< processed frames: the backend's track() call, ms
+  double depth_wait_ms_mean = 0;       ///< processed frames: of that, waiting for the depth, ms
+  std::string last_refusal;            ///< why the backend refused the last refused frame
 };
 
 class SlamNode : public Node {
@@ -284,6 +285,7 @@ class SlamNode : public Node {
   std::atomic<uint64_t> received_{0}, processed_{0}, undecodable_{0}, refused_{0};
   std::atomic<uint64_t> map_requests_{0}, map_answers_{0}, map_timeouts_{0}, stale_answers_{0};
   std::atomic<uint64_t> obstacle_frames_{0}, mobile_frames_{0}, target_frames_{0}, new_maps_{0};
+  std::atomic<uint64_t> obstacle_stale_frames_{0};
   int64_t lost_since_utime_ = -1;  // worker: first frame of the current loss (frame clock)
   mutable std::mutex timing_mutex_;
   double wait_ms_sum_ = 0, decode_ms_sum_ = 0, track_ms_sum_ = 0, depth_wait_ms_sum_ = 0;
