@@ -152,6 +152,9 @@ if ((netns == 2)); then
 fi
 
 mkdir -p "$out" || die "cannot create $out"
+# --hosts: the outer namespace (bridge and veth ends, e.g. v-pi) for fault injection:
+# nsenter -t $(cat OUT/outer.pid) -n ip link set v-pi down
+((netns == 4)) && echo $$ >"$out/outer.pid"
 common=(--lcm-url "$url")
 [[ -n $settings ]] && common+=(--settings "$settings")
 common+=("${sets[@]}")

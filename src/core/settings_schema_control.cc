@@ -132,6 +132,8 @@ std::vector<KeySpec> schema_part_control() {
       number("Lcm.Slam.CameraHeightM", K::Real, "0.2", 0, 100,
              "camera height above the ground; the robot frame (x forward, y left, z up) sits on "
              "the ground under a level camera looking along x (m)"),
+      number("Lcm.Slam.InputStaleS", K::Real, "0.5", 0.01, 1e6,
+             "no RGBD_FRAME for this long: SLAM_POSE says STATE_INPUT_STALE, every 0.5 s (s)"),
       number("Lcm.Slam.ObstacleMaxAgeS", K::Real, "5.0", 0.01, 1e6,
              "obstacle_ahead is computed from SLAM_PLANES answers at most this old (s)"),
       number("Lcm.Slam.TargetMinSpeed", K::Real, "0.15", 0, 100,

@@ -183,6 +183,8 @@ void SlamNodeOptions::validate() const {
   if (!(camera_height_m >= 0))
     throw Error(cat("Lcm.Slam.CameraHeightM ", camera_height_m, " must be >= 0"));
   if (seq_base < -1) throw Error(cat("slam node: seq base ", seq_base, " < -1"));
+  if (!(input_stale_s > 0))
+    throw Error(cat("Lcm.Slam.InputStaleS ", input_stale_s, " must be > 0"));
   if (!(obstacle_max_age_s > 0))
     throw Error(cat("Lcm.Slam.ObstacleMaxAgeS ", obstacle_max_age_s, " must be > 0"));
   if (!(target_min_speed_mps >= 0))
@@ -202,6 +204,7 @@ SlamNodeOptions SlamNodeOptions::from_settings(const Settings& s) {
   o.map_min_interval_s = s.get_real("Lcm.Slam.MapPointsMinIntervalS");
   o.camera_height_m = s.get_real("Lcm.Slam.CameraHeightM");
   o.obstacle_max_age_s = s.get_real("Lcm.Slam.ObstacleMaxAgeS");
+  o.input_stale_s = s.get_real("Lcm.Slam.InputStaleS");
   o.mobile_clearance_m = s.get_real("Lcm.Slam.MobileClearanceM");
   o.target_min_speed_mps = s.get_real("Lcm.Slam.TargetMinSpeed");
   o.new_map_after_lost_s = s.get_real("Lcm.Slam.NewMapAfterLostS");
@@ -261,6 +264,7 @@ bool SlamNode::on_frame(const motionslam_lcm::rgbd_frame_t& m, int64_t t) {
     return false;
   if (!check_images(m, nullptr)) return false;
   ++received_;
+  last_frame_recv_utime_ = t;
   raw_.put(RawFrame{m, t});
   return true;
 }
@@ -469,6 +473,8 @@ void SlamNode::process(const PendingFrame& m) {
   p.frames_dropped =
       static_cast<int32_t>(std::min<uint64_t>(raw_.dropped() + frames_.dropped(), INT32_MAX));
   p.map_id = f.map_id;
+  last_seq_ = m.seq;
+  last_map_id_ = f.map_id;
   publish_locked(channels::kSlamPose, p);
 
   const int64_t t = now();
@@ -607,10 +613,26 @@ bool SlamNode::process_next(int timeout_ms) {
   }
   if (!m) {
     maybe_request_map(now());  // a timed-out request is released even without frames
-    return took;               // an undecodable frame was taken (and counted)
+    report_input_stale(now());
+    return took;  // an undecodable frame was taken (and counted)
   }
   process(*m);
   return true;
+}
+
+void SlamNode::report_input_stale(int64_t t) {
+  const int64_t last = last_frame_recv_utime_.load();
+  if (last < 0 || t - last < static_cast<int64_t>(o_.input_stale_s * 1e6)) return;
+  if (last_stale_report_utime_ > last && t - last_stale_report_utime_ < 500000) return;
+  last_stale_report_utime_ = t;
+  motionslam_lcm::slam_pose_t p{};
+  p.utime = t;
+  p.frame_seq = last_seq_.load();
+  p.state = motionslam_lcm::slam_pose_t::STATE_INPUT_STALE;
+  p.orientation[0] = 1;
+  p.map_id = static_cast<int32_t>(last_map_id_.load());
+  ++input_stale_reports_;
+  publish_locked(channels::kSlamPose, p);
 }
 
 void SlamNode::start_worker() {
@@ -656,6 +678,7 @@ SlamNodeStats SlamNode::stats() const {
   s.stale_answers = stale_answers_;
   s.obstacle_frames = obstacle_frames_;
   s.obstacle_stale_frames = obstacle_stale_frames_;
+  s.input_stale_reports = input_stale_reports_;
   s.mobile_frames = mobile_frames_;
   s.target_frames = target_frames_;
   s.new_maps = new_maps_;

@@ -112,15 +112,15 @@ struct Event {
   int a = 0, b = 0;
 };
 
-// A fault on the three hosts: a 16 s replay of 120 frames at 7.5 Hz; 6 s in, `program` (on the
-// laptop) is killed with SIGKILL, and `restart_s` later started again with the same options.
+// A fault on the three hosts during a 16 s replay of 120 frames at 7.5 Hz: `script` runs on the
+// laptop beside the pipeline (@OUT@, @BIN@, @URL@, @SEQ@ replaced; @SETS@ by `sets`) and writes
+// "fault T" and "repair T" (wall clock, us: `date +%s%6N`) to @OUT@/faults.txt.
 struct FaultRun {
   std::string result;                // run_pipeline.sh's output
-  double t_kill = 0, t_restart = 0;  // wall clock, us
+  double t_fault = 0, t_repair = 0;  // wall clock, us
   std::vector<Event> events;
 };
-FaultRun run_fault(const std::string& name, const std::string& program, double restart_s,
-                   const std::string& sets) {
+FaultRun run_fault(const std::string& name, std::string script, const std::string& sets) {
   FaultRun r;
   const std::string dir = scratch_dir(name);
   const std::string bin = binary_dir() + "/bin";
@@ -132,12 +132,11 @@ FaultRun run_fault(const std::string& name, const std::string& program, double r
     ADD_FAILURE() << read_file(dir + "/make_sequence.log");
     return r;
   }
-  write_file(dir + "/fault.sh",
-             "sleep 6\nkill -KILL $(cat '" + out + "/" + program +
-                 ".pid')\necho kill $(date +%s%6N) > '" + out + "/faults.txt'\nsleep " +
-                 std::to_string(restart_s) + "\necho restart $(date +%s%6N) >> '" + out +
-                 "/faults.txt'\nexec '" + bin + "/" + program + "' --lcm-url '" + url +
-                 "' --settings '" + seq + "/settings.yaml' " + sets + "\n");
+  for (const auto& [key, v] : std::vector<std::pair<std::string, std::string>>{
+           {"@OUT@", out}, {"@BIN@", bin}, {"@URL@", url}, {"@SEQ@", seq}, {"@SETS@", sets}})
+    for (size_t at; (at = script.find(key)) != std::string::npos;)
+      script.replace(at, key.size(), v);
+  write_file(dir + "/fault.sh", script);
   const std::string probe = "'" + binary_dir() + "/tests/lcm_pipeline_probe' --lcm-url '" + url +
                             "' --events '" + out + "/events.txt' > '" + out + "/probe.txt'";
   const std::string cmd = "cd '" + dir + "' && timeout 150 '" + source_dir() +
@@ -145,12 +144,12 @@ FaultRun run_fault(const std::string& name, const std::string& program, double r
                           "' --sequence '" + seq + "' --rate 0.25 --preload --out '" + out + "' " +
                           sets + " --also \"" + probe + "\" --also \"sh '" + dir +
                           "/fault.sh'\" > result.txt 2>&1";
-  std::system(cmd.c_str());  // non-zero: a program died, as it should
+  std::system(cmd.c_str());  // non-zero when a program died, as some faults make it
   r.result = read_file(dir + "/result.txt");
   const std::string faults = read_file(out + "/faults.txt");
   std::printf("%s--- faults\n%s", r.result.c_str(), faults.c_str());
-  r.t_kill = value(faults, "kill");
-  r.t_restart = value(faults, "restart");
+  r.t_fault = value(faults, "fault");
+  r.t_repair = value(faults, "repair");
   std::istringstream ev(read_file(out + "/events.txt"));
   for (std::string line; std::getline(ev, line);) {
     std::istringstream ls(line);
@@ -159,6 +158,15 @@ FaultRun run_fault(const std::string& name, const std::string& program, double r
     r.events.push_back(e);
   }
   return r;
+}
+
+// The fault script that kills `program` 6 s in and starts it again `restart_s` later.
+std::string kill_and_restart(const std::string& program, int restart_s) {
+  return "sleep 6\nkill -KILL $(cat '@OUT@/" + program +
+         ".pid')\necho fault $(date +%s%6N) > '@OUT@/faults.txt'\nsleep " +
+         std::to_string(restart_s) +
+         "\necho repair $(date +%s%6N) >> '@OUT@/faults.txt'\nexec '@BIN@/" + program +
+         "' --lcm-url '@URL@' --settings '@SEQ@/settings.yaml' @SETS@\n";
 }
 
 #define MOTIONSLAM_SKIP_UNLESS_HOSTS()                                                        \
@@ -173,29 +181,29 @@ FaultRun run_fault(const std::string& name, const std::string& program, double r
 // slam_node must track (poses again) and the robot be driven again.
 TEST(LcmPipeline, SlamNodeKilledAndRestartedAcrossThreeHosts) {
   MOTIONSLAM_SKIP_UNLESS_HOSTS();
-  const FaultRun r =
-      run_fault("lcm_three_hosts_kill", "slam_node", 3, "--set Planes.UpHint=0,-1,0");
+  const FaultRun r = run_fault("lcm_three_hosts_kill", kill_and_restart("slam_node", 3),
+                               "--set Planes.UpHint=0,-1,0");
   EXPECT_EQ(value(r.result, "alive also2"), 1) << "the restarted slam_node";
   EXPECT_EQ(value(r.result, "alive mbot_follower"), 1);
   EXPECT_EQ(value(r.result, "alive mbot_sim"), 1);
-  ASSERT_GT(r.t_kill, 0);
-  ASSERT_GT(r.t_restart, r.t_kill);
+  ASSERT_GT(r.t_fault, 0);
+  ASSERT_GT(r.t_repair, r.t_fault);
   int before_moving = 0, stopped = 0, moving_after_stop = 0, poses_after = 0, moving_after = 0;
-  double last_moving_after_kill = r.t_kill;
+  double last_moving_after_kill = r.t_fault;
   for (const Event& e : r.events) {
     if (e.kind == "motor") {
-      if (e.t < r.t_kill) before_moving += e.a;
-      if (e.t >= r.t_kill && e.t < r.t_restart && e.a) last_moving_after_kill = e.t;
-      if (e.t > r.t_kill + 0.6e6 && e.t < r.t_restart) e.a ? ++moving_after_stop : ++stopped;
-      if (e.t > r.t_restart) moving_after += e.a;
-    } else if (e.kind == "pose" && e.t > r.t_restart) {
+      if (e.t < r.t_fault) before_moving += e.a;
+      if (e.t >= r.t_fault && e.t < r.t_repair && e.a) last_moving_after_kill = e.t;
+      if (e.t > r.t_fault + 0.6e6 && e.t < r.t_repair) e.a ? ++moving_after_stop : ++stopped;
+      if (e.t > r.t_repair) moving_after += e.a;
+    } else if (e.kind == "pose" && e.t > r.t_repair) {
       ++poses_after;
     }
   }
   std::printf(
       "motors stopped %.3f s after the kill; %d zero commands until the restart; %d poses "
       "and %d moving commands after it\n",
-      (last_moving_after_kill - r.t_kill) * 1e-6, stopped, poses_after, moving_after);
+      (last_moving_after_kill - r.t_fault) * 1e-6, stopped, poses_after, moving_after);
   EXPECT_GT(before_moving, 0);
   EXPECT_EQ(moving_after_stop, 0) << "motors still driven more than 0.6 s after slam_node died";
   EXPECT_GT(stopped, 20);  // the follower keeps commanding (zero) at its rate
@@ -208,23 +216,23 @@ TEST(LcmPipeline, SlamNodeKilledAndRestartedAcrossThreeHosts) {
 // the obstacle information is stale -- never a false "clear" -- until the new plane_node answers.
 TEST(LcmPipeline, PlaneNodeKilledAndRestartedAcrossThreeHosts) {
   MOTIONSLAM_SKIP_UNLESS_HOSTS();
-  const FaultRun r = run_fault("lcm_three_hosts_planes", "plane_node", 4,
+  const FaultRun r = run_fault("lcm_three_hosts_planes", kill_and_restart("plane_node", 4),
                                "--set Planes.UpHint=0,-1,0 --set Lcm.Slam.ObstacleMaxAgeS=1.5");
   EXPECT_EQ(value(r.result, "alive slam_node"), 1);
   EXPECT_EQ(value(r.result, "alive also2"), 1) << "the restarted plane_node";
-  ASSERT_GT(r.t_kill, 0);
-  ASSERT_GT(r.t_restart, r.t_kill);
+  ASSERT_GT(r.t_fault, 0);
+  ASSERT_GT(r.t_repair, r.t_fault);
   int fresh_before = 0, poses_down = 0, stale_down = 0, false_clear = 0, planes_after = 0,
       fresh_after = 0;
   for (const Event& e : r.events) {
-    if (e.kind == "pose" && e.t > r.t_kill && e.t < r.t_restart && (e.a == 1 || e.a == 3))
+    if (e.kind == "pose" && e.t > r.t_fault && e.t < r.t_repair && (e.a == 1 || e.a == 3))
       ++poses_down;
-    if (e.kind == "planes" && e.t > r.t_restart) ++planes_after;
+    if (e.kind == "planes" && e.t > r.t_repair) ++planes_after;
     if (e.kind != "target") continue;
-    if (e.t < r.t_kill) fresh_before += e.a == 0;
+    if (e.t < r.t_fault) fresh_before += e.a == 0;
     // The last answer came at the kill at the latest; allow 0.3 s for messages in flight.
-    if (e.t > r.t_kill + 1.8e6 && e.t < r.t_restart) e.a ? ++stale_down : ++false_clear;
-    if (e.t > r.t_restart) fresh_after += e.a == 0;
+    if (e.t > r.t_fault + 1.8e6 && e.t < r.t_repair) e.a ? ++stale_down : ++false_clear;
+    if (e.t > r.t_repair) fresh_after += e.a == 0;
   }
   std::printf(
       "plane_node down: %d poses, %d targets stale, %d not; after the restart %d answers, "
@@ -236,6 +244,44 @@ TEST(LcmPipeline, PlaneNodeKilledAndRestartedAcrossThreeHosts) {
   EXPECT_EQ(false_clear, 0) << "obstacle information not marked stale";
   EXPECT_GE(planes_after, 1);
   EXPECT_GT(fresh_after, 0);
+}
+
+// The pi's link down for 3 s (issue 20): its veth end on the bridge goes down 6 s into the
+// replay. slam_node must say the input is stale on SLAM_POSE (within InputStaleS 0.5 s plus a
+// report period), the follower's watchdog stop the motors within 0.6 s, and when the link comes
+// back frames flow again and tracking resumes or relocalises within 30 frames (4 s at 7.5 Hz).
+TEST(LcmPipeline, CameraLinkDownForThreeSecondsAcrossThreeHosts) {
+  MOTIONSLAM_SKIP_UNLESS_HOSTS();
+  const std::string script =
+      "sleep 6\nnsenter -t $(cat '@OUT@/outer.pid') -n ip link set v-pi down\n"
+      "echo fault $(date +%s%6N) > '@OUT@/faults.txt'\nsleep 3\n"
+      "nsenter -t $(cat '@OUT@/outer.pid') -n ip link set v-pi up\n"
+      "echo repair $(date +%s%6N) >> '@OUT@/faults.txt'\nsleep 30\n";
+  const FaultRun r = run_fault("lcm_three_hosts_link", script, "--set Planes.UpHint=0,-1,0");
+  for (const char* n : {"slam_node", "plane_node", "mbot_follower", "mbot_sim"})
+    EXPECT_EQ(value(r.result, std::string("alive ") + n), 1) << n;
+  ASSERT_GT(r.t_fault, 0);
+  ASSERT_GT(r.t_repair, r.t_fault);
+  double first_stale = -1, first_tracked_after = -1;
+  int moving_while_down = 0, stopped = 0;
+  for (const Event& e : r.events) {
+    if (e.kind == "pose" && e.a == 4 && e.t > r.t_fault && first_stale < 0) first_stale = e.t;
+    if (e.kind == "pose" && (e.a == 1 || e.a == 3) && e.t > r.t_repair && first_tracked_after < 0)
+      first_tracked_after = e.t;
+    if (e.kind == "motor" && e.t > r.t_fault + 0.6e6 && e.t < r.t_repair)
+      e.a ? ++moving_while_down : ++stopped;
+  }
+  std::printf(
+      "link down: input stale on SLAM_POSE after %.2f s, %d zero and %d moving commands; "
+      "tracking again %.2f s after the link came back\n",
+      (first_stale - r.t_fault) * 1e-6, stopped, moving_while_down,
+      (first_tracked_after - r.t_repair) * 1e-6);
+  ASSERT_GT(first_stale, 0) << "no STATE_INPUT_STALE while the camera's link was down";
+  EXPECT_LT(first_stale - r.t_fault, 1.2e6);
+  EXPECT_EQ(moving_while_down, 0);
+  EXPECT_GT(stopped, 20);
+  ASSERT_GT(first_tracked_after, 0) << "tracking did not resume";
+  EXPECT_LT(first_tracked_after - r.t_repair, 30 / 7.5 * 1e6);
 }
 
 }  // namespace

@@ -368,6 +368,38 @@ TEST(LcmSlamNode, MalformedFramesAreCountedAndSkipped) {
   EXPECT_EQ(fx.poses.got[0].frame_seq, 0);
 }
 
+// No frame for Lcm.Slam.InputStaleS (0.5 s; camera or its link down): SLAM_POSE says so, twice
+// a second while it lasts, with the last frame's seq and no pose; nothing before a first frame.
+TEST(LcmSlamNode, InputStaleIsReportedOnSlamPose) {
+  Fixture fx;
+  fx.clock.advance_s(2);
+  fx.node->process_next(0);
+  deliver(*fx.lc);
+  EXPECT_TRUE(fx.poses.got.empty());  // no frame yet: nothing to call stale
+  fx.track(frame(7));
+  ASSERT_EQ(fx.poses.got.size(), 1u);
+  fx.clock.advance_s(0.3);
+  fx.node->process_next(0);
+  deliver(*fx.lc);
+  EXPECT_EQ(fx.poses.got.size(), 1u);
+  fx.clock.advance_s(0.3);  // 0.6 s without a frame
+  fx.node->process_next(0);
+  fx.node->process_next(0);
+  deliver(*fx.lc);
+  ASSERT_EQ(fx.poses.got.size(), 2u);
+  EXPECT_EQ(int(fx.poses.got[1].state), int(slam_pose_t::STATE_INPUT_STALE));
+  EXPECT_EQ(fx.poses.got[1].frame_seq, 7);
+  EXPECT_EQ(fx.poses.got[1].utime, int64_t(fx.clock.seconds() * 1e6 + 0.5));
+  fx.clock.advance_s(0.5);
+  fx.node->process_next(0);
+  deliver(*fx.lc);
+  EXPECT_EQ(fx.poses.got.size(), 3u);
+  EXPECT_EQ(fx.node->stats().input_stale_reports, 2u);
+  fx.track(frame(8));  // frames again: poses again
+  ASSERT_EQ(fx.poses.got.size(), 4u);
+  EXPECT_EQ(int(fx.poses.got[3].state), int(slam_pose_t::STATE_OK));
+}
+
 TEST(LcmSlamNode, OneMapRequestOutstandingAnsweredBySeq) {
   Fixture fx;
   fx.backend->points = {{0, 0, 1}, {1, 0, 1}, {0, 1, 1}};

@@ -143,6 +143,9 @@ struct SlamNodeOptions {
   double map_min_interval_s = 0.5;     ///< Lcm.Slam.MapPointsMinIntervalS
   double camera_height_m = 0.2;        ///< Lcm.Slam.CameraHeightM
   double obstacle_max_age_s = 5.0;     ///< Lcm.Slam.ObstacleMaxAgeS
+  /// Lcm.Slam.InputStaleS: after a first frame, no frame for this long (s) -> SLAM_POSE with
+  /// STATE_INPUT_STALE (no pose), repeated every 0.5 s while it lasts.
+  double input_stale_s = 0.5;
   /// Lcm.Slam.MobileClearanceM: corridor points closer than this (horizontal distance, m) to a
   /// mobile object of the frame do not count for obstacle_ahead (a followed target inside the
   /// corridor would otherwise stop the robot short of its following distance). Corridor points
@@ -191,6 +194,7 @@ struct SlamNodeStats {
   uint64_t stale_answers = 0;          ///< SLAM_PLANES with another seq (late or foreign)
   uint64_t obstacle_frames = 0;        ///< FOLLOW_TARGET with obstacle_ahead raised
   uint64_t obstacle_stale_frames = 0;  ///< FOLLOW_TARGET with obstacle_stale raised
+  uint64_t input_stale_reports = 0;    ///< SLAM_POSE STATE_INPUT_STALE published
   uint64_t mobile_frames = 0;          ///< MOBILE_OBJECTS with at least one object
   uint64_t target_frames = 0;          ///< FOLLOW_TARGET with has_target
   uint64_t new_maps = 0;               ///< maps started after tracking was lost (new_map())
@@ -286,6 +290,12 @@ class SlamNode : public Node {
   std::atomic<uint64_t> map_requests_{0}, map_answers_{0}, map_timeouts_{0}, stale_answers_{0};
   std::atomic<uint64_t> obstacle_frames_{0}, mobile_frames_{0}, target_frames_{0}, new_maps_{0};
   std::atomic<uint64_t> obstacle_stale_frames_{0};
+  std::atomic<int64_t> last_frame_recv_utime_{-1};  ///< node clock; -1: no frame yet
+  int64_t last_stale_report_utime_ = -1;            ///< worker thread only
+  std::atomic<int64_t> last_seq_{-1}, last_map_id_{0};
+  std::atomic<uint64_t> input_stale_reports_{0};
+  /// Publishes SLAM_POSE STATE_INPUT_STALE when no frame came for input_stale_s (worker thread).
+  void report_input_stale(int64_t now);
   int64_t lost_since_utime_ = -1;  // worker: first frame of the current loss (frame clock)
   mutable std::mutex timing_mutex_;
   double wait_ms_sum_ = 0, decode_ms_sum_ = 0, track_ms_sum_ = 0, depth_wait_ms_sum_ = 0;
