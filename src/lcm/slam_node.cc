@@ -347,16 +347,17 @@ void SlamNode::maybe_request_map(int64_t t) {
   ++map_requests_;
 }
 
-bool SlamNode::obstacle_ahead(const SlamFrame& f, int64_t t,
+std::shared_ptr<const SlamNode::PlanesAnswer> SlamNode::fresh_answer(int64_t t) const {
+  std::lock_guard<std::mutex> lock(map_mutex_);
+  if (!answer_ || t - answer_->recv_utime > static_cast<int64_t>(o_.obstacle_max_age_s * 1e6))
+    return nullptr;
+  return answer_;
+}
+
+bool SlamNode::obstacle_ahead(const SlamFrame& f, const std::shared_ptr<const PlanesAnswer>& a,
                               const std::vector<motionslam_lcm::mobile_object_t>& mobile,
                               const PendingFrame& frame, const cv::Mat& depth, double target_x_m) {
-  std::shared_ptr<const PlanesAnswer> a;
-  {
-    std::lock_guard<std::mutex> lock(map_mutex_);
-    a = answer_;
-  }
   if (!a || !a->points || !f.has_pose) return false;
-  if (t - a->recv_utime > static_cast<int64_t>(o_.obstacle_max_age_s * 1e6)) return false;
   const Eigen::Isometry3f T_wr = robot_pose_from_camera(f.T_wc, o_.camera_height_m);
   const ObstacleResult r = find_obstacles(*a->points, a->segmentation, T_wr, o_.obstacle);
   if (!r.blocked) return false;
@@ -506,17 +507,14 @@ void SlamNode::process(const PendingFrame& m) {
         ++target_frames_;
       }
     }
+    const std::shared_ptr<const PlanesAnswer> answer = fresh_answer(t);
     ft.obstacle_ahead =
-        obstacle_ahead(f, t, mo.objects, m, decoded.depth,
+        obstacle_ahead(f, answer, mo.objects, m, decoded.depth,
                        ft.has_target ? double(ft.x) : std::numeric_limits<double>::infinity());
     if (ft.obstacle_ahead) ++obstacle_frames_;
     // Without a planes answer recent enough, "no obstacle" would be a guess: say so (never a
     // false clear when plane_node is down or behind).
-    {
-      std::lock_guard<std::mutex> lock(map_mutex_);
-      ft.obstacle_stale =
-          !answer_ || t - answer_->recv_utime > static_cast<int64_t>(o_.obstacle_max_age_s * 1e6);
-    }
+    ft.obstacle_stale = !answer;
     if (ft.obstacle_stale) ++obstacle_stale_frames_;
     publish_locked(channels::kFollowTarget, ft);
   }
@@ -553,11 +551,7 @@ bool SlamNode::decode_next(int timeout_ms) {
   std::optional<RawFrame> r = raw_.wait_take(std::chrono::milliseconds(std::max(0, timeout_ms)));
   if (!r) return false;
   auto raw = std::make_shared<const RawFrame>(std::move(*r));
-  const motionslam_lcm::rgbd_frame_t& m = raw->msg;
-  if (!check_images(m, nullptr)) {
-    ++undecodable_;
-    return true;
-  }
+  const motionslam_lcm::rgbd_frame_t& m = raw->msg;  // checked by on_frame (check_images)
   using Ms = std::chrono::duration<double, std::milli>;
   const auto c0 = std::chrono::steady_clock::now();
   const auto decode_depth_job = [raw, c0] {

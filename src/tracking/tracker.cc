@@ -89,13 +89,12 @@ namespace {
 // does. A point is an inlier when it reprojects within `threshold_px`. False when no model
 // has 6 or more inliers.
 bool pnp_ransac(const std::vector<cv::Point3f>& obj, const std::vector<cv::Point2f>& img,
-                const cv::Mat& K, int max_draws, double threshold_px, double confidence, Rng& rng,
-                cv::Mat& rvec, cv::Mat& tvec, std::vector<int>& inliers) {
+                const PinholeRgbd& cam, int max_draws, double threshold_px, double confidence,
+                Rng& rng, cv::Mat& rvec, cv::Mat& tvec, std::vector<int>& inliers) {
   constexpr int kSample = 5;
   const int n = static_cast<int>(obj.size());
   if (n < kSample + 1) return false;
-  const double fx = K.at<double>(0, 0), fy = K.at<double>(1, 1);
-  const double cx = K.at<double>(0, 2), cy = K.at<double>(1, 2);
+  const cv::Mat K = cam.K();
   const auto inliers_of = [&](const cv::Mat& r, const cv::Mat& t, std::vector<int>& out) {
     out.clear();
     cv::Matx33d R;
@@ -104,8 +103,9 @@ bool pnp_ransac(const std::vector<cv::Point3f>& obj, const std::vector<cv::Point
     for (int k = 0; k < n; ++k) {
       const cv::Vec3d X = R * cv::Vec3d(obj[k].x, obj[k].y, obj[k].z) + tv;
       if (!(X[2] > 1e-6)) continue;
-      const double du = fx * X[0] / X[2] + cx - img[k].x, dv = fy * X[1] / X[2] + cy - img[k].y;
-      if (du * du + dv * dv <= threshold_px * threshold_px) out.push_back(k);
+      const Eigen::Vector2d q = cam.project(Vec3(X[0], X[1], X[2]));
+      if ((q - Eigen::Vector2d(img[k].x, img[k].y)).squaredNorm() <= threshold_px * threshold_px)
+        out.push_back(k);
     }
   };
   std::vector<int> s, inl, best;
@@ -660,7 +660,6 @@ bool Tracker::Impl::relocalize(Frame& f) {
   }
   std::stable_sort(cands.begin(), cands.end(),
                    [](const Candidate& a, const Candidate& b) { return a.matches > b.matches; });
-  const cv::Mat K = cam.K();
   for (const Candidate& c : cands) {
     std::vector<cv::Point3f> obj;
     std::vector<cv::Point2f> img;
@@ -677,7 +676,7 @@ bool Tracker::Impl::relocalize(Frame& f) {
     std::vector<int> inl;
     bool ok = false;
     Rng rng = Rng::for_stream(opt.seed, f.id() * 1000003ull + c.kf->id());
-    ok = pnp_ransac(obj, img, K, 300, 4.0, 0.99, rng, rvec, tvec, inl);
+    ok = pnp_ransac(obj, img, cam, 300, 4.0, 0.99, rng, rvec, tvec, inl);
     if (!ok || static_cast<int>(inl.size()) < kMinMapMatches) continue;
     cv::Mat R;
     cv::Rodrigues(rvec, R);

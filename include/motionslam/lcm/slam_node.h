@@ -264,7 +264,9 @@ class SlamNode : public Node {
   void maybe_request_map(int64_t now);
   /// Worker: after the frame's state, starts a new map when tracking has been lost too long.
   void watch_lost(const SlamFrame& f, int64_t utime);
-  bool obstacle_ahead(const SlamFrame& f, int64_t now,
+  /// The planes answer if one is younger than obstacle_max_age_s at `t`, else null.
+  std::shared_ptr<const PlanesAnswer> fresh_answer(int64_t t) const;
+  bool obstacle_ahead(const SlamFrame& f, const std::shared_ptr<const PlanesAnswer>& answer,
                       const std::vector<motionslam_lcm::mobile_object_t>& mobile,
                       const PendingFrame& frame, const cv::Mat& depth, double target_x_m);
   template <class Msg>
