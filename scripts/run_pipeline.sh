@@ -38,14 +38,27 @@
 #                     plane_node, lcm-logger, --also commands) and mbot (mbot_follower, mbot_sim),
 #                     joined by a Linux bridge through veth pairs, addresses 169.254.76.11-13/24,
 #                     MTU 1500, multicast routed to each host's eth0; default URL with ttl=1.
+#                     A fourth host, guest (169.254.76.14), runs nothing: another computer on
+#                     the robot's network, for fault tests (--also-on guest CMD). Each host's
+#                     namespace is held by the process in OUT/host-<name>.pid (nsenter -t PID -n).
+#                     At the end, every host's IP/UDP counters (/proc/net/snmp) are printed as
+#                     "net HOST udp_in N udp_rcvbuf_errors N reasm_fails N reasm_ok N".
 #                     Nothing touches the machine's own network
 #   --url URL         LCM provider (default udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304)
 #   --bin DIR         the programs (default build/bin)
 #   --out DIR         logs and recording (default pipeline-<date>)
 #   --no-log          no lcm-logger
+#   --mcap            also convert the recording to OUT/pipeline.mcap (scripts/lcm_to_mcap.py with
+#                     build/venv's Python; scripts/setup_deps.sh makes the venv)
 #   --also CMD        one more command to run alongside (same namespace, with --hosts on the
 #                     laptop; stopped like the others; repeatable). Every program's PID is in
 #                     OUT/<program>.pid, so that such a command can inject faults (kill one)
+#   --also-on HOST CMD  the same on one host of --hosts (pi, laptop, mbot or guest)
+#   --camera-clock-offset S  camera_driver's wall clock runs S seconds ahead (negative: behind),
+#                     through Debian's libfaketime (package faketime; CLOCK_MONOTONIC is left
+#                     alone): the utime it stamps into frames is off, as on a computer without NTP
+#   --sequence-stamps camera_driver stamps frames with the sequence's own times (a replay at any
+#                     --rate keeps the recording's speeds; deterministic runs repeat exactly)
 #
 # Prints "alive <program> 1|0" and "rc <program> N" for every program at the end, and exits
 # non-zero when a program died before the end or exited with an error.
@@ -55,7 +68,8 @@ root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 bin=$root/build/bin
 url='udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304'
 raw_depth=0 preload=0 sequence="" sim_camera=0 sim_compressed=0 sim_duration="" sim_speed=1 settings="" duration="" rate=1 loop=0 netns=0 out="" log=1
-sets=() also=()
+sets=() also=() also_on=()
+clock_offset="" sequence_stamps=0 mcap=0
 url_given=0
 orig_args=("$@")
 
@@ -84,7 +98,13 @@ while (($#)); do
     --bin) bin=${2:?--bin needs a folder}; shift ;;
     --out) out=${2:?--out needs a folder}; shift ;;
     --no-log) log=0 ;;
-    --also) also+=("${2:?--also needs a command}"); shift ;;
+    --mcap) mcap=1 ;;
+    --also) also+=("${2:?--also needs a command}"); also_on+=(laptop); shift ;;
+    --also-on)
+      case ${2:-} in pi | laptop | mbot | guest) ;; *) die "--also-on needs a host: pi, laptop, mbot or guest" ;; esac
+      also_on+=("$2"); also+=("${3:?--also-on needs HOST and a command}"); shift 2 ;;
+    --camera-clock-offset) clock_offset=${2:?--camera-clock-offset needs seconds}; shift ;;
+    --sequence-stamps) sequence_stamps=1 ;;
     -h|--help) usage; exit 0 ;;
     *) die "unknown option $1 (see --help)" ;;
   esac
@@ -104,6 +124,23 @@ done
 [[ $sim_camera = 1 || -x $bin/camera_driver ]] || die "$bin/camera_driver not built"
 [[ $loop = 0 || -n $duration ]] || echo "run_pipeline: --loop without --duration: stop with Ctrl-C"
 ((log == 0)) || command -v lcm-logger >/dev/null || die "lcm-logger not found (liblcm-bin)"
+venv_python=$root/build/venv/bin/python3
+if ((mcap)); then
+  ((log)) || die "--mcap converts the recording: not with --no-log"
+  "$venv_python" -c "import mcap" 2>/dev/null ||
+    die "--mcap needs $venv_python with the mcap package (scripts/setup_deps.sh makes it)"
+fi
+if [[ -n $clock_offset ]]; then
+  [[ $clock_offset =~ ^[-+]?[0-9]+(\.[0-9]+)?$ ]] || die "--camera-clock-offset: '$clock_offset' is not a number of seconds"
+  faketime_lib=$(ls /usr/lib/*/faketime/libfaketimeMT.so.1 /usr/lib/faketime/libfaketimeMT.so.1 2>/dev/null | head -n 1)
+  [[ -n $faketime_lib ]] || die "--camera-clock-offset needs libfaketime (apt-get install faketime)"
+  [[ $sim_camera = 0 ]] || die "--camera-clock-offset applies to camera_driver (not with --sim-camera)"
+fi
+((sequence_stamps == 0)) || [[ $sim_camera = 0 && -z $clock_offset ]] ||
+  die "--sequence-stamps applies to camera_driver's wall clock stamps (not with --sim-camera or --camera-clock-offset)"
+if ((netns != 3 && netns != 4)); then
+  for h in "${also_on[@]}"; do [[ $h = laptop ]] || die "--also-on $h needs --hosts"; done
+fi
 [[ -n $out ]] || out=pipeline-$(date +%Y%m%d-%H%M%S)
 
 if ((netns == 1)); then
@@ -124,7 +161,7 @@ if ((netns == 4)); then
   ip link set lo up && ip link add br0 type bridge mcast_snooping 0 && ip link set br0 up ||
     die "cannot create the bridge"
   i=11
-  for h in pi laptop mbot; do
+  for h in pi laptop mbot guest; do
     # Each host: a network namespace held by a waiting process (no /run/netns entry anywhere)
     # that ends with this script, however this script ends.
     unshare -n sh -c "while kill -0 $$ 2>/dev/null; do sleep 1; done" &
@@ -137,7 +174,7 @@ if ((netns == 4)); then
       ip route add 224.0.0.0/4 dev eth0" || die "cannot configure host $h"
     i=$((i + 1))
   done
-  echo "run_pipeline: hosts pi 169.254.76.11, laptop .12, mbot .13 on a bridge; $url"
+  echo "run_pipeline: hosts pi 169.254.76.11, laptop .12, mbot .13, guest .14 on a bridge; $url"
 fi
 host_of() {  # the --hosts computer a program runs on
   case $1 in
@@ -154,7 +191,10 @@ fi
 mkdir -p "$out" || die "cannot create $out"
 # --hosts: the outer namespace (bridge and veth ends, e.g. v-pi) for fault injection:
 # nsenter -t $(cat OUT/outer.pid) -n ip link set v-pi down
-((netns == 4)) && echo $$ >"$out/outer.pid"
+if ((netns == 4)); then
+  echo $$ >"$out/outer.pid"
+  for h in "${!host_pid[@]}"; do echo "${host_pid[$h]}" >"$out/host-$h.pid"; done
+fi
 common=(--lcm-url "$url")
 [[ -n $settings ]] && common+=(--settings "$settings")
 common+=("${sets[@]}")
@@ -166,6 +206,7 @@ start() {  # start NAME CMD...: in the background, output to OUT/NAME.log (--hos
   if ((netns == 4)); then
     local h
     h=$(host_of "$name")
+    [[ -n ${start_on:-} ]] && h=$start_on
     on=(nsenter -t "${host_pid[$h]}" -n --)
     echo "host $name $h"
   fi
@@ -184,7 +225,7 @@ stopping=0
 if ((log)); then
   start lcm-logger lcm-logger --lcm-url="$url" -f "$out/pipeline.lcmlog.part"
 fi
-for i in "${!also[@]}"; do start "also$((i + 1))" bash -c "exec ${also[i]}"; done
+for i in "${!also[@]}"; do start_on=${also_on[i]} start "also$((i + 1))" bash -c "exec ${also[i]}"; done
 start plane_node "$bin/plane_node" "${common[@]}" --stats-interval 5
 slam=("$bin/slam_node") follower=("$bin/mbot_follower")
 named() {  # named KEY: a --set or the --settings file gives KEY
@@ -229,9 +270,18 @@ sleep 1  # let the subscribers come up before the first frame
 camera_pid=""
 if ((!sim_camera)); then
   cam=("$bin/camera_driver" "${common[@]}" --rate "$rate" "$sequence")
+  if [[ -n $clock_offset ]]; then
+    # libfaketime preloaded into camera_driver itself (the faketime program forks and would
+    # not pass SIGTERM on): CLOCK_REALTIME is offset, CLOCK_MONOTONIC is left alone.
+    sign=+
+    [[ $clock_offset = [-+]* ]] && sign=""
+    cam=(env "LD_PRELOAD=$faketime_lib" "FAKETIME=$sign$clock_offset" FAKETIME_DONT_FAKE_MONOTONIC=1
+      "${cam[@]}")
+  fi
   ((loop)) && cam+=(--loop)
   ((raw_depth)) && cam+=(--raw-depth)
   ((preload)) && cam+=(--preload)
+  ((sequence_stamps)) && cam+=(--sequence-stamps)
   start camera_driver "${cam[@]}"
   camera_pid=${pids[-1]}
 fi
@@ -273,9 +323,30 @@ for i in "${!pids[@]}"; do
   if [[ $ended_ok = 0 && ${alive[$n]} = 0 && $stopping = 0 ]]; then status=1; fi
   if ((rc != 0)); then status=1; fi
 done
+# Each host's IP and UDP counters: datagrams in, dropped for a full receive buffer, reassembly
+# of fragmented datagrams failed (a lost fragment loses the whole datagram) and done.
+net_counters() {  # net_counters NAME: /proc/net/snmp of the current namespace, one line
+  awk -v h="$1" '$1 == "Ip:" && !ip { for (i = 2; i <= NF; i++) k[i] = $i; ip = 1; next }
+    $1 == "Ip:" { for (i = 2; i <= NF; i++) v[k[i]] = $i; next }
+    $1 == "Udp:" && !udp { for (i = 2; i <= NF; i++) u[i] = $i; udp = 1; next }
+    $1 == "Udp:" { for (i = 2; i <= NF; i++) w[u[i]] = $i }
+    END { printf "net %s udp_in %d udp_rcvbuf_errors %d reasm_fails %d reasm_ok %d\n", h,
+          w["InDatagrams"], w["RcvbufErrors"], v["ReasmFails"], v["ReasmOKs"] }' /proc/net/snmp
+}
+if ((netns == 4)); then
+  for h in pi laptop mbot guest; do
+    nsenter -t "${host_pid[$h]}" -n bash -c "$(declare -f net_counters); net_counters $h"
+  done
+elif ((netns == 2)); then
+  net_counters lo
+fi
 for h in "${!host_pid[@]}"; do kill "${host_pid[$h]}" 2>/dev/null; done
 if ((log)) && [[ -f $out/pipeline.lcmlog.part ]]; then
   mv -f "$out/pipeline.lcmlog.part" "$out/pipeline.lcmlog" && echo "recording $out/pipeline.lcmlog"
+  if ((mcap)); then
+    "$venv_python" "$root/scripts/lcm_to_mcap.py" "$out/pipeline.lcmlog" "$out/pipeline.mcap" ||
+      { echo "run_pipeline: converting the recording to MCAP failed" >&2; status=1; }
+  fi
 fi
 if [[ -n $sim_duration ]]; then
   # mbot_sim's last summary: "target distance D m (mean of last 10 s M m)"

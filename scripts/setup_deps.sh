@@ -5,7 +5,8 @@
 #
 # Installs every Debian 12 package motionslam needs, when missing (apt-get, no recommends; needs
 # root or sudo only if something is missing), and a Python venv in BUILD_DIR/venv (default
-# build/venv) with the Python tools the scripts and tests use (evo for the evaluator cross-check).
+# build/venv) with the Python tools the scripts and tests use (evo for the evaluator cross-check; lcm and
+# mcap for scripts/lcm_to_mcap.py).
 # Idempotent: a second run installs nothing and returns at once.
 set -euo pipefail
 
@@ -20,10 +21,10 @@ packages=(
   libpcl-dev libflann-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   default-jdk-headless libjchart2d-java
-  iproute2 python3-venv time
+  iproute2 python3-venv time faketime doxygen
   clang libfuzzer-14-dev libclang-rt-14-dev
 )
-python_packages=(evo==1.38.1)
+python_packages=(evo==1.38.1 lcm==1.5.3 mcap==1.6.0)
 
 missing=()
 for p in "${packages[@]}"; do
@@ -53,7 +54,7 @@ fi
 venv=$build_dir/venv
 want=$(printf '%s\n' "${python_packages[@]}")
 if [[ -x $venv/bin/python3 ]] && [[ -f $venv/.motionslam-requirements ]] &&
-  [[ $(cat "$venv/.motionslam-requirements") == "$want" ]] && "$venv/bin/python3" -c "import evo" 2>/dev/null; then
+  [[ $(cat "$venv/.motionslam-requirements") == "$want" ]] && "$venv/bin/python3" -c "import evo, lcm, mcap" 2>/dev/null; then
   echo "setup_deps: Python venv $venv ready"
 else
   echo "setup_deps: creating Python venv $venv (${python_packages[*]})"

@@ -39,6 +39,9 @@ int main(int argc, char** argv) {
                   "of sending its PNG files as they are");
         args.flag("drop-repeated", "do not publish frames with repeated or stale depth");
         args.option("max-frames", "N", "stop after publishing N frames (0: no limit)", "0");
+        args.flag("sequence-stamps",
+                  "stamp frames with the sequence's own timestamps, not the wall clock at\n"
+                  "publishing (a replay at any --rate keeps the recording's times and speeds)");
         args.option("duration", "S", "stop after S seconds (0: no limit)", "0");
         if (!args.parse(argc, argv)) return 0;
         const bool device = args.has("device");
@@ -52,11 +55,15 @@ int main(int argc, char** argv) {
         if (args.has("raw-depth")) opt.encoding.raw_depth = true;
         if (args.has("drop-repeated")) opt.drop_suspect_depth = true;
         if (args.has("reencode-depth")) opt.encoding.pass_depth_png = false;
+        opt.source_stamps = args.has("sequence-stamps");
 
         std::unique_ptr<lcmio::FrameSource> source;
         if (device) {
-          if (args.has("loop") || args.has("rate") || args.has("preload"))
-            throw UsageError("--loop, --rate and --preload apply to a sequence, not to --device");
+          if (args.has("loop") || args.has("rate") || args.has("preload") ||
+              args.has("sequence-stamps"))
+            throw UsageError(
+                "--loop, --rate, --preload and --sequence-stamps apply to a sequence, not to "
+                "--device");
           source = lcmio::open_openni2_source();
         } else if (args.has("preload")) {
           source = lcmio::preload_source(

@@ -356,7 +356,8 @@ void CameraDriverNode::prepare() {
 void CameraDriverNode::send() {
   if (!send_) return;
   send_ = false;
-  msg_.utime = stamp();
+  msg_.utime =
+      o_.source_stamps ? static_cast<int64_t>(std::llround(frame_.t_color_s * 1e6)) : stamp();
   msg_.depth_utime =
       msg_.utime + static_cast<int64_t>(std::llround((frame_.t_depth_s - frame_.t_color_s) * 1e6));
   msg_.seq = seq_++;

@@ -34,3 +34,4 @@ add_executable(fuzz_make_seeds make_seeds.cc ${PROJECT_SOURCE_DIR}/src/lcm/rgbd_
 target_link_libraries(fuzz_make_seeds PRIVATE motionslam::map motionslam::io motionslam::lcmtypes
                       opencv_imgcodecs opencv_imgproc -fsanitize=address,undefined)
 set_target_properties(fuzz_make_seeds PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/fuzz)
+target_include_directories(fuzz_make_seeds PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)

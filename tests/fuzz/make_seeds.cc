@@ -10,21 +10,13 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "lcm_samples.h"
 #include "motionslam/core/error.h"
 #include "motionslam/feature/orb_extractor.h"
 #include "motionslam/io/flow_file.h"
 #include "motionslam/io/ply.h"
-#include "motionslam/lcm/rgbd_codec.h"
 #include "motionslam/map/key_frame.h"
 #include "motionslam/map/map_file.h"
-#include "motionslam_lcm/follow_target_t.hpp"
-#include "motionslam_lcm/map_points_t.hpp"
-#include "motionslam_lcm/mbot_encoder_t.hpp"
-#include "motionslam_lcm/mbot_motor_command_t.hpp"
-#include "motionslam_lcm/mobile_objects_t.hpp"
-#include "motionslam_lcm/odometry_t.hpp"
-#include "motionslam_lcm/planes_t.hpp"
-#include "motionslam_lcm/slam_pose_t.hpp"
 
 namespace fs = std::filesystem;
 using namespace motionslam;
@@ -43,35 +35,16 @@ void write_bytes(const std::string& path, const std::vector<uint8_t>& b) {
   if (!out) throw Error(cat(path, ": cannot write"));
 }
 
-cv::Mat texture(int w, int h, uint64_t seed) {
-  cv::Mat g(h, w, CV_8U);
-  cv::RNG rng(seed);
-  rng.fill(g, cv::RNG::UNIFORM, 0, 256);
-  cv::GaussianBlur(g, g, cv::Size(5, 5), 1.5);
-  return g;
-}
-
-// An LCM message (with its type fingerprint, as handlers receive it) with the fuzz target's type
-// byte in front.
-template <class Msg>
-void message(const std::string& dir, const std::string& name, uint8_t type, const Msg& m) {
-  std::vector<uint8_t> b(1 + m.getEncodedSize());
-  b[0] = type;
-  if (m.encode(b.data() + 1, 0, int(b.size() - 1)) != int(b.size() - 1))
-    throw Error("LCM encoding failed");
-  write_bytes(dir + "/" + name, b);
-}
-
 void images(const std::string& root) {
   const std::string d = dir_of(root, "image");
   cv::Mat bgr;
-  cv::cvtColor(texture(40, 30, 1), bgr, cv::COLOR_GRAY2BGR);
+  cv::cvtColor(testing::sample_texture(40, 30, 1), bgr, cv::COLOR_GRAY2BGR);
   cv::Mat d16;
-  texture(40, 30, 2).convertTo(d16, CV_16U, 40);
+  testing::sample_texture(40, 30, 2).convertTo(d16, CV_16U, 40);
   std::vector<uint8_t> b;
   cv::imencode(".png", bgr, b), write_bytes(d + "/bgr8.png", b);
   cv::imencode(".png", d16, b), write_bytes(d + "/depth16.png", b);
-  cv::imencode(".png", texture(40, 30, 3), b), write_bytes(d + "/grey8.png", b);
+  cv::imencode(".png", testing::sample_texture(40, 30, 3), b), write_bytes(d + "/grey8.png", b);
   cv::imencode(".jpg", bgr, b, {cv::IMWRITE_JPEG_QUALITY, 80}), write_bytes(d + "/bgr.jpg", b);
   cv::imencode(".jpg", bgr, b, {cv::IMWRITE_JPEG_PROGRESSIVE, 1}), write_bytes(d + "/prog.jpg", b);
 }
@@ -104,7 +77,7 @@ void map_file(const std::string& root) {
   std::vector<KeyFramePtr> kfs;
   for (int k = 0; k < 3; ++k) {
     RgbdImage img;
-    img.color = texture(640, 480, 7 + k);
+    img.color = testing::sample_texture(640, 480, 7 + k);
     img.depth_m = cv::Mat(480, 640, CV_32F, cv::Scalar(2.0f));
     img.timestamp = 10.0 + k;
     Frame f(img, cam, orb, 5 * k);
@@ -140,45 +113,11 @@ void map_file(const std::string& root) {
 
 void lcm_messages(const std::string& root) {
   const std::string d = dir_of(root, "lcm");
-  cv::Mat bgr;
-  cv::cvtColor(texture(32, 24, 4), bgr, cv::COLOR_GRAY2BGR);
-  cv::Mat depth(24, 32, CV_16UC1, cv::Scalar(5000));
-  for (bool compress : {false, true}) {
-    motionslam_lcm::rgbd_frame_t f{};
-    lcmio::RgbdEncoding e;
-    e.compress = compress;
-    lcmio::encode_images(bgr, depth, e, f);
-    f.fx = f.fy = 30, f.cx = 16, f.cy = 12, f.depth_factor = 5000;
-    message(d, compress ? "rgbd_jpeg_png" : "rgbd_raw", 0, f);
+  for (const auto& m : testing::lcm_samples()) {
+    std::vector<uint8_t> b = {m.fuzz_type};  // the fuzz target's type byte in front
+    b.insert(b.end(), m.bytes.begin(), m.bytes.end());
+    write_bytes(d + "/" + m.name, b);
   }
-  motionslam_lcm::slam_pose_t pose{};
-  pose.orientation[0] = 1;
-  message(d, "slam_pose", 1, pose);
-  motionslam_lcm::map_points_t pts{};
-  pts.n = 2;
-  pts.xyz = {{0, 0, 1}, {1, 2, 3}};
-  message(d, "map_points", 2, pts);
-  motionslam_lcm::plane_t plane{};
-  plane.normal[1] = -1;
-  plane.d = 0.5;
-  plane.n_inliers = 1;
-  plane.inlier_indices = {0};
-  motionslam_lcm::planes_t planes{};
-  planes.n_planes = 1;
-  planes.planes = {plane};
-  message(d, "planes", 3, planes);
-  message(d, "plane", 4, plane);
-  motionslam_lcm::mobile_object_t obj{};
-  obj.id = 3;
-  motionslam_lcm::mobile_objects_t objs{};
-  objs.n = 1;
-  objs.objects = {obj};
-  message(d, "mobile_objects", 5, objs);
-  message(d, "mobile_object", 6, obj);
-  message(d, "follow_target", 7, motionslam_lcm::follow_target_t{});
-  message(d, "motor_command", 8, motionslam_lcm::mbot_motor_command_t{});
-  message(d, "encoder", 9, motionslam_lcm::mbot_encoder_t{});
-  message(d, "odometry", 10, motionslam_lcm::odometry_t{});
 }
 
 }  // namespace

@@ -16,6 +16,12 @@ if(TARGET motionslam::lcm)
     target_compile_options(lcm_pipeline_probe PRIVATE ${MOTIONSLAM_WARNINGS})
     set_target_properties(lcm_pipeline_probe PROPERTIES RUNTIME_OUTPUT_DIRECTORY
                                                         ${PROJECT_BINARY_DIR}/tests)
+    # A hostile fourth computer for the pipeline test's flood fault (not a test by itself).
+    add_executable(lcm_flood flood.cc)
+    target_link_libraries(lcm_flood PRIVATE motionslam::lcm opencv_imgproc)
+    target_include_directories(lcm_flood PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
+    target_compile_options(lcm_flood PRIVATE ${MOTIONSLAM_WARNINGS})
+    set_target_properties(lcm_flood PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
     if(TARGET plane_node)
       motionslam_add_test(lcm plane_node_burst_multiprocess LABEL integration
                           LIBS motionslam::core TIMEOUT 120)
@@ -27,7 +33,7 @@ if(TARGET motionslam::lcm)
       motionslam_add_test(lcm pipeline_multiprocess LABEL integration LIBS motionslam::core
                           TIMEOUT 400)
       add_dependencies(test_lcm_pipeline_multiprocess camera_driver slam_node plane_node
-                       make_sequence mbot_sim mbot_follower lcm_pipeline_probe)
+                       make_sequence mbot_sim mbot_follower lcm_pipeline_probe lcm_flood)
     endif()
     # The full camera loop: mbot_sim --perception camera -> slam_node -> mbot_follower (issue 7's
     # acceptance run, 30 simulated seconds, in real time). Opt-in: rendering and SLAM take ~1.6 of

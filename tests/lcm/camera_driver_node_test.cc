@@ -189,6 +189,30 @@ TEST(LcmCameraDriver, RawEncodingLoopAndFrameLimit) {
   EXPECT_GT(r.utime, rec.got[0].utime);
 }
 
+// --sequence-stamps: utime and depth_utime are the sequence's own times (increasing over --loop
+// passes), whatever the replay rate and the wall clock.
+TEST(LcmCameraDriver, SourceStampsCarryTheSequencesTimes) {
+  const std::string dir = write_sequence("lcm_camera_driver_stamps");
+  auto lc = connect("memq://");
+  testing::Recorder<rgbd_frame_t> rec(*lc, channels::kRgbdFrame);
+  CameraDriverOptions o = options();
+  o.max_frames = 7;
+  o.rate = 50;
+  o.source_stamps = true;
+  CameraDriverNode node(lc, o, open_tum_source(dir, small_camera(), true));
+  std::atomic<bool> stop{false};
+  node.run(stop, 10.0);
+  while (lc->handleTimeout(0) > 0) {
+  }
+  ASSERT_EQ(rec.got.size(), 7u);
+  EXPECT_EQ(rec.got[0].utime, 100000000);
+  EXPECT_EQ(rec.got[3].utime, std::llround((100.0 + 3 / 30.0) * 1e6));
+  EXPECT_EQ(rec.got[4].utime - rec.got[4].depth_utime, 15000);  // the depth's own time
+  // The second pass goes on one period after the first one's last frame (within 1 us).
+  EXPECT_NEAR(double(rec.got[5].utime), (100.0 + 5 / 30.0) * 1e6, 1.0);
+  EXPECT_NEAR(double(rec.got[6].utime - rec.got[5].utime), 1e6 / 30, 1.0);
+}
+
 TEST(LcmCameraDriver, PreloadedSourceServesTheSameFramesAndLoops) {
   const std::string dir = write_sequence("lcm_camera_driver_preload");
   auto direct = open_tum_source(dir, small_camera(), true);

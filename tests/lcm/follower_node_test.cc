@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <vector>
 
 #include "lcm_test_support.h"
 #include "motionslam/core/settings.h"
@@ -116,6 +117,26 @@ TEST(FollowerNode, WatchdogStopsTheMotorsWithin06s) {
               stopped - last_input);
   EXPECT_LE(stopped - last_input, 0.6);
   EXPECT_GE(stopped - last_input, 0.5 - 1e-6);
+}
+
+// A trip is counted once (when the watchdog begins to stop the motors, not at every stopped
+// step), reported with the stamp clock's time, and counted again after inputs came back.
+TEST(FollowerNode, WatchdogTripsAreCountedOnce) {
+  Fixture f;
+  std::vector<int64_t> trips;
+  f.node.on_watchdog_trip([&](int64_t t) { trips.push_back(t); });
+  const double t0 = f.clock.seconds();
+  for (int i = 0; i < 50; ++i) f.cycle(true, 3.0);
+  EXPECT_EQ(f.node.watchdog_trips(), 0u);
+  for (int i = 0; i < 60; ++i) f.cycle(false);  // 1.2 s without inputs: one trip
+  EXPECT_EQ(f.node.watchdog_trips(), 1u);
+  ASSERT_EQ(trips.size(), 1u);
+  EXPECT_NEAR(trips[0] * 1e-6, t0 + 49 * 0.02 + 0.5, 0.03);  // WatchdogS after the last input
+  for (int i = 0; i < 20; ++i) f.cycle(true, 3.0);
+  EXPECT_EQ(f.node.watchdog_trips(), 1u);
+  for (int i = 0; i < 60; ++i) f.cycle(false);
+  EXPECT_EQ(f.node.watchdog_trips(), 2u);
+  EXPECT_EQ(trips.size(), 2u);
 }
 
 TEST(FollowerNode, OdometrySourceOdometry) {

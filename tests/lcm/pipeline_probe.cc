@@ -2,10 +2,15 @@
 // pipeline_probe: a listener for the multi-process pipeline test and the latency figure. Counts
 // the pipeline's channels and, at SIGINT/SIGTERM (or --duration), prints one "key value" per
 // line: frames, frames with a pose, planes answers matching requests, motor commands, and the
-// latency from RGBD_FRAME publish (its utime, wall clock) to the SLAM_POSE / FOLLOW_TARGET of
-// that frame as received here, next to slam_node's tracking time of those frames.
+// latency from RGBD_FRAME publish (its utime, the camera computer's wall clock) to the SLAM_POSE /
+// FOLLOW_TARGET of that frame as received here, next to slam_node's tracking time of those
+// frames. That latency is true only when the clocks agree; *_local_* latencies use this
+// computer's clock alone (the frame's arrival here to its pose's or target's arrival here, matched
+// by seq and utime), and camera_clock_ahead_ms is the median of utime minus arrival time (the
+// camera's clock offset, less the transport time).
 #include <algorithm>
 #include <cstdio>
+#include <map>
 #include <random>
 #include <set>
 #include <string>
@@ -30,16 +35,22 @@ namespace {
 class Probe : public Node {
  public:
   explicit Probe(std::shared_ptr<::lcm::LCM> lc) : Node(std::move(lc)) {
-    subscribe<motionslam_lcm::rgbd_frame_t>(
-        channels::kRgbdFrame, [this](const motionslam_lcm::rgbd_frame_t& m, int64_t) {
-          frame_utimes.insert(m.utime);
-          frame_transport_ms.push_back((wall_utime() - m.utime) * 1e-3);
-          return true;
-        });
+    subscribe<motionslam_lcm::rgbd_frame_t>(channels::kRgbdFrame,
+                                            [this](const motionslam_lcm::rgbd_frame_t& m, int64_t) {
+                                              const int64_t now = wall_utime();
+                                              frame_transport_ms.push_back((now - m.utime) * 1e-3);
+                                              arrival_by_seq.emplace(m.seq, now);
+                                              arrival_by_utime.emplace(m.utime, now);
+                                              return true;
+                                            });
     subscribe<motionslam_lcm::slam_pose_t>(
         channels::kSlamPose, [this](const motionslam_lcm::slam_pose_t& m, int64_t) {
           const int64_t now = wall_utime();
-          if (frame_utimes.count(m.utime)) pose_latency_ms.push_back((now - m.utime) * 1e-3);
+          if (arrival_by_utime.count(m.utime)) pose_latency_ms.push_back((now - m.utime) * 1e-3);
+          if (m.state != motionslam_lcm::slam_pose_t::STATE_INPUT_STALE) {
+            const auto a = arrival_by_seq.find(m.frame_seq);
+            if (a != arrival_by_seq.end()) pose_local_ms.push_back((now - a->second) * 1e-3);
+          }
           tracking_ms.push_back(m.tracking_ms);
           if (m.state == motionslam_lcm::slam_pose_t::STATE_OK ||
               m.state == motionslam_lcm::slam_pose_t::STATE_RELOCALISED)
@@ -54,13 +65,16 @@ class Probe : public Node {
         });
     subscribe<motionslam_lcm::follow_target_t>(
         channels::kFollowTarget, [this](const motionslam_lcm::follow_target_t& m, int64_t) {
-          if (frame_utimes.count(m.utime))
-            target_latency_ms.push_back((wall_utime() - m.utime) * 1e-3);
+          const int64_t now = wall_utime();
+          if (arrival_by_utime.count(m.utime)) target_latency_ms.push_back((now - m.utime) * 1e-3);
+          const auto a = arrival_by_utime.find(m.utime);
+          if (a != arrival_by_utime.end()) target_local_ms.push_back((now - a->second) * 1e-3);
           ++targets;
           obstacles += m.obstacle_ahead;
           stale_obstacles += m.obstacle_stale;
-          events.push_back(
-              cat("target ", wall_utime(), " ", int(m.obstacle_stale), " ", int(m.obstacle_ahead)));
+          events.push_back(cat("target ", now, " ", int(m.obstacle_stale), " ",
+                               int(m.obstacle_ahead), " ", int(m.has_target), " ", m.target_id, " ",
+                               m.x, " ", m.y, " ", m.utime));
           if (target_samples.empty() || m.utime - target_samples.back().utime >= 2000000)
             target_samples.push_back(m);
           return true;
@@ -87,9 +101,11 @@ class Probe : public Node {
           return true;
         });
   }
-  std::set<int64_t> frame_utimes, posed, requests;
-  /// "pose T state map_id", "motor T moving", "target T obstacle_stale obstacle_ahead" and
-  /// "planes T n_planes" lines, T = wall-clock receive time (us).
+  std::set<int64_t> posed, requests;
+  std::map<int64_t, int64_t> arrival_by_seq, arrival_by_utime;  // frame -> arrival here (us)
+  std::vector<double> pose_local_ms, target_local_ms;           // this computer's clock only
+  /// "pose T state map_id", "motor T moving", "target T obstacle_stale obstacle_ahead
+  /// has_target id x y utime" and "planes T n_planes" lines, T = wall-clock receive time (us).
   std::vector<std::string> events;
   std::vector<double> pose_latency_ms, target_latency_ms, tracking_ms;
   int32_t maps = 0;                                       // maps SLAM_POSE named (map_id + 1)
@@ -106,6 +122,13 @@ double quantile(std::vector<double> v, double q) {
   if (v.empty()) return -1;
   std::sort(v.begin(), v.end());
   return v[std::min(v.size() - 1, static_cast<size_t>(q * double(v.size() - 1) + 0.5))];
+}
+
+/// "NAME_LABEL_ms V" for each (label, quantile) of `v` (-1 when empty).
+void print_quantiles(const std::string& name, const std::vector<double>& v,
+                     const std::vector<std::pair<const char*, double>>& qs) {
+  for (const auto& [label, q] : qs)
+    std::printf("%s_%s_ms %.2f\n", name.c_str(), label, quantile(v, q));
 }
 }  // namespace
 
@@ -175,7 +198,7 @@ int main(int argc, char** argv) {
         }
         p.run(stop_requested(), 10.0, args.get_double("duration", 0, 1e9));
         std::printf("frames %zu\nframes_with_pose %zu\nposes %zu\nframes_dropped %lld\n",
-                    p.frame_utimes.size(), p.posed.size(), p.tracking_ms.size(),
+                    p.arrival_by_utime.size(), p.posed.size(), p.tracking_ms.size(),
                     static_cast<long long>(p.frames_dropped));
         std::printf("stale_obstacle_frames %lld\n", static_cast<long long>(p.stale_obstacles));
         std::printf("targets %lld\nobstacle_frames %lld\nmap_requests %zu\nplanes_answers %lld\n",
@@ -186,13 +209,17 @@ int main(int argc, char** argv) {
         std::printf("motor_commands %lld\nmoving_commands %lld\nmalformed %llu\n",
                     static_cast<long long>(p.commands), static_cast<long long>(p.moving),
                     static_cast<unsigned long long>(p.malformed_total()));
-        std::printf("pose_latency_median_ms %.2f\npose_latency_p90_ms %.2f\n",
-                    quantile(p.pose_latency_ms, 0.5), quantile(p.pose_latency_ms, 0.9));
-        std::printf("target_latency_median_ms %.2f\ntarget_latency_p90_ms %.2f\n",
-                    quantile(p.target_latency_ms, 0.5), quantile(p.target_latency_ms, 0.9));
+        const std::vector<std::pair<const char*, double>> mid = {
+            {"median", 0.5}, {"p90", 0.9}, {"p95", 0.95}, {"min", 0}};
+        print_quantiles("pose_latency", p.pose_latency_ms, mid);
+        print_quantiles("target_latency", p.target_latency_ms, mid);
+        print_quantiles("pose_latency_local", p.pose_local_ms, mid);
+        print_quantiles("target_latency_local", p.target_local_ms, mid);
+        print_quantiles("tracking", p.tracking_ms, mid);
         std::printf("frame_transport_median_ms %.2f\n", quantile(p.frame_transport_ms, 0.5));
-        std::printf("tracking_median_ms %.2f\ntracking_p90_ms %.2f\n", quantile(p.tracking_ms, 0.5),
-                    quantile(p.tracking_ms, 0.9));
+        std::printf("camera_clock_ahead_ms %.2f\n", -quantile(p.frame_transport_ms, 0.5));
+        std::printf("poses_matched_local %zu\ntargets_matched_local %zu\n", p.pose_local_ms.size(),
+                    p.target_local_ms.size());
         if (!args.get("events").empty()) {
           std::string text;
           for (const std::string& e : p.events) text += e + "\n";

@@ -369,13 +369,15 @@ TEST(LcmSlamNode, MalformedFramesAreCountedAndSkipped) {
 }
 
 // No frame for Lcm.Slam.InputStaleS (0.5 s; camera or its link down): SLAM_POSE says so, twice
-// a second while it lasts, with the last frame's seq and no pose; nothing before a first frame.
+// a second while it lasts, with the last frame's seq and no pose, stamped in the camera's clock;
+// nothing before a first frame.
 TEST(LcmSlamNode, InputStaleIsReportedOnSlamPose) {
   Fixture fx;
   fx.clock.advance_s(2);
   fx.node->process_next(0);
   deliver(*fx.lc);
-  EXPECT_TRUE(fx.poses.got.empty());  // no frame yet: nothing to call stale
+  EXPECT_TRUE(fx.poses.got.empty());           // no frame yet: nothing to call stale
+  const int64_t frame_utime = frame(7).utime;  // the camera's clock: 0.77 s behind this node's
   fx.track(frame(7));
   ASSERT_EQ(fx.poses.got.size(), 1u);
   fx.clock.advance_s(0.3);
@@ -389,7 +391,8 @@ TEST(LcmSlamNode, InputStaleIsReportedOnSlamPose) {
   ASSERT_EQ(fx.poses.got.size(), 2u);
   EXPECT_EQ(int(fx.poses.got[1].state), int(slam_pose_t::STATE_INPUT_STALE));
   EXPECT_EQ(fx.poses.got[1].frame_seq, 7);
-  EXPECT_EQ(fx.poses.got[1].utime, int64_t(fx.clock.seconds() * 1e6 + 0.5));
+  // In the camera's clock: the last frame's utime plus the 0.6 s since it arrived.
+  EXPECT_NEAR(double(fx.poses.got[1].utime), double(frame_utime + 600000), 1.0);
   fx.clock.advance_s(0.5);
   fx.node->process_next(0);
   deliver(*fx.lc);
@@ -675,21 +678,8 @@ TEST(LcmSlamNode, SystemMobileHookPublishesTheTrackersObjectsAndKeepsItsTarget) 
   EXPECT_EQ(targets.got[2].target_id, 3);  // 5 gone
   EXPECT_TRUE(targets.got[2].has_target);
   EXPECT_NEAR(targets.got[2].y, 0.5, 1e-5);  // camera left (-x) = robot +y
-  // Another backend (no full result): no objects, no target.
-  FollowChooser c;
-  EXPECT_EQ(c.choose({}, Vec3::Zero()), -1);
-  // With a minimum speed a slow object is never chosen, whatever its points; the chosen target
-  // is kept when it slows down, until it is gone.
-  motionslam_lcm::mobile_object_t slow{}, walking{};
-  slow.id = 8, slow.n_points = 90, slow.velocity[0] = 0.05;
-  walking.id = 9, walking.n_points = 10, walking.velocity[2] = 0.3;
-  FollowChooser fast(0.15);
-  EXPECT_EQ(fast.choose({slow}, Vec3::Zero()), -1);
-  EXPECT_EQ(fast.choose({slow, walking}, Vec3::Zero()), 1);
-  walking.velocity[2] = 0.0;  // stops: still followed
-  EXPECT_EQ(fast.choose({slow, walking}, Vec3::Zero()), 1);
-  EXPECT_EQ(fast.current(), 9);
-  EXPECT_EQ(fast.choose({slow}, Vec3::Zero()), -1);  // gone: the slow one does not take over
+  // Another backend (no full result): no objects, no target. (The choice itself:
+  // tests/control/target_choice_test.cc.)
   SlamFrame bare;
   EXPECT_TRUE(make_system_mobile_hook()(bare, 0).objects.empty());
 }

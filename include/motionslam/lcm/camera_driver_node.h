@@ -79,6 +79,11 @@ struct CameraDriverOptions {
   double max_depth_lag_s = 0.05;    ///< Lcm.Camera.MaxDepthLagS: |t_colour - t_depth| above: stale
   bool drop_suspect_depth = false;  ///< Lcm.Camera.DropRepeated: do not publish flagged frames
   int64_t max_frames = 0;           ///< stop after publishing this many (0: no limit)
+  /// utime and depth_utime from the source's own timestamps (a recorded sequence's times, shifted
+  /// per --loop pass) instead of the stamp clock (wall) at publishing: a replay at any rate then
+  /// carries the recording's times, so velocities keep their true scale and deterministic runs
+  /// repeat exactly. Receivers measure ages with their own clock, never with utime.
+  bool source_stamps = false;
   void validate() const;
   static CameraDriverOptions from_settings(const Settings& s);
 };
