@@ -30,12 +30,21 @@ int main(int argc, char** argv) {
         lcmio::FollowerNode node(lcmio::connect(c.url), opt);
         const auto report = [&] {
           const auto& st = node.controller().status();
-          std::printf("mbot_follower: %s%s, v %.3f m/s, w %.3f rad/s; %s\n",
+          std::printf("mbot_follower: %s%s, v %.3f m/s, w %.3f rad/s, watchdog trips %llu; %s\n",
                       control::to_string(st.state), st.watchdog_stopped ? " (watchdog stop)" : "",
-                      st.command.v, st.command.w, node.stats_line().c_str());
+                      st.command.v, st.command.w,
+                      static_cast<unsigned long long>(node.watchdog_trips()),
+                      node.stats_line().c_str());
           std::fflush(stdout);
         };
         node.set_report(c.stats_interval_s, report);
+        node.on_watchdog_trip([&](int64_t t) {
+          std::printf(
+              "mbot_follower: watchdog stop at %lld (trip %llu): inputs older than %.2f s\n",
+              static_cast<long long>(t), static_cast<unsigned long long>(node.watchdog_trips()),
+              opt.controller.watchdog_s);
+          std::fflush(stdout);
+        });
         std::printf("mbot_follower: %s, %.0f Hz, watchdog %.2f s, follow distance %.2f m\n",
                     c.url.c_str(), opt.controller.rate_hz, opt.controller.watchdog_s,
                     opt.controller.follow_distance_m);

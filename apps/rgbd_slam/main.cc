@@ -15,6 +15,7 @@
 #include "motionslam/core/error.h"
 #include "motionslam/core/settings.h"
 #include "motionslam/core/settings_check.h"
+#include "motionslam/core/settings_reference.h"
 #include "motionslam/core/text.h"
 #include "motionslam/eval/trajectory_eval.h"
 #include "motionslam/eval/trajectory_plot.h"
@@ -36,6 +37,50 @@ bool looks_like_number(const std::string& s) {
   return !s.empty() && end == s.c_str() + s.size();
 }
 
+// Why a frame did not start the map: "" when it did or the map exists.
+std::string no_map(const TrackResult& r) {
+  if (r.state != TrackingState::NotInitialized || r.init_points >= r.init_needed) return "";
+  return cat("  (no map yet: ", r.init_points, " of ", r.init_needed, " keypoints with depth)");
+}
+
+// Says when the map could not start and why (once), when it started after all, and, at the end,
+// when it never did. Printed also with --quiet: it explains an empty trajectory.
+class InitLog {
+ public:
+  void frame(size_t i, const TrackResult& r) {
+    if (started_) return;
+    if (r.state != TrackingState::NotInitialized) {
+      started_ = true;
+      if (failed_ > 0)
+        std::fprintf(stderr, "rgbd_slam: the map started at frame %zu, after %zu frames without\n",
+                     i, failed_);
+      return;
+    }
+    if (r.init_needed <= 0) return;
+    ++failed_;
+    best_ = std::max(best_, r.init_points);
+    needed_ = r.init_needed;
+    if (failed_ == 1)
+      std::fprintf(stderr,
+                   "rgbd_slam: frame %zu cannot start the map: %d static keypoints with depth, %d "
+                   "needed (Tracking.MinInitPoints, or Tracking.MinInitFraction x "
+                   "ORBextractor.nFeatures when it is 0); trying the next frames\n",
+                   i, r.init_points, r.init_needed);
+  }
+  void finish() const {
+    if (!started_ && failed_ > 0)
+      std::fprintf(stderr,
+                   "rgbd_slam: the map never started: at most %d static keypoints with depth in "
+                   "any of %zu frames, %d needed\n",
+                   best_, failed_, needed_);
+  }
+
+ private:
+  bool started_ = false;
+  size_t failed_ = 0;
+  int best_ = 0, needed_ = 0;
+};
+
 // One status line: a bar on a terminal (rewritten in place), plain lines otherwise.
 class Progress {
  public:
@@ -46,13 +91,13 @@ class Progress {
     const bool last = i + 1 == n;
     if (tty_) {
       const int width = 30, done = static_cast<int>(width * (i + 1) / std::max<size_t>(n, 1));
-      std::fprintf(stderr, "\r[%s%s] %zu/%zu  %5.1f fps  %-15s %4d points",
+      std::fprintf(stderr, "\r[%s%s] %zu/%zu  %5.1f fps  %-15s %4d points%s",
                    std::string(done, '#').c_str(), std::string(width - done, '.').c_str(), i + 1, n,
-                   fps, to_string(r.state), r.matches);
+                   fps, to_string(r.state), r.matches, no_map(r).c_str());
       if (last) std::fputc('\n', stderr);
     } else if ((i + 1) % 100 == 0 || last || i == 0) {
-      std::fprintf(stderr, "frame %zu/%zu  %.1f fps  %s  %d points\n", i + 1, n, fps,
-                   to_string(r.state), r.matches);
+      std::fprintf(stderr, "frame %zu/%zu  %.1f fps  %s  %d points%s\n", i + 1, n, fps,
+                   to_string(r.state), r.matches, no_map(r).c_str());
     }
   }
 
@@ -96,6 +141,9 @@ int main(int argc, char** argv) {
     args.option("save-map", "FILE", "write the final map to FILE (binary map file)");
     args.option("load-map", "FILE", "start from the map in FILE (tracking relocalises in it)");
     args.flag("localize-only", "with --load-map: track against the map without changing it");
+    args.flag("print-settings",
+              "print the reference of every settings key (type, default, range, meaning; as "
+              "docs/settings.md) and exit");
     // --realtime takes an optional factor: without a number after it, 1.
     std::vector<std::string> argv_s(argv, argv + argc);
     for (size_t k = 0; k < argv_s.size(); ++k)
@@ -105,6 +153,10 @@ int main(int argc, char** argv) {
     std::vector<char*> argv_p;
     for (std::string& a : argv_s) argv_p.push_back(a.data());
     if (!args.parse(static_cast<int>(argv_p.size()), argv_p.data())) return 0;
+    if (args.has("print-settings")) {
+      std::fputs(settings_reference_markdown().c_str(), stdout);
+      return 0;
+    }
 
     Settings settings = Settings::load(args.require("settings"));
     for (const auto& kv : args.get_all("set")) settings.set_assignment(kv);
@@ -147,8 +199,10 @@ int main(int argc, char** argv) {
       if (ec) throw Error(cat(viz_dir, ": cannot create the --viz folder: ", ec.message()));
     }
     std::vector<cv::Mat> sheet;
+    InitLog init_log;
     ro.on_frame = [&](size_t i, size_t n, const TrackResult& r) {
       progress.update(i, n, r);
+      init_log.frame(i, r);
       append_mobile_objects_csv(mobile_csv, r.timestamp, r.mobile_objects);
       append_mobile_objects_csv(mobile_csv, r.timestamp, r.mobile_ended);
       if (viz_dir.empty() || i % viz_every != 0) return;
@@ -176,6 +230,7 @@ int main(int argc, char** argv) {
       if (i % step == 0 && sheet.size() < 12) sheet.push_back(out_img);
     };
     const SequenceRunReport rep = run_sequence(slam, seq, ro);
+    init_log.finish();
 
     // Everything tracked so far is written, even when a bad frame stopped the run.
     slam.save_camera_trajectory((out / "CameraTrajectory.txt").string());

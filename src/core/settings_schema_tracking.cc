@@ -8,8 +8,12 @@ std::vector<KeySpec> schema_part_tracking() {
   using K = ValueKind;
   using schema_detail::number;
   return {
-      number("Tracking.MinInitPoints", K::Int, "500", 10, 100000,
-             "static keypoints with depth the first frame needs to start the map"),
+      number("Tracking.MinInitPoints", K::Int, "0", 0, 100000,
+             "static keypoints with depth the first frame needs to start the map (0: "
+             "Tracking.MinInitFraction x ORBextractor.nFeatures; else at least 10)"),
+      number("Tracking.MinInitFraction", K::Real, "0.5", 0.01, 1,
+             "with Tracking.MinInitPoints 0: the fraction of ORBextractor.nFeatures that the "
+             "first frame needs as static keypoints with depth"),
       number("Tracking.MinInliers", K::Int, "30", 6, 100000,
              "local-map inliers for a frame to count as tracked"),
       number("Tracking.MinInliersAfterReloc", K::Int, "50", 6, 100000,

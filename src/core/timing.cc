@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <numeric>
 
+#include "motionslam/core/stats.h"
+
 namespace motionslam {
 
 double TimingStats::total() const {
@@ -15,13 +17,7 @@ double TimingStats::mean() const {
 }
 
 double TimingStats::percentile(double p) const {
-  if (samples_.empty()) return 0.0;
-  std::vector<double> s = samples_;
-  std::sort(s.begin(), s.end());
-  const double pos = std::clamp(p, 0.0, 100.0) / 100.0 * (s.size() - 1);
-  const size_t lo = static_cast<size_t>(pos);
-  const size_t hi = std::min(lo + 1, s.size() - 1);
-  return s[lo] + (pos - lo) * (s[hi] - s[lo]);
+  return quantile_interpolated(samples_, p / 100.0);
 }
 
 double TimingStats::max() const {

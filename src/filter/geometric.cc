@@ -12,6 +12,7 @@
 
 #include "filter_detail.h"
 #include "motionslam/core/random.h"
+#include "motionslam/core/stats.h"
 
 namespace motionslam::filter_detail {
 namespace {
@@ -133,8 +134,7 @@ GeometricResult RigidFlowTest::run(const FilterInput& in) const {
     for (size_t k = 0; k < r.size(); ++k)
       if (use[k] && r[k] >= 0) q.push_back(r[k] / std::max(th[k], 1e-9));
     if (q.empty()) return std::numeric_limits<double>::infinity();
-    std::nth_element(q.begin(), q.begin() + q.size() / 2, q.end());
-    return q[q.size() / 2];
+    return median_upper(q);
   };
   // T maps this camera to the previous one: the constant-velocity prediction. A hand-held camera
   // accelerates, and where the prediction is off the whole static scene misfits it (on real

@@ -9,6 +9,7 @@
 
 #include "filter_detail.h"
 #include "motionslam/core/error.h"
+#include "motionslam/core/stats.h"
 #include "motionslam/core/text.h"
 
 namespace motionslam {
@@ -210,11 +211,7 @@ class FlowMedianFilter : public KeypointFilter {
           u.push_back(f[x][0]), v.push_back(f[x][1]);
     }
     if (u.empty()) return;
-    auto median = [](std::vector<float>& a) {
-      std::nth_element(a.begin(), a.begin() + a.size() / 2, a.end());
-      return a[a.size() / 2];
-    };
-    const float mu = median(u), mv = median(v);
+    const float mu = median_upper(u), mv = median_upper(v);
     for (const auto& d : in.seen->detections) {
       if (!d.dynamic) continue;
       for (size_t i = 0; i < in.keypoints->size(); ++i) {
@@ -311,8 +308,7 @@ class CombinedFilter : public KeypointFilter {
       for (size_t d = 0; d < dets.size(); ++d) {
         std::vector<float>& z = zs[d].size() >= 3 ? zs[d] : zm[d];
         if (z.empty()) continue;
-        std::nth_element(z.begin(), z.begin() + z.size() / 2, z.end());
-        object_z[d] = z[z.size() / 2];
+        object_z[d] = median_upper(z);
       }
     }
     const double margin = o_.combined_depth_margin_m;

@@ -45,7 +45,14 @@ FollowerNode::FollowerNode(std::shared_ptr<::lcm::LCM> lcm, const FollowerNodeOp
 
 void FollowerNode::tick(int64_t now_utime) {
   const control::Twist2 cmd = ctl_.step(now_utime * 1e-6);
-  publish(channels::kMotorCommand, to_lcm(cmd, stamp()));
+  const int64_t t = stamp();
+  const bool stopped = ctl_.status().watchdog_stopped;
+  if (stopped && !watchdog_was_stopped_) {
+    ++watchdog_trips_;
+    if (on_trip_) on_trip_(t);
+  }
+  watchdog_was_stopped_ = stopped;
+  publish(channels::kMotorCommand, to_lcm(cmd, t));
 }
 
 void FollowerNode::stop_motors() {

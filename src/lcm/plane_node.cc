@@ -102,28 +102,17 @@ bool PlaneNode::process_next(int timeout_ms) {
 }
 
 void PlaneNode::start_worker() {
-  if (worker_.joinable()) return;
-  worker_stop_ = false;
-  worker_ = std::thread([this] {
-    while (!worker_stop_.load()) process_next(100);
-  });
+  workers_.start({[this] { process_next(100); }});
 }
 
 void PlaneNode::stop_worker() {
-  if (!worker_.joinable()) return;
-  worker_stop_ = true;
-  worker_.join();
+  workers_.stop();
 }
 
 void PlaneNode::run(const std::atomic<bool>& stop, double duration_s) {
   start_worker();
-  try {
-    Node::run(stop, 10.0, duration_s);
-  } catch (...) {
-    stop_worker();
-    throw;
-  }
-  stop_worker();
+  const PollingThreads::StopAtExit stop_worker_at_exit(workers_);
+  Node::run(stop, 10.0, duration_s);
 }
 
 PlaneNodeStats PlaneNode::stats() const {

@@ -119,28 +119,21 @@ class SystemBackend : public SlamBackend {
 };
 }  // namespace
 
-int FollowChooser::choose(const std::vector<motionslam_lcm::mobile_object_t>& objects,
-                          const Vec3& camera_w) {
-  int best = -1;
-  for (size_t i = 0; i < objects.size(); ++i)
-    if (objects[i].id == current_) return static_cast<int>(i);
-  double best_d = 0;
+std::vector<control::TargetCandidate> target_candidates(
+    const std::vector<motionslam_lcm::mobile_object_t>& objects) {
+  std::vector<control::TargetCandidate> c(objects.size());
   for (size_t i = 0; i < objects.size(); ++i) {
     const auto& o = objects[i];
-    if (Vec3(o.velocity[0], o.velocity[1], o.velocity[2]).norm() < min_speed_mps_) continue;
-    const double d = (Vec3(o.position[0], o.position[1], o.position[2]) - camera_w).norm();
-    if (best < 0 || o.n_points > objects[best].n_points ||
-        (o.n_points == objects[best].n_points && d < best_d)) {
-      best = static_cast<int>(i);
-      best_d = d;
-    }
+    c[i].id = o.id;
+    c[i].position_w = Vec3(o.position[0], o.position[1], o.position[2]);
+    c[i].velocity_w = Vec3(o.velocity[0], o.velocity[1], o.velocity[2]);
+    c[i].n_points = o.n_points;
   }
-  current_ = best >= 0 ? objects[best].id : -1;
-  return best;
+  return c;
 }
 
 MobileObjectHook make_system_mobile_hook(double min_speed_mps) {
-  auto chooser = std::make_shared<FollowChooser>(min_speed_mps);
+  auto chooser = std::make_shared<control::TargetChooser>(min_speed_mps);
   auto map_id = std::make_shared<int32_t>(0);
   return [chooser, map_id](const SlamFrame& f, int64_t) {
     MobileObjects mo;
@@ -164,7 +157,7 @@ MobileObjectHook make_system_mobile_hook(double min_speed_mps) {
       m.box[3] = clamp16(o.box.y + o.box.height);
       mo.objects.push_back(m);
     }
-    mo.follow = chooser->choose(mo.objects, f.T_wc.translation());
+    mo.follow = chooser->choose(target_candidates(mo.objects), f.T_wc.translation());
     return mo;
   };
 }
@@ -214,22 +207,6 @@ SlamNodeOptions SlamNodeOptions::from_settings(const Settings& s) {
   return o;
 }
 
-Eigen::Isometry3f robot_pose_from_camera(const SE3& T_wc, double height_m) {
-  // Robot axes in the camera frame: x forward = z, y left = -x, z up = -y; origin on the
-  // ground, height_m below the camera (+y is down).
-  Eigen::Matrix3d R_cr;
-  R_cr << 0, -1, 0,  //
-      0, 0, -1,      //
-      1, 0, 0;
-  Eigen::Isometry3d T_cr = Eigen::Isometry3d::Identity();
-  T_cr.linear() = R_cr;
-  T_cr.translation() = Eigen::Vector3d(0, height_m, 0);
-  Eigen::Isometry3d T_wc_d = Eigen::Isometry3d::Identity();
-  T_wc_d.linear() = T_wc.rotation_matrix();
-  T_wc_d.translation() = T_wc.translation();
-  return (T_wc_d * T_cr).cast<float>();
-}
-
 // ---- node ----
 
 SlamNode::SlamNode(std::shared_ptr<::lcm::LCM> lcm, const SlamNodeOptions& o,
@@ -239,6 +216,10 @@ SlamNode::SlamNode(std::shared_ptr<::lcm::LCM> lcm, const SlamNodeOptions& o,
       backend_(std::move(backend)) {
   o_.validate();
   if (!backend_) throw Error("slam node: no SLAM backend");
+  obstacle_options_.corridor = o_.obstacle;
+  obstacle_options_.camera_height_m = o_.camera_height_m;
+  obstacle_options_.mobile_clearance_m = o_.mobile_clearance_m;
+  obstacle_options_.depth_min_m = o_.obstacle_depth_min_m;
   seq_ = o_.seq_base >= 0 ? o_.seq_base : std::max<int64_t>(0, this->stamp());
   subscribe<motionslam_lcm::rgbd_frame_t>(
       channels::kRgbdFrame,
@@ -264,6 +245,7 @@ bool SlamNode::on_frame(const motionslam_lcm::rgbd_frame_t& m, int64_t t) {
     return false;
   if (!check_images(m, nullptr)) return false;
   ++received_;
+  last_frame_utime_ = m.utime;
   last_frame_recv_utime_ = t;
   raw_.put(RawFrame{m, t});
   return true;
@@ -358,64 +340,16 @@ bool SlamNode::obstacle_ahead(const SlamFrame& f, const std::shared_ptr<const Pl
                               const std::vector<motionslam_lcm::mobile_object_t>& mobile,
                               const PendingFrame& frame, const cv::Mat& depth, double target_x_m) {
   if (!a || !a->points || !f.has_pose) return false;
-  const Eigen::Isometry3f T_wr = robot_pose_from_camera(f.T_wc, o_.camera_height_m);
-  const ObstacleResult r = find_obstacles(*a->points, a->segmentation, T_wr, o_.obstacle);
-  if (!r.blocked) return false;
-  // Leave out the points near a mobile object, compared in the robot's ground plane (an object's
-  // position is the median of its points, up on its body; its feet are as near horizontally).
-  const Eigen::Isometry3f T_rw = T_wr.inverse();
-  std::vector<Eigen::Vector2f> objects;
-  for (const auto& o : mobile) {
-    const Eigen::Vector3f p =
-        T_rw * Eigen::Vector3f(float(o.position[0]), float(o.position[1]), float(o.position[2]));
-    objects.emplace_back(p.x(), p.y());
-  }
-  const float r2 = float(o_.mobile_clearance_m * o_.mobile_clearance_m);
-  // Whether the current depth image confirms the point: false when it sees through it (nothing at
-  // or in front of it: map points left where a person stood), when it has no reading around the
-  // point's pixel (a hole: in the camera loop, the floor 0.8-1 m ahead of the low camera, seen at
-  // a grazing angle, read no depth, and floor points the mapper triangulated 7 cm too high there
-  // held the robot back while the person walked away), and when the point lies outside the
-  // view or nearer than 0.1 m (points the robot is about to pass under or beside; the camera
-  // 0.2 m up sees the corridor's bottom only from about 0.3 m on). A real obstacle comes into
-  // the corridor while still in view, at up to its length, and holds the robot there.
-  const PinholeRgbd& cam = frame.camera;
-  const SE3 T_cw = f.T_wc.inverse();
-  const auto confirmed = [&](const Eigen::Vector3f& pw) {
-    if (depth.empty() || depth.type() != CV_16UC1) return true;  // nothing to check against
-    const Vec3 pc = T_cw * pw.cast<double>();
-    if (!(pc.z() > 0.1)) return false;
-    const int u = static_cast<int>(std::lround(cam.fx * pc.x() / pc.z() + cam.cx));
-    const int v = static_cast<int>(std::lround(cam.fy * pc.y() / pc.z() + cam.cy));
-    if (u < 1 || v < 1 || u >= depth.cols - 1 || v >= depth.rows - 1) return false;
-    double nearest = std::numeric_limits<double>::infinity();
-    for (int dv = -2; dv <= 2; ++dv)
-      for (int du = -2; du <= 2; ++du) {
-        const int y = std::clamp(v + dv, 0, depth.rows - 1),
-                  x = std::clamp(u + du, 0, depth.cols - 1);
-        const uint16_t d = depth.at<uint16_t>(y, x);
-        if (d > 0) nearest = std::min(nearest, d / cam.depth_factor);
-      }
-    // No reading at all: unconfirmed where the camera could have read one; nearer than its
-    // range, the point counts (a depth camera reads nothing that close to it).
-    if (!std::isfinite(nearest)) return pc.z() < o_.obstacle_depth_min_m;
-    return nearest <= pc.z() * 1.05 + 0.15;
-  };
-  int left = 0;
-  for (int i : r.points) {
-    const Eigen::Vector3f& pw = (*a->points)[size_t(i)];
-    const Eigen::Vector3f p = T_rw * pw;
-    // Beyond the followed target (less the clearance) is where the robot does not go: it stops
-    // at its following distance. Without this a person standing in the corridor, or a wall just
-    // behind them, would hold the robot back.
-    if (p.x() > target_x_m - o_.mobile_clearance_m) continue;
-    bool near = false;
-    if (o_.mobile_clearance_m > 0)
-      for (const Eigen::Vector2f& q : objects) near = near || (p.head<2>() - q).squaredNorm() < r2;
-    if (near || !confirmed(pw)) continue;
-    if (++left >= o_.obstacle.min_points) return true;
-  }
-  return false;
+  ObstacleAheadInput in;
+  in.points = a->points.get();
+  in.segmentation = &a->segmentation;
+  in.T_wc = f.T_wc;
+  for (const auto& o : mobile)
+    in.mobile_w.emplace_back(o.position[0], o.position[1], o.position[2]);
+  in.depth = depth;
+  in.camera = frame.camera;
+  in.target_x_m = target_x_m;
+  return motionslam::obstacle_ahead(in, obstacle_options_);
 }
 
 namespace {
@@ -495,15 +429,13 @@ void SlamNode::process(const PendingFrame& m) {
       publish_locked(channels::kMobileObjects, out);
       if (!mo.objects.empty()) ++mobile_frames_;
       if (mo.follow >= 0 && size_t(mo.follow) < mo.objects.size()) {
-        const auto& o = mo.objects[size_t(mo.follow)];
         const Eigen::Isometry3f T_rw = robot_pose_from_camera(f.T_wc, o_.camera_height_m).inverse();
-        const Eigen::Vector3f pw(float(o.position[0]), float(o.position[1]), float(o.position[2]));
-        const Eigen::Vector3f vw(float(o.velocity[0]), float(o.velocity[1]), float(o.velocity[2]));
-        const Eigen::Vector3f pr = T_rw * pw, vr = T_rw.linear() * vw;
+        const control::FollowTarget target = control::target_in_robot_frame(
+            target_candidates({mo.objects[size_t(mo.follow)]}).front(), T_rw);
         ft.has_target = true;
-        ft.target_id = o.id;
-        ft.x = pr.x(), ft.y = pr.y(), ft.angle = std::atan2(pr.y(), pr.x());
-        ft.vx = vr.x(), ft.vy = vr.y();
+        ft.target_id = target.target_id;
+        ft.x = float(target.x), ft.y = float(target.y), ft.angle = float(target.angle);
+        ft.vx = float(target.vx), ft.vy = float(target.vy);
         ++target_frames_;
       }
     }
@@ -596,7 +528,7 @@ bool SlamNode::decode_next(int timeout_ms) {
 bool SlamNode::process_next(int timeout_ms) {
   std::optional<PendingFrame> m;
   bool took = false;
-  if (decoder_.joinable()) {
+  if (workers_.running()) {  // the decoder thread fills frames_
     m = frames_.wait_take(std::chrono::milliseconds(std::max(0, timeout_ms)));
   } else {
     m = frames_.take();
@@ -620,7 +552,9 @@ void SlamNode::report_input_stale(int64_t t) {
   if (last_stale_report_utime_ > last && t - last_stale_report_utime_ < 500000) return;
   last_stale_report_utime_ = t;
   motionslam_lcm::slam_pose_t p{};
-  p.utime = t;
+  // In the camera's clock, like every other SLAM_POSE: the last frame's utime plus the time
+  // since it arrived here (this node's clock may be far from the camera computer's).
+  p.utime = last_frame_utime_.load() + (t - last);
   p.frame_seq = last_seq_.load();
   p.state = motionslam_lcm::slam_pose_t::STATE_INPUT_STALE;
   p.orientation[0] = 1;
@@ -630,31 +564,17 @@ void SlamNode::report_input_stale(int64_t t) {
 }
 
 void SlamNode::start_worker() {
-  if (worker_.joinable()) return;
-  worker_stop_ = false;
-  decoder_ = std::thread([this] {
-    while (!worker_stop_.load()) decode_next(100);
-  });
-  worker_ = std::thread([this] {
-    while (!worker_stop_.load()) process_next(100);
-  });
+  workers_.start({[this] { decode_next(100); }, [this] { process_next(100); }});
 }
 
 void SlamNode::stop_worker() {
-  if (!worker_.joinable()) return;
-  worker_stop_ = true;
-  decoder_.join();
-  worker_.join();
+  workers_.stop();
 }
 
 void SlamNode::run(const std::atomic<bool>& stop, double duration_s) {
   start_worker();
-  try {
-    Node::run(stop, 10.0, duration_s);
-  } catch (...) {
-    stop_worker();
-    throw;
-  }
+  const PollingThreads::StopAtExit stop_worker_at_exit(workers_);
+  Node::run(stop, 10.0, duration_s);
   stop_worker();
   backend_->shutdown();
 }

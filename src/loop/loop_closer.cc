@@ -14,8 +14,10 @@
 #include "motionslam/core/error.h"
 #include "motionslam/core/random.h"
 #include "motionslam/core/settings.h"
+#include "motionslam/core/stats.h"
 #include "motionslam/core/text.h"
 #include "motionslam/feature/matcher.h"
+#include "motionslam/map/point_projection.h"
 #include "motionslam/optim/bundle_adjuster.h"
 #include "motionslam/optim/pose_graph.h"
 #include "motionslam/optim/pose_optimizer.h"
@@ -133,17 +135,17 @@ bool join_loop_points(const KeyFrame& kf, const SE3& T_cw, const std::vector<Map
   const double log_scale = n_levels > 1 ? std::log(kf.scales()[1]) : std::log(1.2);
   std::vector<ProjectionQuery> q;
   std::vector<const MapPointView*> qp;
+  const Vec3 center = T_cw.inverse().translation();
+  PointInView v;
   for (const MapPointView& p : loop) {
     if (have.count(p.point.get()) || p.descriptor.empty()) continue;
-    const Vec3 pc = T_cw * p.p_w;
-    if (pc.z() <= 0) continue;
-    const Eigen::Vector2d uv = kf.camera().project(pc);
-    if (!kf.in_image(static_cast<float>(uv.x()), static_cast<float>(uv.y()))) continue;
-    const double dist = pc.norm();
-    if (dist < p.min_distance || dist > p.max_distance) continue;
+    ViewLimits lim;
+    lim.min_distance = p.min_distance;
+    lim.max_distance = p.max_distance;
+    if (!project_for_search(kf, kf.camera(), T_cw, center, p.p_w, lim, v)) continue;
     ProjectionQuery pq;
-    pq.uv = cv::Point2f(static_cast<float>(uv.x()), static_cast<float>(uv.y()));
-    pq.level = p.predict_level(dist, log_scale, n_levels);
+    pq.uv = cv::Point2f(static_cast<float>(v.uv.x()), static_cast<float>(v.uv.y()));
+    pq.level = p.predict_level(v.distance, log_scale, n_levels);
     pq.descriptor = p.descriptor.ptr<uint8_t>();
     pq.radius_scale = 10.0f / 7.0f;
     q.push_back(pq);
@@ -220,8 +222,7 @@ bool correction_consistent(const SE3& T_old, const SE3& T_new, const std::vector
   double ss = 0;
   for (size_t k = 0; k < a.size(); ++k) ss += (S_pts * b[k] - a[k]).squaredNorm();
   const double rms = std::sqrt(ss / static_cast<double>(a.size()));
-  std::nth_element(depth.begin(), depth.begin() + depth.size() / 2, depth.end());
-  const double tolerance = std::max(3 * rms, 0.01 * depth[depth.size() / 2]);
+  const double tolerance = std::max(3 * rms, 0.01 * median_upper(depth));
   const Vec3 centre = T_old.inverse().translation();
   const SE3 S_pose = T_new.inverse() * T_old;
   return (S_pose * centre - S_pts * centre).norm() <= tolerance;
@@ -245,48 +246,25 @@ LoopCloser::~LoopCloser() {
 }
 
 void LoopCloser::insert(const KeyFramePtr& kf) {
-  {
-    std::lock_guard<std::mutex> lk(queue_mutex_);
-    queue_.push_back(kf);
-  }
-  queue_cv_.notify_one();
+  queue_.push(kf);
 }
 
 bool LoopCloser::idle() const {
-  std::lock_guard<std::mutex> lk(queue_mutex_);
-  return queue_.empty() && !busy_;
+  return queue_.idle();
 }
 
 void LoopCloser::process_all() {
-  for (;;) {
-    KeyFramePtr kf;
-    {
-      std::lock_guard<std::mutex> lk(queue_mutex_);
-      if (queue_.empty()) break;
-      kf = queue_.front();
-      queue_.pop_front();
-    }
-    process(kf);
-  }
+  queue_.drain();
 }
 
 void LoopCloser::start() {
-  if (worker_.joinable()) return;
-  stop_ = false;
+  if (queue_.running()) return;
   threaded_ = true;
-  worker_ = std::thread([this] {
-    pthread_setname_np(pthread_self(), "ms-loop");
-    run();
-  });
+  queue_.start("ms-loop");
 }
 
 void LoopCloser::stop() {
-  {
-    std::lock_guard<std::mutex> lk(queue_mutex_);
-    stop_ = true;
-  }
-  queue_cv_.notify_all();
-  if (worker_.joinable()) worker_.join();
+  queue_.stop();
   stop_global_ba(false);  // a running adjustment finishes and is merged
 }
 
@@ -299,26 +277,6 @@ void LoopCloser::stop_global_ba(bool abort) {
 
 void LoopCloser::wait_mapper_idle() const {
   while (mapper_idle_ && !mapper_idle_()) std::this_thread::sleep_for(std::chrono::milliseconds(1));
-}
-
-void LoopCloser::run() {
-  for (;;) {
-    KeyFramePtr kf;
-    {
-      std::unique_lock<std::mutex> lk(queue_mutex_);
-      queue_cv_.wait(lk, [&] { return stop_ || !queue_.empty(); });
-      if (queue_.empty()) {
-        if (stop_) return;
-        continue;
-      }
-      kf = queue_.front();
-      queue_.pop_front();
-      busy_ = true;
-    }
-    process(kf);
-    std::lock_guard<std::mutex> lk(queue_mutex_);
-    busy_ = false;
-  }
 }
 
 LoopStats LoopCloser::stats() const {
@@ -656,17 +614,18 @@ void LoopCloser::correct(const KeyFramePtr& kf, Match& m) {
       if (c == kf.get() || c->is_bad()) continue;
       std::vector<ProjectionQuery> q;
       std::vector<MapPointPtr> qp;
+      const SE3 T_cw = c->T_cw();
+      const Vec3 center = T_cw.inverse().translation();
+      PointInView v;
       for (const auto& p : m.loop_points) {
         if (!good_point(p) || p->observed_by(c)) continue;
-        const Vec3 pc = c->T_cw() * p->position();
-        if (pc.z() <= 0) continue;
-        const Eigen::Vector2d uv = c->camera().project(pc);
-        if (!c->in_image(static_cast<float>(uv.x()), static_cast<float>(uv.y()))) continue;
-        const double dist = pc.norm();
-        if (dist < p->min_distance() || dist > p->max_distance()) continue;
+        ViewLimits lim;
+        lim.min_distance = p->min_distance();
+        lim.max_distance = p->max_distance();
+        if (!project_for_search(*c, c->camera(), T_cw, center, p->position(), lim, v)) continue;
         ProjectionQuery pq;
-        pq.uv = cv::Point2f(static_cast<float>(uv.x()), static_cast<float>(uv.y()));
-        pq.level = p->predict_level(dist, log_scale, n_levels);
+        pq.uv = cv::Point2f(static_cast<float>(v.uv.x()), static_cast<float>(v.uv.y()));
+        pq.level = p->predict_level(v.distance, log_scale, n_levels);
         pq.descriptor = p->descriptor().ptr<uint8_t>();
         pq.radius_scale = 4.0f / 7.0f;
         q.push_back(pq);

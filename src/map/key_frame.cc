@@ -4,6 +4,7 @@
 #include <algorithm>
 
 #include "motionslam/core/error.h"
+#include "motionslam/core/stats.h"
 
 namespace motionslam {
 namespace {
@@ -58,8 +59,7 @@ double KeyFrame::median_depth() const {
   for (const auto& p : points_)
     if (p && !p->is_bad()) z.push_back((T_cw_ * p->position()).z());
   if (z.empty()) return 0.0;
-  std::nth_element(z.begin(), z.begin() + z.size() / 2, z.end());
-  return z[z.size() / 2];
+  return median_upper(z);
 }
 
 void KeyFrame::sort_connections() {

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "motionslam/core/stats.h"
 #include "motionslam/feature/orb_extractor.h"
 #include "motionslam/map/key_frame.h"
 
@@ -102,8 +103,8 @@ void MapPoint::compute_distinctive_descriptor() {
   std::vector<int> row(n);
   for (size_t i = 0; i < n; ++i) {
     std::copy(dist.begin() + i * n, dist.begin() + (i + 1) * n, row.begin());
-    std::nth_element(row.begin(), row.begin() + (n - 1) / 2, row.end());
-    if (row[(n - 1) / 2] < best_median) best_median = row[(n - 1) / 2], best = i;
+    const int median = select_rank(row, (n - 1) / 2);  // the lower median
+    if (median < best_median) best_median = median, best = i;
   }
   descriptor_ = cv::Mat(1, 32, CV_8U);
   std::copy(d[best], d[best] + 32, descriptor_.ptr<uint8_t>());

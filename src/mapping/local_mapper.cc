@@ -3,10 +3,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <memory>
-
-#include <pthread.h>
 
 #include <Eigen/SVD>
 
@@ -14,6 +13,7 @@
 #include "motionslam/core/settings.h"
 #include "motionslam/feature/matcher.h"
 #include "motionslam/feature/orb_extractor.h"
+#include "motionslam/map/point_projection.h"
 #include "motionslam/optim/pose_optimizer.h"
 
 namespace motionslam {
@@ -94,25 +94,18 @@ void LocalMapper::insert(const KeyFramePtr& kf) {
     idle_ = false;
     return;
   }
-  {
-    std::lock_guard<std::mutex> lk(queue_mutex_);
-    queue_.push_back(kf);
-    idle_ = false;
-  }
+  queue_.push(kf);
   abort_ba_ = true;
-  queue_cv_.notify_one();
 }
 
 void LocalMapper::use_modelled_clock() {
-  if (worker_.joinable())
+  if (queue_.running())
     throw Error("local mapping: the modelled clock is for runs without a thread");
   modelled_ = true;
 }
 
 size_t LocalMapper::queued() const {
-  if (modelled_) return arrivals_.size();
-  std::lock_guard<std::mutex> lk(queue_mutex_);
-  return queue_.size();
+  return modelled_ ? arrivals_.size() : queue_.size();
 }
 
 LocalMapperStats LocalMapper::stats() const {
@@ -130,20 +123,27 @@ std::vector<MappingStep> LocalMapper::steps() const {
   return steps_;
 }
 
+// The modelled clock: the next arrival becomes the job under way, starting when mapping is free
+// and the keyframe has arrived; false when nothing has arrived or it would start after
+// `latest_start_s`.
+bool LocalMapper::start_next_arrival(double latest_start_s) {
+  if (arrivals_.empty()) return false;
+  const double start = std::max(free_at_s_, arrivals_.front().second);
+  if (start > latest_start_s) return false;
+  const KeyFramePtr kf = arrivals_.front().first;
+  const double arrival = arrivals_.front().second;
+  arrivals_.pop_front();
+  current_ = std::make_unique<Job>(begin(kf));
+  current_->step.arrival_s = arrival;
+  current_->step.start_s = start;
+  return true;
+}
+
 void LocalMapper::process_all() {
   if (modelled_) {
     // Now, whatever the clock: the one under way as its arrivals so far decide, then the rest.
     for (;;) {
-      if (!current_) {
-        if (arrivals_.empty()) break;
-        const double start = std::max(free_at_s_, arrivals_.front().second);
-        KeyFramePtr kf = arrivals_.front().first;
-        const double arrival = arrivals_.front().second;
-        arrivals_.pop_front();
-        current_ = std::make_unique<Job>(begin(kf));
-        current_->step.arrival_s = arrival;
-        current_->step.start_s = start;
-      }
+      if (!current_ && !start_next_arrival(std::numeric_limits<double>::infinity())) break;
       const Schedule sch = schedule(*current_);
       finish(*current_, &sch);
       free_at_s_ = sch.end_s;
@@ -152,58 +152,15 @@ void LocalMapper::process_all() {
     idle_ = true;
     return;
   }
-  for (;;) {
-    KeyFramePtr kf;
-    {
-      std::lock_guard<std::mutex> lk(queue_mutex_);
-      if (queue_.empty()) break;
-      kf = queue_.front();
-      queue_.pop_front();
-    }
-    abort_ba_ = false;
-    process(kf);
-  }
-  idle_ = true;
+  queue_.drain();
 }
 
 void LocalMapper::start() {
-  if (worker_.joinable()) return;
-  stop_ = false;
-  worker_ = std::thread([this] {
-    pthread_setname_np(pthread_self(), "ms-mapping");  // visible in top, perf and gdb
-    run();
-  });
+  queue_.start("ms-mapping");
 }
 
 void LocalMapper::stop() {
-  {
-    std::lock_guard<std::mutex> lk(queue_mutex_);
-    stop_ = true;
-  }
-  queue_cv_.notify_all();
-  if (worker_.joinable()) worker_.join();
-}
-
-void LocalMapper::run() {
-  for (;;) {
-    KeyFramePtr kf;
-    {
-      std::unique_lock<std::mutex> lk(queue_mutex_);
-      queue_cv_.wait(lk, [&] { return stop_ || !queue_.empty(); });
-      if (queue_.empty()) {
-        idle_ = true;
-        if (stop_) return;
-        continue;
-      }
-      kf = queue_.front();
-      queue_.pop_front();
-      idle_ = false;
-      abort_ba_ = false;
-    }
-    process(kf);
-    std::lock_guard<std::mutex> lk(queue_mutex_);
-    if (queue_.empty()) idle_ = true;
-  }
+  queue_.stop();
 }
 
 // Every step that reads much of the map copies what it needs under the map's lock, works without
@@ -351,17 +308,7 @@ void LocalMapper::finish(Job& job, const Schedule* modelled) {
 void LocalMapper::advance(double t) {
   if (!modelled_) return;
   for (;;) {
-    if (!current_) {
-      if (arrivals_.empty()) break;
-      const double start = std::max(free_at_s_, arrivals_.front().second);
-      if (start > t) break;
-      KeyFramePtr kf = arrivals_.front().first;
-      const double arrival = arrivals_.front().second;
-      arrivals_.pop_front();
-      current_ = std::make_unique<Job>(begin(kf));
-      current_->step.arrival_s = arrival;
-      current_->step.start_s = start;
-    }
+    if (!current_ && !start_next_arrival(t)) break;
     const Schedule sch = schedule(*current_);
     if (sch.end_s > t) break;  // still working at t
     finish(*current_, &sch);
@@ -654,16 +601,16 @@ int fusion_keypoint(const KeyFrame& target, const SE3& T_cw, const MapPointView&
   const auto& scales = target.scales();
   const int n_levels = static_cast<int>(scales.size());
   const double log_scale = n_levels > 1 ? std::log(scales[1]) : std::log(1.2);
-  const Vec3 pc = T_cw * v.p_w;
-  if (pc.z() <= 0) return -1;
-  const Eigen::Vector2d uv = cam.project(pc);
-  if (!target.in_image(static_cast<float>(uv.x()), static_cast<float>(uv.y()))) return -1;
-  const double ur = uv.x() - cam.bf / pc.z();
-  const Vec3 po = v.p_w - T_cw.inverse().translation();
-  const double dist = po.norm();
-  if (dist < v.min_distance || dist > v.max_distance) return -1;
-  if (po.dot(v.normal) < 0.5 * dist) return -1;
-  const int level = v.predict_level(dist, log_scale, n_levels);
+  ViewLimits lim;
+  lim.min_distance = v.min_distance;
+  lim.max_distance = v.max_distance;
+  lim.normal = &v.normal;
+  PointInView in;
+  if (!project_for_search(target, cam, T_cw, T_cw.inverse().translation(), v.p_w, lim, in))
+    return -1;
+  const Eigen::Vector2d& uv = in.uv;
+  const double ur = uv.x() - cam.bf / in.p_c.z();
+  const int level = v.predict_level(in.distance, log_scale, n_levels);
   const float radius = static_cast<float>(3.0 * scales[level]);
   int best = kOrbThLow + 1, best_k = -1;
   for (int k : target.in_area(static_cast<float>(uv.x()), static_cast<float>(uv.y()), radius)) {

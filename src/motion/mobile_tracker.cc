@@ -16,6 +16,7 @@
 
 #include "motionslam/core/error.h"
 #include "motionslam/core/settings.h"
+#include "motionslam/core/stats.h"
 #include "motionslam/core/text.h"
 #include "motionslam/feature/matcher.h"
 #include "motionslam/map/frame.h"
@@ -224,11 +225,7 @@ double box_gap(const Vec3& lo_a, const Vec3& hi_a, const Vec3& lo_b, const Vec3&
 
 // Median (the mean of the two middle values for an even count); reorders x.
 double median_of(std::vector<double>& x) {
-  const size_t m = x.size() / 2;
-  std::nth_element(x.begin(), x.begin() + m, x.end());
-  double v = x[m];
-  if (x.size() % 2 == 0) v = 0.5 * (v + *std::max_element(x.begin(), x.begin() + m));
-  return v;
+  return median_mean(x);
 }
 
 int hamming32(const uint8_t* a, const uint8_t* b) {

@@ -7,6 +7,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "motionslam/core/error.h"
+#include "motionslam/core/stats.h"
 
 namespace motionslam {
 
@@ -40,13 +41,9 @@ std::vector<Detection2D> carry_detections(const std::vector<Detection2D>& detect
         const cv::Vec2f f = flow.at<cv::Vec2f>(v, u);
         fu.push_back(f[0]), fv.push_back(f[1]);
       }
-    const auto mid = [](std::vector<float>& x) {
-      std::nth_element(x.begin(), x.begin() + x.size() / 2, x.end());
-      return x[x.size() / 2];
-    };
     // The object was at box + flow in the earlier frame, so it is at box - flow now.
-    const int du = static_cast<int>(std::lround(-mid(fu))),
-              dv = static_cast<int>(std::lround(-mid(fv)));
+    const int du = static_cast<int>(std::lround(-median_upper(fu))),
+              dv = static_cast<int>(std::lround(-median_upper(fv)));
     Detection2D c = d;
     c.box = (d.box + cv::Point(du, dv)) & image;
     if (c.box.area() > 0) out.push_back(c);

@@ -9,6 +9,8 @@
 #include <numeric>
 #include <utility>
 
+#include "motionslam/core/stats.h"
+
 namespace motionslam::plane_detail {
 namespace {
 
@@ -269,10 +271,8 @@ void describe(const Points& points, Plane& plane) {
     const size_t b = n - 1 - a;
     for (int k = 0; k < 2; ++k) {
       auto& c = coord[k];
-      std::nth_element(c.begin(), c.begin() + static_cast<long>(a), c.end());
-      lo[k] = c[a];
-      std::nth_element(c.begin() + static_cast<long>(a), c.begin() + static_cast<long>(b), c.end());
-      hi[k] = c[b];
+      lo[k] = select_rank(c, a);
+      hi[k] = select_rank(c, b);
     }
   }
   plane.box.center = (m.mean + axes * (0.5 * (lo + hi))).cast<float>();

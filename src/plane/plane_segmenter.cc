@@ -11,6 +11,7 @@
 
 #include "motionslam/core/error.h"
 #include "motionslam/core/random.h"
+#include "motionslam/core/stats.h"
 #include "motionslam/plane/plane_segmenter.h"
 #include "pcl_ransac.h"
 #include "plane_geometry.h"
@@ -79,10 +80,8 @@ bool is_strip(const Points& pts, const Plane& p, float min_width) {
   for (int i : p.inliers) minor.push_back(axis.dot(pts[i]));
   if (minor.size() < 4) return true;
   const size_t q1 = minor.size() / 4, q3 = minor.size() - 1 - q1;
-  std::nth_element(minor.begin(), minor.begin() + static_cast<long>(q1), minor.end());
-  const float lo = minor[q1];
-  std::nth_element(minor.begin(), minor.begin() + static_cast<long>(q3), minor.end());
-  return minor[q3] - lo < min_width;
+  const float lo = select_rank(minor, q1);
+  return select_rank(minor, q3) - lo < min_width;
 }
 
 Plane make_plane(const Points& pts, std::vector<int> inliers, const Eigen::Vector3f& n_guess,

@@ -12,6 +12,7 @@
 
 #include "motionslam/core/error.h"
 #include "motionslam/core/image_file.h"
+#include "motionslam/core/stats.h"
 #include "motionslam/core/text.h"
 #include "motionslam/io/tum_sequence.h"
 
@@ -48,8 +49,7 @@ double median_depth(const cv::Mat& region, const cv::Mat& depth_m) {
       if (region.at<uint8_t>(v, u) && depth_m.at<float>(v, u) > 0)
         z.push_back(depth_m.at<float>(v, u));
   if (z.size() < kMinRegionPx) return 0;
-  std::nth_element(z.begin(), z.begin() + static_cast<long>(z.size() / 2), z.end());
-  return z[z.size() / 2];
+  return median_upper(z);
 }
 
 // Relief (m) of every region pixel; NaN where it is background. Pixels without depth take the

@@ -102,6 +102,11 @@ SequenceRunReport run_sequence(System& slam, const TumSequence& seq,
     if (r.new_keyframe) ++rep.keyframes_inserted;
     rep.moving_cluster_frames += r.moving_cluster;
     rep.moving_match_frames += r.moving_matches > 0;
+    if (r.state == TrackingState::NotInitialized && r.init_points < r.init_needed) {
+      ++rep.frames_without_map;
+      rep.init_points_best = std::max(rep.init_points_best, r.init_points);
+      rep.init_needed = r.init_needed;
+    }
     if (ref_orb) {
       cv::Mat gray;
       cv::cvtColor(img.color, gray, cv::COLOR_BGR2GRAY);
@@ -142,7 +147,9 @@ std::string timings_json(const SequenceRunReport& r) {
     << ",\n  \"realtime\": " << format_number(r.realtime) << ",\n  \"dropped\": " << r.dropped
     << ",\n  \"moving_cluster_frames\": " << r.moving_cluster_frames
     << ",\n  \"moving_match_frames\": " << r.moving_match_frames
-    << ",\n  \"wall_s\": " << format_number(r.wall_s)
+    << ",\n  \"frames_without_map\": " << r.frames_without_map
+    << ",\n  \"init_points_best\": " << r.init_points_best
+    << ",\n  \"init_needed\": " << r.init_needed << ",\n  \"wall_s\": " << format_number(r.wall_s)
     << ",\n  \"peak_rss_mb\": " << format_number(r.peak_rss_mb) << ",\n";
   if (r.reference_orb.count() > 0 && r.reference_orb.median() > 0)
     o << "  \"tracking_over_reference_orb\": "

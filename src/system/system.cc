@@ -371,6 +371,8 @@ TrackResult System::track_frame(const cv::Mat& bgr, double timestamp, const Dept
   res.matches = out.matches;
   res.new_keyframe = static_cast<bool>(out.new_keyframe);
   res.moving_cluster = out.moving_cluster;
+  res.init_points = out.init_points;
+  res.init_needed = out.init_needed;
   res.moving_matches = out.moving_matches;
   res.keypoints = frame->keypoints();
   res.verdicts.assign(frame->size(), KeypointVerdict::Unmatched);

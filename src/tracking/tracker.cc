@@ -9,12 +9,13 @@
 
 #include <opencv2/calib3d.hpp>
 
-#include "image_depth_clusters.h"
 #include "motionslam/core/error.h"
 #include "motionslam/core/random.h"
 #include "motionslam/core/settings.h"
 #include "motionslam/core/timing.h"
 #include "motionslam/feature/matcher.h"
+#include "motionslam/map/point_projection.h"
+#include "moving_foreground.h"
 
 namespace motionslam {
 
@@ -34,7 +35,14 @@ const char* to_string(TrackingState s) {
 
 TrackerOptions TrackerOptions::from_settings(const Settings& s) {
   TrackerOptions o;
-  o.min_init_points = s.get_int("Tracking.MinInitPoints");
+  // Absolute when given (ORB-SLAM2's 500), else relative to the features asked for: a sensor
+  // configured for 700 features must not need 500 of them with depth.
+  const long long absolute = s.get_int("Tracking.MinInitPoints");
+  o.min_init_points =
+      absolute > 0 ? static_cast<int>(absolute)
+                   : std::max(10, static_cast<int>(std::lround(
+                                      s.get_real("Tracking.MinInitFraction") *
+                                      static_cast<double>(s.get_int("ORBextractor.nFeatures")))));
   o.min_inliers = s.get_int("Tracking.MinInliers");
   o.min_inliers_after_reloc = s.get_int("Tracking.MinInliersAfterReloc");
   o.max_local_keyframes = s.get_int("Tracking.LocalKeyFrames");
@@ -56,7 +64,8 @@ TrackerOptions TrackerOptions::from_settings(const Settings& s) {
 }
 
 void TrackerOptions::validate() const {
-  if (min_init_points < 10) throw Error("Tracking.MinInitPoints must be >= 10");
+  if (min_init_points < 10)
+    throw Error(cat("Tracking.MinInitPoints ", min_init_points, " must be 0 (relative) or >= 10"));
   if (min_inliers < 6 || min_inliers_after_reloc < min_inliers)
     throw Error("Tracking.MinInliers must be >= 6 and <= Tracking.MinInliersAfterReloc");
   if (max_local_keyframes < 1) throw Error("Tracking.LocalKeyFrames must be >= 1");
@@ -81,6 +90,10 @@ void MovingClusterOptions::validate() const {
     throw Error("Tracking.MovingCluster.MisfitChi2 must be > 0 and MisfitRatio >= 1");
   if (release_frames < 1) throw Error("Tracking.MovingCluster: release frames must be >= 1");
 }
+
+using tracking_detail::is_real;
+using tracking_detail::MovingForeground;
+using tracking_detail::observation_of;
 
 namespace {
 
@@ -156,57 +169,6 @@ std::vector<uint8_t> usable_mask(const Frame& f) {
   return m;
 }
 
-bool is_real(const MapPointPtr& p) {
-  return p && !p->is_bad() && p->n_observations() > 0;
-}
-
-double median_of(std::vector<double> v) {
-  if (v.empty()) return 0;
-  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-  return v[v.size() / 2];
-}
-
-// A surface that recedes across the image (the floor ahead, a wall seen at a slant): the depth
-// plane z = a + b u + c v fitted to the group spans more than `max_range_m` (a quarter of its
-// median depth) between its 10th and 90th percentile; the floor groups of a forward-moving camera
-// span 0.6-1.1 m at 1.9 m, the face of the Fig. 3 box 0.1-0.16 m at 1.25 m. Such a group is
-// structure, not an object in front of the scene, and a camera moving along it makes it misfit a
-// pose from the rest of the scene alone.
-bool receding(const std::vector<int>& g, const std::vector<cv::Point2f>& uv,
-              const std::vector<float>& z, double max_range_m) {
-  Eigen::Matrix3d AtA = Eigen::Matrix3d::Zero();
-  Eigen::Vector3d Atz = Eigen::Vector3d::Zero();
-  for (int a : g) {
-    const Eigen::Vector3d r(1.0, uv[a].x, uv[a].y);
-    AtA += r * r.transpose();
-    Atz += r * z[a];
-  }
-  const Eigen::Vector3d c = AtA.ldlt().solve(Atz);
-  if (!c.allFinite()) return false;
-  std::vector<double> fitted;
-  fitted.reserve(g.size());
-  for (int a : g) fitted.push_back(c[0] + c[1] * uv[a].x + c[2] * uv[a].y);
-  std::sort(fitted.begin(), fitted.end());
-  const size_t lo = fitted.size() / 10, hi = fitted.size() - 1 - fitted.size() / 10;
-  return fitted[hi] - fitted[lo] > max_range_m;
-}
-
-// The q-quantile (0..1) of a non-empty set, by rank floor(q (n - 1)).
-double percentile(std::vector<double> v, double q) {
-  const size_t k = static_cast<size_t>(q * static_cast<double>(v.size() - 1));
-  std::nth_element(v.begin(), v.begin() + k, v.end());
-  return v[k];
-}
-
-PoseObservation observation_of(const Frame& f, size_t i) {
-  PoseObservation o;
-  o.p_w = f.map_points()[i]->position();
-  o.uv = Eigen::Vector2d(f.undistorted()[i].x, f.undistorted()[i].y);
-  o.u_right = f.u_right(i);
-  o.inv_sigma2 = f.inv_sigma2(i);
-  return o;
-}
-
 // Keypoints of a keyframe that have a map point to match against.
 std::vector<uint8_t> with_points(const KeyFrame& kf) {
   std::vector<uint8_t> m(kf.size());
@@ -255,35 +217,8 @@ struct Tracker::Impl {
   // Rejections collected over the stages of one frame (keypoint -> record).
   std::map<int, OutlierMatch> rot_out, pos_out;
 
-  // The moving-foreground test: map points flagged moving (by id: the group of the detection, and
-  // for how many frames in a row the point has fitted the camera's pose), the groups (the last
-  // frame one of their points misfitted), and per keypoint of the current and the last frame
-  // whether it is on something moving (no map or temporary points are made there).
-  struct MovingPoint {
-    uint64_t group = 0;
-    int fits = 0;  // frames in a row it fitted the camera's pose
-  };
-  std::unordered_map<uint64_t, MovingPoint> moving;  // map point id
-  std::map<uint64_t, uint64_t> moving_groups;        // group id -> last frame a point misfitted
-  uint64_t next_group = 0;
-  std::vector<uint8_t> moving_kp, last_moving_kp;
-  bool moving_found = false;
-  int moving_matches = 0;
-  bool is_moving(const MapPointPtr& p) const {
-    return p && p->id() != UINT64_MAX && moving.count(p->id()) > 0;
-  }
-  // Keypoint i is on the moving object of `group`: its real map point is flagged (fits reset), a
-  // temporary one is dropped.
-  void flag_moving(Frame& f, size_t i, uint64_t group) {
-    moving_kp[i] = 1;
-    MapPointPtr& p = f.map_points()[i];
-    if (is_real(p)) {
-      moving[p->id()] = MovingPoint{group, 0};
-    } else if (p) {
-      p.reset();
-      f.outlier()[i] = 0;
-    }
-  }
+  // The moving-foreground test's state and steps (moving_foreground.h).
+  MovingForeground fg{opt.moving, opt.pose, cam, opt.max_frames};
 
   void note(std::map<int, OutlierMatch>& into, const Frame& f, int k, const MapPointPtr& p) {
     if (!p) return;
@@ -298,9 +233,6 @@ struct Tracker::Impl {
   bool relocalize_from_motion(Frame& f);
   bool accept_relocalization(Frame& f, int good, const KeyFramePtr& ref);
   bool track_local_map(Frame& f);
-  bool test_moving_cluster(Frame& f);
-  void extend_moving(Frame& f);
-  void release_moving(Frame& f);
   int optimize(Frame& f, bool drop_outliers);
   bool need_keyframe(const Frame& f, const MapperStatus& m) const;
   KeyFramePtr create_keyframe(Frame& f);
@@ -339,9 +271,7 @@ void Tracker::reset() {
   d.good_reference.reset();
   d.local_kfs.clear();
   d.local_points.clear();
-  d.moving.clear();
-  d.moving_groups.clear();
-  d.last_moving_kp.clear();
+  d.fg.reset();
   state_ = TrackingState::NotInitialized;
 }
 
@@ -351,6 +281,8 @@ void Tracker::reset() {
 bool Tracker::Impl::initialize(Frame& f, TrackOutput& out) {
   int with_depth = 0;
   for (size_t i = 0; i < f.size(); ++i) with_depth += f.depth(i) > 0 && f.is_static()[i];
+  out.init_points = with_depth;
+  out.init_needed = opt.min_init_points;
   if (with_depth < opt.min_init_points) return false;
   f.set_pose(SE3());
   auto kf = std::make_shared<KeyFrame>(f, map.new_keyframe_id());
@@ -367,7 +299,7 @@ bool Tracker::Impl::initialize(Frame& f, TrackOutput& out) {
 int Tracker::Impl::add_close_points(Frame& f, const KeyFramePtr& kf, bool all) {
   std::vector<std::pair<float, int>> by_depth;
   for (size_t i = 0; i < f.size(); ++i)
-    if (f.depth(i) > 0 && f.is_static()[i] && !(i < moving_kp.size() && moving_kp[i]))
+    if (f.depth(i) > 0 && f.is_static()[i] && !(i < fg.kp.size() && fg.kp[i]))
       by_depth.push_back({f.depth(i), static_cast<int>(i)});
   std::sort(by_depth.begin(), by_depth.end());
   int counted = 0, created = 0;
@@ -401,9 +333,9 @@ int Tracker::Impl::optimize(Frame& f, bool drop_outliers) {
   for (size_t i = 0; i < f.size(); ++i) {
     const MapPointPtr& p = f.map_points()[i];
     if (!p || p->is_bad()) continue;
-    if (is_moving(p)) {  // on a moving object: never part of the camera's pose
+    if (fg.is_moving(p)) {  // on a moving object: never part of the camera's pose
       note(pos_out, f, static_cast<int>(i), p);
-      if (i < moving_kp.size()) moving_kp[i] = 1;
+      if (i < fg.kp.size()) fg.kp[i] = 1;
       f.outlier()[i] = 1;
       if (drop_outliers) {
         f.map_points()[i].reset();
@@ -448,16 +380,16 @@ std::vector<ProjectionQuery> Tracker::Impl::project(const Frame& f, const SE3& T
                                                     const std::vector<int>& levels,
                                                     float radius_scale, int direction) const {
   std::vector<ProjectionQuery> q(pts.size());
+  const Vec3 center = T_cw.inverse().translation();
+  const ViewLimits anywhere;  // no distance or angle limits: the points were just matched
+  PointInView v;
   for (size_t i = 0; i < pts.size(); ++i) {
     const MapPointPtr& p = pts[i];
     if (!p || p->is_bad() || p->descriptor().empty()) continue;
-    const Vec3 pc = T_cw * p->position();
-    if (pc.z() <= 0) continue;
-    const Eigen::Vector2d uv = cam.project(pc);
-    if (!f.in_image(static_cast<float>(uv.x()), static_cast<float>(uv.y()))) continue;
+    if (!project_for_search(f, cam, T_cw, center, p->position(), anywhere, v)) continue;
     int level = levels[i];
-    if (level < 0) level = p->predict_level(pc.norm(), log_scale, n_levels);
-    q[i].uv = cv::Point2f(static_cast<float>(uv.x()), static_cast<float>(uv.y()));
+    if (level < 0) level = p->predict_level(v.distance, log_scale, n_levels);
+    q[i].uv = cv::Point2f(static_cast<float>(v.uv.x()), static_cast<float>(v.uv.y()));
     q[i].level = level;
     q[i].descriptor = p->descriptor().ptr<uint8_t>();
     q[i].ref_angle = ref_angles[i];
@@ -479,8 +411,7 @@ void Tracker::Impl::update_last_frame() {
   if (last_is_keyframe || opt.vo_points == 0) return;
   std::vector<std::pair<float, int>> by_depth;
   for (size_t i = 0; i < last->size(); ++i)
-    if (last->depth(i) > 0 && last->is_static()[i] &&
-        !(i < last_moving_kp.size() && last_moving_kp[i]))
+    if (last->depth(i) > 0 && last->is_static()[i] && !(i < fg.last_kp.size() && fg.last_kp[i]))
       by_depth.push_back({last->depth(i), static_cast<int>(i)});
   std::sort(by_depth.begin(), by_depth.end());
   const SE3 T_wc = last->T_cw().inverse();
@@ -784,20 +715,18 @@ bool Tracker::Impl::track_local_map(Frame& f) {
   const float th = recent_reloc ? 5.0f : 1.0f;
   std::vector<ProjectionQuery> queries;
   std::vector<MapPointPtr> qpts;
+  PointInView v;
   for (const auto& p : local_points) {
-    const Vec3 pc = T_cw * p->position();
-    if (pc.z() <= 0) continue;
-    const Eigen::Vector2d uv = cam.project(pc);
-    if (!f.in_image(static_cast<float>(uv.x()), static_cast<float>(uv.y()))) continue;
-    const Vec3 po = p->position() - center;
-    const double dist = po.norm();
-    if (dist < p->min_distance() || dist > p->max_distance()) continue;
-    const double view_cos = po.dot(p->normal()) / dist;
-    if (view_cos < 0.5) continue;
+    ViewLimits lim;
+    lim.min_distance = p->min_distance();
+    lim.max_distance = p->max_distance();
+    lim.normal = &p->normal();
+    if (!project_for_search(f, cam, T_cw, center, p->position(), lim, v)) continue;
+    const double view_cos = v.view_cos;
     p->increase_visible();
     ProjectionQuery q;
-    q.uv = cv::Point2f(static_cast<float>(uv.x()), static_cast<float>(uv.y()));
-    q.level = p->predict_level(dist, log_scale, n_levels);
+    q.uv = cv::Point2f(static_cast<float>(v.uv.x()), static_cast<float>(v.uv.y()));
+    q.level = p->predict_level(v.distance, log_scale, n_levels);
     q.descriptor = p->descriptor().ptr<uint8_t>();
     const KeyFrame* ref = p->reference();
     const int ri = ref ? p->index_in(ref) : -1;
@@ -820,16 +749,16 @@ bool Tracker::Impl::track_local_map(Frame& f) {
   // Final pose (the moving-foreground test may replace it); count the inliers that are real map
   // points.
   inliers = 0;
-  if (opt.moving.enabled) extend_moving(f);
+  if (opt.moving.enabled) fg.extend(f, last.get());
   // While something moves in view, the last frame's temporary points (the nearest keypoints, so
   // mostly on it) do not take part in the final pose.
-  if (!moving.empty())
+  if (fg.any())
     for (auto& p : f.map_points())
       if (p && !is_real(p)) p.reset();
   optimize(f, false);
   if (opt.moving.enabled) {
-    moving_found = test_moving_cluster(f);
-    release_moving(f);
+    fg.found = fg.test(f, [this](Frame& g) { optimize(g, false); });
+    fg.release(f, [this](int k) { pos_out.erase(k); });
   }
   for (size_t i = 0; i < f.size(); ++i) {
     MapPointPtr& p = f.map_points()[i];
@@ -847,189 +776,6 @@ bool Tracker::Impl::track_local_map(Frame& f) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// The moving-foreground test (see MovingClusterOptions): a compact group of inliers in front of
-// the scene that the rest of the scene, on its own, says has moved.
-
-bool Tracker::Impl::test_moving_cluster(Frame& f) {
-  const MovingClusterOptions& mo = opt.moving;
-  // Inliers with depth: real map points and the last frame's temporary ones (these follow a
-  // moving object as readily as real ones do, so they belong to its group).
-  std::vector<int> in;
-  std::vector<cv::Point2f> uv;
-  std::vector<float> z;
-  for (size_t i = 0; i < f.size(); ++i) {
-    const MapPointPtr& p = f.map_points()[i];
-    if (!p || p->is_bad() || f.outlier()[i] || !(f.depth(i) > 0)) continue;
-    in.push_back(static_cast<int>(i));
-    uv.push_back(f.undistorted()[i]);
-    z.push_back(f.depth(i));
-  }
-  const int n = static_cast<int>(in.size());
-  if (n < 3 * mo.min_points) return false;
-  const int min_group = std::max(mo.min_points, static_cast<int>(std::ceil(mo.min_fraction * n)));
-  const auto groups = tracking_detail::image_depth_clusters(
-      uv, z, mo.link_radius * static_cast<float>(cam.width), mo.depth_step);
-  // Candidates: big enough, in front of the rest; the two largest are tested (ties: the first).
-  std::vector<const std::vector<int>*> cands;
-  for (const auto& g : groups) {
-    const int size = static_cast<int>(g.size());
-    if (size < min_group || n - size < 2 * mo.min_points) continue;
-    std::vector<uint8_t> member(n, 0);
-    std::vector<double> zg, zr;
-    for (int a : g) member[a] = 1, zg.push_back(z[a]);
-    for (int a = 0; a < n; ++a)
-      if (!member[a]) zr.push_back(z[a]);
-    if (median_of(zg) > mo.foreground_ratio * median_of(zr)) continue;
-    if (receding(g, uv, z, 0.25 * median_of(zg))) continue;
-    cands.push_back(&g);
-  }
-  std::stable_sort(cands.begin(), cands.end(),
-                   [](const auto* a, const auto* b) { return a->size() > b->size(); });
-  if (cands.size() > 2) cands.resize(2);
-
-  const SE3 A = f.T_cw();
-  for (const std::vector<int>* group : cands) {
-    // The rest: every other match to a real, unflagged map point (outliers of A too); not the
-    // temporary points, which carry the last frame's pose, right or wrong.
-    std::vector<uint8_t> in_group(f.size(), 0);
-    for (int a : *group) in_group[in[a]] = 1;
-    std::vector<PoseObservation> rest, grp;
-    for (size_t i = 0; i < f.size(); ++i) {
-      const MapPointPtr& p = f.map_points()[i];
-      if (in_group[i])
-        grp.push_back(observation_of(f, i));
-      else if (is_real(p) && !is_moving(p))
-        rest.push_back(observation_of(f, i));
-    }
-    const PoseOptimizationResult B = optimize_pose(A, rest, cam, opt.pose);
-    if (!B.converged || !B.T_cw.is_finite()) continue;
-    int rest_fit_A = 0;
-    std::vector<double> rest_B;
-    for (size_t j = 0; j < rest.size(); ++j) {
-      const double chi2 = observation_chi2(A, rest[j], cam);
-      rest_fit_A += chi2 < (rest[j].u_right >= 0 ? opt.pose.chi2_stereo : opt.pose.chi2_mono);
-      if (B.inlier[j]) rest_B.push_back(B.chi2[j]);
-    }
-    std::vector<double> grp_A, grp_B;
-    for (const PoseObservation& o : grp) {
-      grp_A.push_back(observation_chi2(A, o, cam));
-      grp_B.push_back(observation_chi2(B.T_cw, o, cam));
-    }
-    const double misfit = median_of(grp_B);
-    const double own = std::max(median_of(grp_A), median_of(rest_B));
-    // The rest's pose must also carry more evidence than the group it accuses: where the group
-    // holds most of the matches, one frame cannot tell which of the two moved (a drifted map
-    // disagrees with itself as a moving object does), and the majority stays the scene.
-    if (misfit < mo.misfit_chi2 || misfit < mo.misfit_ratio * own ||
-        B.n_inliers < 0.95 * rest_fit_A || B.n_inliers <= static_cast<int>(grp.size()))
-      continue;
-
-    // Moving: flag the group's real points, drop its temporary ones, take the rest's pose.
-    const uint64_t gid = next_group++;
-    moving_groups[gid] = f.id();
-    for (size_t i = 0; i < f.size(); ++i)
-      if (in_group[i]) flag_moving(f, i, gid);
-    f.set_pose(B.T_cw);
-    optimize(f, false);
-    return true;
-  }
-  return false;
-}
-
-// Before the final pose: where the moving object is in this frame. Two regions, each the box of
-// a set of keypoints (widened by half the linking radius) at that set's depths: the keypoints
-// matched to the newest group's points, and the keypoints that were on a moving object in the
-// last frame (the object has moved on since, and its old points no longer match where it is
-// now). Real matches there join the newest group, temporary ones are dropped, and the other
-// keypoints there are marked, so that neither new map points nor the next frame's temporary
-// points are made on the moving object.
-void Tracker::Impl::extend_moving(Frame& f) {
-  if (moving.empty() || moving_groups.empty()) return;
-  const MovingClusterOptions& mo = opt.moving;
-  const uint64_t newest = moving_groups.rbegin()->first;
-  struct Region {
-    std::vector<double> u, v, z;
-    void add(const cv::Point2f& k, float depth) {
-      u.push_back(k.x), v.push_back(k.y), z.push_back(depth);
-    }
-  };
-  Region now, before;
-  for (size_t i = 0; i < f.size(); ++i) {
-    const MapPointPtr& p = f.map_points()[i];
-    if (!is_moving(p)) continue;
-    moving_kp[i] = 1;
-    if (f.depth(i) > 0 && moving.at(p->id()).group == newest)
-      now.add(f.undistorted()[i], f.depth(i));
-  }
-  if (last && last_moving_kp.size() == last->size())
-    for (size_t i = 0; i < last->size(); ++i)
-      if (last_moving_kp[i] && last->depth(i) > 0)
-        before.add(last->undistorted()[i], last->depth(i));
-  // The box spans the 5th to 95th percentile (a few stray keypoints do not widen it), the
-  // depths the median +- the larger of the depth step and half the 10-90 % spread (at most a
-  // quarter of the median: never the background behind).
-  const double margin = 0.5 * mo.link_radius * static_cast<double>(cam.width);
-  for (const Region* r : {&now, &before}) {
-    if (static_cast<int>(r->z.size()) < mo.min_points / 3) continue;
-    const double zm = percentile(r->z, 0.5);
-    const double dz =
-        std::max(mo.depth_step * zm,
-                 std::min(0.25 * zm, 0.5 * (percentile(r->z, 0.9) - percentile(r->z, 0.1))));
-    const double u0 = percentile(r->u, 0.05) - margin, u1 = percentile(r->u, 0.95) + margin;
-    const double v0 = percentile(r->v, 0.05) - margin, v1 = percentile(r->v, 0.95) + margin;
-    for (size_t i = 0; i < f.size(); ++i) {
-      if (moving_kp[i] || !(std::abs(f.depth(i) - zm) <= dz)) continue;
-      const cv::Point2f& k = f.undistorted()[i];
-      if (k.x < u0 || k.x > u1 || k.y < v0 || k.y > v1) continue;
-      flag_moving(f, i, newest);
-    }
-  }
-}
-
-// After the final pose: a flagged point that fits the camera's pose (its chi-square below the
-// test's misfit level) for release_frames frames in a row is freed; groups none of whose points
-// was seen moving for a long time are forgotten.
-void Tracker::Impl::release_moving(Frame& f) {
-  if (moving.empty()) return;
-  const MovingClusterOptions& mo = opt.moving;
-  std::vector<double> inlier_chi2;
-  std::vector<std::pair<size_t, double>> flagged;
-  for (size_t i = 0; i < f.size(); ++i) {
-    const MapPointPtr& p = f.map_points()[i];
-    if (!p || p->is_bad()) continue;
-    const double chi2 = observation_chi2(f.T_cw(), observation_of(f, i), cam);
-    if (is_moving(p))
-      flagged.push_back({i, chi2});
-    else if (!f.outlier()[i])
-      inlier_chi2.push_back(chi2);
-  }
-  const double level = std::max(mo.misfit_chi2, mo.misfit_ratio * median_of(inlier_chi2));
-  for (const auto& [i, chi2] : flagged) {
-    const uint64_t id = f.map_points()[i]->id();
-    MovingPoint& m = moving.at(id);
-    if (chi2 >= level) {
-      m.fits = 0;
-      moving_groups[m.group] = f.id();
-      ++moving_matches;
-    } else if (++m.fits >= mo.release_frames) {
-      moving.erase(id);
-      moving_kp[i] = 0;
-      f.outlier()[i] = 0;  // an inlier again from this frame on
-      pos_out.erase(static_cast<int>(i));
-    } else {
-      ++moving_matches;
-    }
-  }
-  std::set<uint64_t> forgotten;
-  for (const auto& [g, last_misfit] : moving_groups)
-    if (f.id() > last_misfit + 10 * static_cast<uint64_t>(opt.max_frames)) forgotten.insert(g);
-  if (forgotten.empty()) return;
-  for (auto it = moving.begin(); it != moving.end();)
-    it = forgotten.count(it->second.group) ? moving.erase(it) : std::next(it);
-  for (uint64_t g : forgotten) moving_groups.erase(g);
-}
-
-// ---------------------------------------------------------------------------------------------
 // Keyframe decision (ORB-SLAM's criteria for RGB-D).
 
 bool Tracker::Impl::need_keyframe(const Frame& f, const MapperStatus& m) const {
@@ -1043,7 +789,7 @@ bool Tracker::Impl::need_keyframe(const Frame& f, const MapperStatus& m) const {
   int tracked_close = 0, untracked_close = 0;
   for (size_t i = 0; i < f.size(); ++i) {
     if (!(f.depth(i) > 0 && f.depth(i) < f.th_depth_m()) || !f.is_static()[i]) continue;
-    if (i < moving_kp.size() && moving_kp[i]) continue;
+    if (i < fg.kp.size() && fg.kp[i]) continue;
     if (is_real(f.map_points()[i]))
       ++tracked_close;
     else
@@ -1067,10 +813,10 @@ KeyFramePtr Tracker::Impl::create_keyframe(Frame& f) {
   // Keypoints on a moving object are not static in the keyframe either: the mapper makes no
   // points there (triangulation, fusion).
   std::vector<uint8_t> verdicts;
-  if (std::find(moving_kp.begin(), moving_kp.end(), 1) != moving_kp.end()) {
+  if (std::find(fg.kp.begin(), fg.kp.end(), 1) != fg.kp.end()) {
     verdicts = f.is_static();
     for (size_t i = 0; i < f.size(); ++i)
-      if (moving_kp[i]) f.is_static()[i] = 0;
+      if (fg.kp[i]) f.is_static()[i] = 0;
   }
   auto kf = std::make_shared<KeyFrame>(f, map.new_keyframe_id());
   if (!verdicts.empty()) f.is_static() = std::move(verdicts);
@@ -1091,9 +837,7 @@ TrackOutput Tracker::track(const std::shared_ptr<Frame>& frame, const MapperStat
   TrackOutput out;
   d.rot_out.clear();
   d.pos_out.clear();
-  d.moving_kp.assign(f.size(), 0);
-  d.moving_found = false;
-  d.moving_matches = 0;
+  d.fg.begin_frame(f.size());
 
   if (state_ == TrackingState::NotInitialized) {
     if (d.initialize(f, out)) {
@@ -1160,7 +904,7 @@ TrackOutput Tracker::track(const std::shared_ptr<Frame>& frame, const MapperStat
     d.good_velocity = d.velocity;
     d.good_has_velocity = d.has_velocity;
     d.last = frame;
-    d.last_moving_kp = d.moving_kp;
+    d.fg.end_frame();
     d.last_is_keyframe = static_cast<bool>(out.new_keyframe);
     d.last_reference = d.reference;
     d.last_T_c_ref = f.T_cw() * d.reference->T_wc();
@@ -1174,8 +918,8 @@ TrackOutput Tracker::track(const std::shared_ptr<Frame>& frame, const MapperStat
     if (!f.map_points()[k]) out.rotation_outliers.push_back(o);
   for (auto& [k, o] : d.pos_out)
     if (!f.map_points()[k]) out.position_outliers.push_back(o);
-  out.moving_cluster = d.moving_found;
-  out.moving_matches = d.moving_matches;
+  out.moving_cluster = d.fg.found;
+  out.moving_matches = d.fg.matches;
   out.state = state_;
   return out;
 }

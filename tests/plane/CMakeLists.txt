@@ -2,6 +2,7 @@
 if(TARGET motionslam::plane)
   motionslam_add_test(plane plane_segmenter LABEL unit LIBS motionslam::plane motionslam::core)
   motionslam_add_test(plane map_planes LABEL unit LIBS motionslam::plane motionslam::core)
+  motionslam_add_test(plane obstacle_ahead LABEL unit LIBS motionslam::plane motionslam::core)
   # The System's plane stage on rendered frames (three short deterministic runs).
   if(TARGET motionslam::system AND TARGET motionslam::sim)
     motionslam_add_test(plane system_planes LABEL integration THREADS

@@ -95,6 +95,35 @@ TEST(System, TracksThroughABlackedOutGapAndRelocalises) {
             static_cast<size_t>(kFrames - (kGapEnd - kGapBegin) - (first_after - kGapEnd)));
 }
 
+// A first frame that cannot start the map says why: its static keypoints with depth against
+// how many are needed. Tracking.MinInitPoints 0 (the default) asks for Tracking.MinInitFraction
+// (0.5) x ORBextractor.nFeatures, so 700 features need 350 (an absolute 500 of 700 would not
+// start on a low camera that sees little with depth); an explicit absolute value still holds.
+TEST(System, InitialisationNeedsAShareOfTheFeaturesAndSaysWhyNot) {
+  Scene scene("static_room", 3);
+  Settings few = synthetic_settings(true);
+  few.set("ORBextractor.nFeatures", "700");
+  System a(few);
+  const TrackResult r = a.track(scene.frame(0));
+  EXPECT_TRUE(r.has_pose);
+  EXPECT_EQ(r.init_needed, 350);
+  EXPECT_GE(r.init_points, 350);
+
+  Settings absolute = synthetic_settings(true);
+  absolute.set("Tracking.MinInitPoints", "100000");  // more than any frame has
+  System b(absolute);
+  for (int i = 0; i < 3; ++i) {
+    const TrackResult n = b.track(scene.frame(i));
+    EXPECT_EQ(n.state, TrackingState::NotInitialized);
+    EXPECT_FALSE(n.has_pose);
+    EXPECT_EQ(n.init_needed, 100000);
+    EXPECT_GT(n.init_points, 100);  // the frame had keypoints with depth, just not enough
+    EXPECT_LT(n.init_points, n.init_needed);
+  }
+  few.set("Tracking.MinInitPoints", "5");
+  EXPECT_NE(error_of([&] { System c(few); }).find("Tracking.MinInitPoints"), std::string::npos);
+}
+
 // The second report's Fig. 3: a textured box covering about a third of a still camera's view
 // crosses it in front of a far wall. Without the moving-foreground test the camera estimate
 // follows the box (centimetres within a second); with it the camera stays within 1 cm.

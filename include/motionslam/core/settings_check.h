@@ -2,11 +2,11 @@
 #pragma once
 /// \file
 /// Warnings about a loaded settings file that are not errors: keys in ORB-SLAM2's own sections
-/// (`Camera.*`, `ORBextractor.*`, and top-level keys such as `ThDepth` and `DepthMapFactor`)
-/// that the schema does not know. ORB-SLAM2 files share those sections with us, so an unknown
-/// key there is most likely misspelt (`ORBextractor.nFeature`) and its default is used instead.
-/// Keys of ORB-SLAM2's other sections (`Viewer.*`) stay silent; unknown keys of our own sections
-/// are errors already (Settings::load).
+/// (the `Camera` and `ORBextractor` sections, and top-level keys such as `ThDepth` and
+/// `DepthMapFactor`) that the schema does not know. ORB-SLAM2 files share those sections with
+/// us, so an unknown key there is most likely misspelt (`ORBextractor.nFeature`) and its default
+/// is used instead. Keys of ORB-SLAM2's other sections (the `Viewer` section) stay silent;
+/// unknown keys of our own sections are errors already (Settings::load).
 
 #include <string>
 #include <vector>

@@ -19,9 +19,10 @@
 namespace motionslam {
 
 struct TumSequenceOptions {
-  /// "" (default): use <dir>/associations.txt when it exists, else associate rgb.txt and
+  /// "" (default): use DIR/associations.txt when it exists, else associate rgb.txt and
   /// depth.txt by timestamp; "none": always associate by timestamp; otherwise the path of an
-  /// associations file (relative to the current folder, or to <dir> when not found there).
+  /// associations file (relative to the current folder, or to the sequence folder DIR when not
+  /// found there).
   std::string associations;
   /// Colour and depth are associated one-to-one by nearest timestamp when closer than this (s),
   /// greedily by smallest difference, as the TUM tools' associate.py does.

@@ -6,6 +6,7 @@
 /// at receive time (not on the senders' utime), so clocks of other machines do not matter.
 
 #include <atomic>
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -41,12 +42,19 @@ class FollowerNode : public Node {
   const FollowerNodeOptions& options() const { return o_; }
   /// Encoder readings whose step was implausible (wrap or corruption): not integrated.
   uint64_t encoder_jumps() const { return encoder_jumps_; }
+  /// Times the watchdog stopped the motors (steps where it began to, not every stopped step).
+  uint64_t watchdog_trips() const { return watchdog_trips_; }
+  /// Called at each watchdog trip with the stamp clock's time (wall clock, us).
+  void on_watchdog_trip(std::function<void(int64_t stamp_utime)> fn) { on_trip_ = std::move(fn); }
 
  private:
   FollowerNodeOptions o_;
   control::FollowController ctl_;
   control::EncoderOdometry odo_;
   uint64_t encoder_jumps_ = 0;
+  uint64_t watchdog_trips_ = 0;
+  bool watchdog_was_stopped_ = false;
+  std::function<void(int64_t)> on_trip_;
 };
 
 }  // namespace lcmio

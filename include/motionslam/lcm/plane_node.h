@@ -14,6 +14,7 @@
 #include <string>
 #include <thread>
 
+#include "motionslam/core/polling_threads.h"
 #include "motionslam/lcm/mailbox.h"
 #include "motionslam/lcm/nested_types.h"
 #include "motionslam/lcm/node.h"
@@ -67,8 +68,7 @@ class PlaneNode : public Node {
   PlaneNodeOptions o_;
   PlaneSegmenter segmenter_;
   LatestMailbox<motionslam_lcm::map_points_t> requests_;
-  std::thread worker_;
-  std::atomic<bool> worker_stop_{false};
+  PollingThreads workers_;    ///< the segmentation thread (process_next)
   mutable std::mutex mutex_;  // publishing and the answer counters vs stats()/summary()
   std::atomic<uint64_t> received_{0};
   std::atomic<int64_t> newest_seq_{-1};

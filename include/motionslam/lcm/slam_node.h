@@ -35,12 +35,15 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "motionslam/control/target_choice.h"
 #include "motionslam/core/camera.h"
+#include "motionslam/core/polling_threads.h"
 #include "motionslam/core/se3.h"
 #include "motionslam/lcm/mailbox.h"
 #include "motionslam/lcm/nested_types.h"
 #include "motionslam/lcm/node.h"
 #include "motionslam/lcm/rgbd_codec.h"
+#include "motionslam/plane/obstacle_ahead.h"
 #include "motionslam/plane/plane_segmenter.h"
 #include "motionslam_lcm/rgbd_frame_t.hpp"
 
@@ -114,28 +117,13 @@ struct MobileObjects {
 };
 using MobileObjectHook = std::function<MobileObjects(const SlamFrame& frame, int64_t utime)>;
 
-/// Which mobile object FOLLOW_TARGET follows: the current target while it is still reported
-/// (even when it stands still), else, of those moving at `min_speed_mps` or faster, the one with
-/// the most points (ties: the nearer to the camera). A person to follow walks; slow objects are
-/// mostly noise on static structure (in the camera loop, objects found on a wall 0.8 m ahead at
-/// 0-0.1 m/s, which the robot then "followed" standing still). Returns an index into `objects`,
-/// -1 when none qualifies.
-class FollowChooser {
- public:
-  explicit FollowChooser(double min_speed_mps = 0) : min_speed_mps_(min_speed_mps) {}
-  int choose(const std::vector<motionslam_lcm::mobile_object_t>& objects, const Vec3& camera_w);
-  int32_t current() const { return current_; }
-  /// Forgets the current target (a new map numbers its objects anew).
-  void reset() { current_ = -1; }
-
- private:
-  double min_speed_mps_;
-  int32_t current_ = -1;
-};
+/// The frame's mobile objects as candidates of the follow-target choice (control/target_choice.h).
+std::vector<control::TargetCandidate> target_candidates(
+    const std::vector<motionslam_lcm::mobile_object_t>& objects);
 
 /// The hook for the System backend: the frame's TrackResult::mobile_objects as MOBILE_OBJECTS
-/// (SLAM world frame), the target from a FollowChooser(min_speed_mps), reset when the frame's
-/// map_id changes. Frames without a full result (another backend) give no objects.
+/// (SLAM world frame), the target from a control::TargetChooser(min_speed_mps), reset when the
+/// frame's map_id changes. Frames without a full result (another backend) give no objects.
 MobileObjectHook make_system_mobile_hook(double min_speed_mps = 0);
 
 struct SlamNodeOptions {
@@ -273,12 +261,12 @@ class SlamNode : public Node {
   void publish_locked(const std::string& channel, const Msg& m);
 
   SlamNodeOptions o_;
+  ObstacleAheadOptions obstacle_options_;  ///< the obstacle rule's part of o_
   std::unique_ptr<SlamBackend> backend_;
   MobileObjectHook hook_;
   LatestMailbox<RawFrame> raw_;
   LatestMailbox<PendingFrame> frames_;
-  std::thread decoder_, worker_;
-  std::atomic<bool> worker_stop_{false};
+  PollingThreads workers_;  ///< the decoder (decode_next) and the SLAM worker (process_next)
   mutable std::mutex publish_mutex_;  // publishing (worker) vs the counters in stats_line()
 
   mutable std::mutex map_mutex_;  // the request state, shared by both threads
@@ -293,6 +281,7 @@ class SlamNode : public Node {
   std::atomic<uint64_t> obstacle_frames_{0}, mobile_frames_{0}, target_frames_{0}, new_maps_{0};
   std::atomic<uint64_t> obstacle_stale_frames_{0};
   std::atomic<int64_t> last_frame_recv_utime_{-1};  ///< node clock; -1: no frame yet
+  std::atomic<int64_t> last_frame_utime_{0};        ///< that frame's utime (camera clock)
   int64_t last_stale_report_utime_ = -1;            ///< worker thread only
   std::atomic<int64_t> last_seq_{-1}, last_map_id_{0};
   std::atomic<uint64_t> input_stale_reports_{0};
@@ -303,9 +292,6 @@ class SlamNode : public Node {
   double wait_ms_sum_ = 0, decode_ms_sum_ = 0, track_ms_sum_ = 0, depth_wait_ms_sum_ = 0;
   std::string last_refusal_;
 };
-
-/// T_wr from T_wc for a level camera `height_m` above the ground looking along the robot's x.
-Eigen::Isometry3f robot_pose_from_camera(const SE3& T_wc, double height_m);
 
 }  // namespace lcmio
 }  // namespace motionslam

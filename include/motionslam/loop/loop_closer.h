@@ -27,8 +27,6 @@
 /// (process_all()) in deterministic runs. The database also serves relocalisation.
 
 #include <atomic>
-#include <condition_variable>
-#include <deque>
 #include <functional>
 #include <memory>
 #include <mutex>
@@ -36,6 +34,7 @@
 #include <thread>
 #include <vector>
 
+#include "motionslam/core/work_queue.h"
 #include "motionslam/loop/keyframe_database.h"
 #include "motionslam/map/map.h"
 
@@ -166,7 +165,6 @@ class LoopCloser {
   void global_bundle_adjustment(size_t loop_index);
   void stop_global_ba(bool abort);
   void wait_mapper_idle() const;
-  void run();
 
   struct Group {
     std::vector<uint64_t> ids;  // sorted
@@ -185,12 +183,8 @@ class LoopCloser {
   bool any_loop_ = false;
   std::vector<std::pair<uint64_t, uint64_t>> loop_edges_;
 
-  mutable std::mutex queue_mutex_;
-  std::condition_variable queue_cv_;
-  std::deque<KeyFramePtr> queue_;
-  bool busy_ = false;
-  bool stop_ = false;
-  std::thread worker_;
+  /// Keyframes to check, on thread ms-loop (start()) or drained by process_all().
+  WorkQueue<KeyFramePtr> queue_{[this](KeyFramePtr& kf) { process(kf); }};
   std::thread gba_thread_;  // the global bundle adjustment (threaded mode)
   std::atomic<bool> abort_gba_{false};
   bool threaded_ = false;  // start() was called

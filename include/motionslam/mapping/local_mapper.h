@@ -15,7 +15,6 @@
 /// as a threaded run at the sequence's frame rate does.
 
 #include <atomic>
-#include <condition_variable>
 #include <deque>
 #include <functional>
 #include <memory>
@@ -23,6 +22,7 @@
 #include <thread>
 
 #include "motionslam/core/timing.h"
+#include "motionslam/core/work_queue.h"
 #include "motionslam/map/map.h"
 #include "motionslam/optim/bundle_adjuster.h"
 
@@ -114,7 +114,7 @@ class LocalMapper {
   /// hand it to loop closing. Set before start().
   void set_on_processed(std::function<void(const KeyFramePtr&)> f) { on_processed_ = std::move(f); }
 
-  bool idle() const { return idle_.load(); }
+  bool idle() const { return modelled_ ? idle_.load() : queue_.idle(); }
   size_t queued() const;
   LocalMapperStats stats() const;
   /// Processing time per keyframe (ms; modelled with the modelled clock).
@@ -175,9 +175,9 @@ class LocalMapper {
   Job begin(const KeyFramePtr& kf);
   void finish(Job& job, const Schedule* modelled);
   Schedule schedule(const Job& job) const;
+  bool start_next_arrival(double latest_start_s);
   bool arrived_by(double t) const;
   void process(const KeyFramePtr& kf);
-  void run();
   void process_new_keyframe(const KeyFramePtr& kf);
   void cull_recent_points(const KeyFramePtr& kf);
   TriangulationJob triangulation_job(const KeyFramePtr& kf) const;
@@ -198,13 +198,12 @@ class LocalMapper {
 
   Map& map_;
   LocalMapperOptions opt_;
-  mutable std::mutex queue_mutex_;
-  std::condition_variable queue_cv_;
-  std::deque<KeyFramePtr> queue_;
-  std::atomic<bool> idle_{true};
+  std::atomic<bool> idle_{true};  ///< the modelled clock's idle (the queue's otherwise)
   std::atomic<bool> abort_ba_{false};
-  bool stop_ = false;
-  std::thread worker_;
+  /// Keyframes to map, on thread ms-mapping (start()) or drained by process_all(); taking one
+  /// clears abort_ba_ (a new keyframe's insert() sets it, to cut a running BA short).
+  WorkQueue<KeyFramePtr> queue_{[this](KeyFramePtr& kf) { process(kf); },
+                                [this](KeyFramePtr&) { abort_ba_ = false; }};
   std::function<void(const KeyFramePtr&)> on_processed_;
   std::vector<MapPointPtr> recent_;
   mutable std::mutex stats_mutex_;

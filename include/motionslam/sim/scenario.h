@@ -306,7 +306,7 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& origin,
 std::string scenario_to_yaml(const Scenario& s);
 
 /// Folders searched for scenario names: $MOTIONSLAM_SCENARIO_DIR, the source tree's
-/// config/scenarios, and <prefix>/share/motionslam/config/scenarios of the installed library.
+/// config/scenarios, and PREFIX/share/motionslam/config/scenarios of the installed library.
 std::vector<std::string> scenario_search_dirs();
 /// A path to a scenario file: `name_or_path` itself when it names a file, else NAME.yaml in the
 /// search folders. Throws Error listing where it looked.

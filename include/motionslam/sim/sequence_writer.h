@@ -64,13 +64,13 @@ using ProgressFn = std::function<void(int done, int total, double elapsed_s)>;
 std::string frame_timestamp_text(const Scenario& s, int i);
 
 /// Writes the sequence of `scenario` (validated here) into `out_dir`:
-///   rgb/<ts>.png, depth/<ts>.png (uint16, depth_factor per metre, 0 = none), rgb.txt, depth.txt,
-///   associations.txt, groundtruth.txt (T_wc), settings.yaml (motionslam::Settings),
-///   scenario.yaml (as used), gt/instances.txt ("id class kind"), gt/masks/<ts>.png (uint8 id),
-///   gt/boxes.txt ("timestamp id u0 v0 u1 v1 visible_pixels"), gt/objects.txt ("timestamp id tx
-///   ty tz qx qy qz qw vx vy vz", body pose in the world and linear velocity),
-///   perception/classes.txt, perception/detections.txt ("timestamp class confidence u0 v0 u1 v1"),
-///   perception/segmentation/<ts>.png (uint8 class index), summary.json.
+///   rgb/TS.png, depth/TS.png (TS: the frame's timestamp; uint16, depth_factor per metre, 0 =
+///   none), rgb.txt, depth.txt, associations.txt, groundtruth.txt (T_wc), settings.yaml
+///   (motionslam::Settings), scenario.yaml (as used), gt/instances.txt ("id class kind"),
+///   gt/masks/TS.png (uint8 id), gt/boxes.txt ("timestamp id u0 v0 u1 v1 visible_pixels"),
+///   gt/objects.txt ("timestamp id tx ty tz qx qy qz qw vx vy vz", body pose in the world and
+///   linear velocity), perception/classes.txt, perception/detections.txt ("timestamp class
+///   confidence u0 v0 u1 v1"), perception/segmentation/TS.png (uint8 class index), summary.json.
 /// With a background (scenario.h) the objects are composited into its real frames (z-tested
 /// against the real depth; masks and boxes hold only what is seen), the timestamps are the
 /// background's, and every pose (groundtruth.txt, gt/objects.txt) is in the background's world

@@ -39,6 +39,10 @@ struct SequenceRunReport {
   /// Frames in which the moving-foreground test found a moving group, and frames with matches
   /// to points it had flagged moving.
   size_t moving_cluster_frames = 0, moving_match_frames = 0;
+  /// Frames that could not start the map (too few static keypoints with depth), and the most
+  /// such keypoints any of them had against how many were needed (0, 0: none failed).
+  size_t frames_without_map = 0;
+  int init_points_best = 0, init_needed = 0;
   TimingStats arrival_delay;
   double realtime = 0;  ///< the factor the run used (0: flat out)
   TimingStats orb_extraction, tracking, initial_pose, local_map_tracking, keyframe, mapping,

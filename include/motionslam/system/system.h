@@ -82,6 +82,10 @@ struct TrackResult {
   /// matches are position outliers and the pose comes from the rest of the scene.
   bool moving_cluster = false;
   int moving_matches = 0;  ///< matches to map points flagged moving (all position outliers)
+  /// A frame that tried to start the map: its static keypoints with depth and how many
+  /// Tracking.MinInitPoints (or MinInitFraction x ORBextractor.nFeatures) asks; 0 and 0 once
+  /// the map exists. state NotInitialized with init_points < init_needed says why.
+  int init_points = 0, init_needed = 0;
   std::vector<cv::KeyPoint> keypoints;    ///< level-0 pixels, as detected
   std::vector<KeypointVerdict> verdicts;  ///< one per keypoint
   /// One per keypoint: the filter that marked it dynamic (verdict Dynamic), else None. The

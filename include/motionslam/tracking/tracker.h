@@ -57,8 +57,9 @@ enum class TrackingState { NotInitialized, Ok, Relocalized, Lost };
 const char* to_string(TrackingState s);
 
 struct TrackerOptions {
-  int min_init_points =
-      500;               ///< keypoints with depth needed to start the map (Tracking.MinInitPoints)
+  /// Static keypoints with depth needed to start the map (Tracking.MinInitPoints, or
+  /// Tracking.MinInitFraction x ORBextractor.nFeatures when that is 0).
+  int min_init_points = 500;
   int min_inliers = 30;  ///< local-map inliers for a tracked frame (Tracking.MinInliers)
   int min_inliers_after_reloc = 50;  ///< the same within max_frames of a relocalisation
   int max_local_keyframes = 80;      ///< local map size (Tracking.LocalKeyFrames)
@@ -110,6 +111,9 @@ struct TrackOutput {
   /// outliers, and the pose comes from the rest of the scene).
   bool moving_cluster = false;
   int moving_matches = 0;  ///< matches to map points flagged moving (all position outliers)
+  /// A frame that tried to start the map: its static keypoints with depth, and how many were
+  /// needed (both 0 when the map already existed).
+  int init_points = 0, init_needed = 0;
 };
 
 class Tracker {
