@@ -17,6 +17,8 @@ find_file(LCM_JAR lcm.jar PATHS /usr/share/java /usr/local/share/java)
 # PCL: only the plane module links it. VTK underneath needs the C language (see project()).
 find_package(PCL 1.12 QUIET REQUIRED COMPONENTS common sample_consensus segmentation search kdtree io)
 find_package(flann REQUIRED)
+# Boost.Beast (header-only, libboost-dev): the viewer's HTTP + WebSocket server.
+find_package(Boost 1.70 REQUIRED)
 if(MOTIONSLAM_BUILD_TESTS)
   find_package(GTest REQUIRED)
 endif()

@@ -23,6 +23,7 @@ packages=(
   default-jdk-headless libjchart2d-java
   iproute2 python3-venv time faketime doxygen
   clang libfuzzer-14-dev libclang-rt-14-dev
+  libboost-dev libjs-three chromium chromium-driver python3-selenium
 )
 python_packages=(evo==1.38.1 lcm==1.5.3 mcap==1.6.0)
 

@@ -1,2 +1,2 @@
 motionslam_add_app(rgbd_slam SOURCES main.cc plane_viz.cc
-  LIBS motionslam::system motionslam::plane motionslam::eval opencv_imgproc)
+  LIBS motionslam::system motionslam::plane motionslam::eval motionslam::viewer opencv_imgproc)

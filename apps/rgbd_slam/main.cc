@@ -1,7 +1,12 @@
 // Copyright (c) 2026, the motionslam developers. BSD-3-Clause.
 // rgbd_slam: RGB-D SLAM over a TUM-layout sequence; writes the trajectories, the map, timings
 // and (with ground truth) ATE / RPE and a plot.
+#include <signal.h>
 #include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <thread>
 
 #include <cstdio>
 #include <cstdlib>
@@ -24,6 +29,7 @@
 #include "motionslam/plane/map_planes.h"
 #include "motionslam/system/sequence_run.h"
 #include "motionslam/system/system.h"
+#include "motionslam/viewer/viewer.h"
 #include "plane_viz.h"
 
 using namespace motionslam;
@@ -106,6 +112,20 @@ class Progress {
   bool tty_, quiet_;
 };
 
+std::atomic<bool> g_interrupted{false};
+extern "C" void on_interrupt(int) {
+  g_interrupted = true;
+}
+
+// Until SIGINT or SIGTERM (--viewer-hold).
+void wait_for_interrupt() {
+  struct sigaction sa {};
+  sa.sa_handler = on_interrupt;
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+  while (!g_interrupted) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -141,6 +161,14 @@ int main(int argc, char** argv) {
     args.option("save-map", "FILE", "write the final map to FILE (binary map file)");
     args.option("load-map", "FILE", "start from the map in FILE (tracking relocalises in it)");
     args.flag("localize-only", "with --load-map: track against the map without changing it");
+    args.option("viewer", "PORT",
+                "serve the browser viewer on PORT while the run goes (0: any free port; the URL "
+                "is printed)");
+    args.option("viewer-bind", "ADDRESS", "address the viewer listens on", "127.0.0.1");
+    args.flag("viewer-hold",
+              "with --viewer: keep serving the final state after the run, until "
+              "Ctrl-C");
+    args.flag("no-viewer-record", "do not write the replay folder OUT/viewer");
     args.flag("print-settings",
               "print the reference of every settings key (type, default, range, meaning; as "
               "docs/settings.md) and exit");
@@ -229,6 +257,26 @@ int main(int argc, char** argv) {
       const size_t step = std::max<size_t>(viz_every, (n / 12 / viz_every) * viz_every);
       if (i % step == 0 && sheet.size() < 12) sheet.push_back(out_img);
     };
+    // The browser viewer: live with --viewer, and the replay folder OUT/viewer.
+    std::unique_ptr<viewer::SystemViewer> view;
+    if (args.has("viewer") || !args.has("no-viewer-record")) {
+      viewer::ViewerOptions vo;
+      vo.load(settings);
+      vo.port = args.has("viewer") ? static_cast<int>(args.get_int("viewer", 0, 65535)) : -1;
+      vo.bind = args.get("viewer-bind");
+      if (!args.has("no-viewer-record")) vo.record_dir = (out / "viewer").string();
+      const Trajectory no_gt;
+      view = std::make_unique<viewer::SystemViewer>(
+          slam, vo, max_frames ? std::min(max_frames, seq.size()) : seq.size(),
+          seq.has_groundtruth() ? seq.groundtruth() : no_gt);
+      if (vo.port >= 0) std::printf("viewer: %s\n", view->url().c_str());
+      std::fflush(stdout);
+      ro.on_image = [&](size_t i, const RgbdImage& img, const TrackResult& r) {
+        view->frame(i, img, r);
+      };
+    } else if (args.has("viewer-hold")) {
+      throw UsageError("--viewer-hold needs --viewer PORT");
+    }
     const SequenceRunReport rep = run_sequence(slam, seq, ro);
     init_log.finish();
 
@@ -242,6 +290,10 @@ int main(int argc, char** argv) {
                             to_json(planes->segmentation, planes->time_ms));
     }
     slam.save_map_ply((out / "map.ply").string());
+    if (view) {
+      view->finish();
+      write_text_atomically((out / "viewer_stats.json").string(), view->stats().json() + "\n");
+    }
     write_text_atomically((out / "timings.json").string(), timings_json(rep));
     write_text_atomically((out / "mobile_objects.csv").string(), mobile_csv);
     write_text_atomically((out / "mapping.csv").string(), mapping_csv(slam.mapping_steps()));
@@ -296,7 +348,25 @@ int main(int argc, char** argv) {
       std::printf("ATE RMSE %.4f m (%zu poses), RPE %.4f m / %.3f deg per second\n",
                   ev.ate.trans.rmse, ev.pairs.size(), ev.rpe.trans.rmse, ev.rpe.rot_deg.rmse);
     }
+    if (view) {
+      const viewer::ViewerStats vs = view->stats();
+      std::printf(
+          "viewer: %zu of %zu frames built (median %.2f ms, on the tracking thread %.3f ms), %llu "
+          "bytes to %llu browsers",
+          vs.frames_built, vs.frames_offered, vs.build_ms.median(), vs.offer_ms.median(),
+          static_cast<unsigned long long>(vs.bytes_sent),
+          static_cast<unsigned long long>(vs.clients_connected));
+      if (!args.has("no-viewer-record"))
+        std::printf("; replay: open %s/index.html", (out / "viewer").string().c_str());
+      std::printf("\n");
+    }
     std::printf("results in %s\n", out.string().c_str());
+    std::fflush(stdout);
+    if (view && args.has("viewer-hold")) {
+      std::printf("viewer: serving the final state at %s; Ctrl-C to stop\n", view->url().c_str());
+      std::fflush(stdout);
+      wait_for_interrupt();
+    }
     if (!rep.error.empty()) throw Error(cat("stopped at frame ", rep.frames, ": ", rep.error));
     return 0;
   });

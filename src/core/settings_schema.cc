@@ -50,6 +50,14 @@ std::vector<KeySpec> base_schema() {
              "input gives a bit-identical trajectory"),
       number("System.Seed", K::Int, "0", 0, 4294967295.0,
              "seed of every random choice (RANSAC, sampling)"),
+      // ---- the browser viewer (rgbd_slam --viewer, the viewer program) ----
+      number("Viz.Browser.MapIntervalS", K::Real, "0.2", 0.01, 60,
+             "wall time between the viewer's map snapshots (s; each holds the map lock briefly)"),
+      number("Viz.Browser.ImageScale", K::Real, "0.5", 0.05, 1,
+             "size of the frame image the viewer sends and records, relative to the camera's"),
+      number("Viz.Browser.JpegQuality", K::Int, "70", 1, 100, "JPEG quality of that image"),
+      number("Viz.Browser.MaxRateHz", K::Real, "30", 0.1, 1000,
+             "at most this many updates a second to each browser (a slow one gets fewer)"),
   };
 }
 }  // namespace

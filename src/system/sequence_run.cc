@@ -117,6 +117,7 @@ SequenceRunReport run_sequence(System& slam, const TumSequence& seq,
       rep.reference_orb.add(sw.elapsed_ms());
     }
     if (opt.on_frame) opt.on_frame(i, n, r);
+    if (opt.on_image) opt.on_image(i, img, r);
   }
   slam.shutdown();
   // Per keyframe, from the mapper (threaded: measured there; deterministic: measured on the

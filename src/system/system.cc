@@ -469,6 +469,24 @@ void System::save_map_ply(const std::string& path) const {
   write_ply(path, cloud, comment);
 }
 
+MapSnapshot System::map_snapshot() const {
+  MapSnapshot s;
+  std::lock_guard<std::mutex> lk(impl_->map.mutex());
+  for (const auto& [id, kf] : impl_->map.keyframes()) {
+    if (kf->is_bad()) continue;
+    s.keyframe_ids.push_back(id);
+    s.keyframe_T_wc.push_back(kf->T_wc());
+  }
+  s.point_ids.reserve(impl_->map.points().size());
+  s.point_xyz.reserve(impl_->map.points().size());
+  for (const auto& [id, p] : impl_->map.points()) {
+    if (p->is_bad()) continue;
+    s.point_ids.push_back(id);
+    s.point_xyz.push_back(p->position().cast<float>());
+  }
+  return s;
+}
+
 MapSummary System::map_summary() const {
   MapSummary s;
   {

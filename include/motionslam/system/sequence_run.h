@@ -27,6 +27,8 @@ struct SequenceRunOptions {
   double realtime = 0;
   /// Called after every frame (frame index, total, result).
   std::function<void(size_t, size_t, const TrackResult&)> on_frame;
+  /// Called after on_frame with the frame's images too (e.g. for a viewer).
+  std::function<void(size_t, const RgbdImage&, const TrackResult&)> on_image;
 };
 
 struct SequenceRunReport {

@@ -103,6 +103,14 @@ struct TrackResult {
 struct MapPlanes;  // motionslam/plane/map_planes.h (include it to read the planes)
 struct MapPlaneWorkerStats;
 
+/// The map's keyframes and points with their ids (world frame), e.g. for a viewer.
+struct MapSnapshot {
+  std::vector<uint64_t> keyframe_ids;
+  std::vector<SE3> keyframe_T_wc;
+  std::vector<uint64_t> point_ids;         ///< ascending
+  std::vector<Eigen::Vector3f> point_xyz;  ///< m
+};
+
 struct MapSummary {
   size_t keyframes = 0, points = 0;
   size_t keyframes_culled = 0, points_fused = 0;
@@ -149,6 +157,8 @@ class System {
   /// World points of the map (m).
   std::vector<Vec3> map_points() const;
   MapSummary map_summary() const;
+  /// Keyframes and points (not culled) with their ids; holds the map's lock while it copies.
+  MapSnapshot map_snapshot() const;
   /// The mobile-object tracker's live candidates and valid mobile points after the last frame.
   std::vector<MobilePointInfo> mobile_points() const;
   /// Static structure (planes, map point ids) whose points never become mobile candidates.

@@ -1,0 +1,1 @@
+motionslam_add_app(viewer SOURCES main.cc LIBS motionslam::viewer)
