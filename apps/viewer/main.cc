@@ -1,6 +1,6 @@
 // Copyright (c) 2026, the motionslam developers. BSD-3-Clause.
-// viewer: the browser viewer outside rgbd_slam: replays a recorded run's viewer/ folder, or
-// serves a generated map of a given size (to measure the page's frame rate on large maps).
+// viewer: the browser viewer outside rgbd_slam: a robot run live over LCM, a recorded run's
+// viewer/ folder, or a generated map of a given size (to measure the page on large maps).
 #include <signal.h>
 
 #include <atomic>
@@ -14,6 +14,8 @@
 #include "motionslam/core/cli.h"
 #include "motionslam/core/error.h"
 #include "motionslam/core/text.h"
+#include "motionslam/lcm/node.h"
+#include "motionslam/lcm/viewer_node.h"
 #include "motionslam/viewer/scene.h"
 #include "motionslam/viewer/server.h"
 
@@ -71,20 +73,26 @@ void fill_synthetic(viewer::Scene& scene, size_t n_points, size_t n_keyframes) {
 
 int main(int argc, char** argv) {
   return run_main("viewer", [&]() {
-    ArgParser args("viewer", "(--replay DIR | --synthetic-map POINTS) [options]",
-                   "The motionslam browser viewer. --replay serves a run's viewer/ folder\n"
-                   "(written by every rgbd_slam run; it also opens straight from the file\n"
-                   "system). --synthetic-map serves a generated map of POINTS points and\n"
-                   "--keyframes keyframes, to measure the page on large maps. Live runs:\n"
+    ArgParser args("viewer", "(--lcm | --replay DIR | --synthetic-map POINTS) [options]",
+                   "The motionslam browser viewer. --lcm shows a robot run live from its LCM\n"
+                   "channels (SLAM_POSE, SLAM_MAP_POINTS, SLAM_PLANES, MOBILE_OBJECTS,\n"
+                   "FOLLOW_TARGET, ODOMETRY). --replay serves a run's viewer/ folder (written\n"
+                   "by every rgbd_slam run; it also opens straight from the file system).\n"
+                   "--synthetic-map serves a generated map of POINTS points and --keyframes\n"
+                   "keyframes, to measure the page on large maps. A run of rgbd_slam:\n"
                    "rgbd_slam --viewer PORT.");
+    args.flag("lcm", "live from the LCM channels of a robot run");
+    args.option("lcm-url", "URL", "with --lcm: the LCM provider", lcmio::kDefaultLcmUrl);
+    args.option("duration", "S", "stop after S seconds (0: until Ctrl-C)", "0");
     args.option("replay", "DIR", "a recorded run's viewer folder (OUT/viewer of rgbd_slam)");
     args.option("synthetic-map", "POINTS", "serve a generated map of POINTS points");
     args.option("keyframes", "N", "with --synthetic-map: keyframes", "1000");
     args.option("port", "PORT", "TCP port (0: any free port; the URL is printed)", "7670");
     args.option("bind", "ADDRESS", "address to listen on", "127.0.0.1");
     if (!args.parse(argc, argv)) return 0;
-    if (args.has("replay") == args.has("synthetic-map"))
-      throw UsageError("give exactly one of --replay DIR and --synthetic-map POINTS");
+    if (args.has("lcm") + args.has("replay") + args.has("synthetic-map") != 1)
+      throw UsageError("give exactly one of --lcm, --replay DIR and --synthetic-map POINTS");
+    const double duration_s = args.get_double("duration", 0, 1e9);
     viewer::Scene scene;
     viewer::ServerOptions so;
     so.bind = args.get("bind");
@@ -94,20 +102,34 @@ int main(int argc, char** argv) {
       std::error_code ec;
       if (!fs::is_regular_file(fs::path(so.document_root) / "stream.js", ec))
         throw Error(cat(so.document_root, ": no stream.js (not a recorded viewer folder)"));
-    } else {
+    } else if (args.has("synthetic-map")) {
       so.document_root = viewer::default_page_dir();
       fill_synthetic(scene, static_cast<size_t>(args.get_int("synthetic-map", 0, 100000000)),
                      static_cast<size_t>(args.get_int("keyframes", 0, 1000000)));
     }
+    if (args.has("lcm")) so.document_root = viewer::default_page_dir();
     viewer::Server server(scene, so);
     server.notify();
     std::printf("viewer: %s\n", server.url().c_str());
     std::fflush(stdout);
+    if (args.has("lcm")) {
+      lcmio::install_stop_signals();
+      lcmio::ViewerNode node(lcmio::connect(args.get("lcm-url")), scene,
+                             [&server] { server.notify(); });
+      node.run(lcmio::stop_requested(), 5, duration_s);
+      std::printf("viewer: %s\n", node.summary().c_str());
+      return 0;
+    }
     struct sigaction sa {};
     sa.sa_handler = on_interrupt;
     sigaction(SIGINT, &sa, nullptr);
     sigaction(SIGTERM, &sa, nullptr);
-    while (!g_interrupted) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    const auto t0 = std::chrono::steady_clock::now();
+    while (
+        !g_interrupted &&
+        (duration_s <= 0 ||
+         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() < duration_s))
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
     return 0;
   });
 }

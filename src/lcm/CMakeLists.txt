@@ -13,9 +13,10 @@ else()
   message(STATUS "motionslam: camera_driver without OpenNI2 (libopenni2-dev not found)")
 endif()
 
-# lcm_slam: the SLAM and plane nodes (slam_node, plane_node), over the system and plane modules.
-if(TARGET motionslam::system AND TARGET motionslam::plane)
+# lcm_slam: the SLAM, plane and viewer nodes (slam_node, plane_node, viewer --lcm), over the
+# system, plane and viewer modules.
+if(TARGET motionslam::system AND TARGET motionslam::plane AND TARGET motionslam::viewer)
   motionslam_add_module(lcm_slam
-    SOURCES slam_node.cc plane_node.cc
-    PUBLIC motionslam::lcm motionslam::system motionslam::plane)
+    SOURCES slam_node.cc plane_node.cc viewer_node.cc
+    PUBLIC motionslam::lcm motionslam::system motionslam::plane motionslam::viewer)
 endif()

@@ -10,6 +10,7 @@ if(TARGET motionslam::lcm)
   if(TARGET motionslam::lcm_slam)
     motionslam_add_test(lcm slam_node LABEL unit THREADS LIBS motionslam::lcm_slam opencv_imgcodecs)
     motionslam_add_test(lcm plane_node LABEL unit THREADS LIBS motionslam::lcm_slam)
+    motionslam_add_test(lcm viewer_node LABEL unit LIBS motionslam::lcm_slam)
     # A listener for the pipeline test: counts and latencies (not a test by itself).
     add_executable(lcm_pipeline_probe pipeline_probe.cc)
     target_link_libraries(lcm_pipeline_probe PRIVATE motionslam::lcm)

@@ -8,7 +8,9 @@
 2. replay: OUT/viewer/index.html opened from the file system; the slider moved to an update; the
    frame index, timestamp and pose shown must be that frame's (rgb.txt, CameraTrajectory.txt);
 3. the page's own frame rate on a 100,000-point, 1,000-keyframe map (viewer --synthetic-map),
-   reported (not a pass/fail figure: speed is never a test condition here).
+   reported (not a pass/fail figure: speed is never a test condition here);
+4. viewer --lcm watching camera_driver -> slam_node -> plane_node over multicast LCM: the page
+   shows the pose, trajectory, map points and planes of the running pipeline.
 
 Everything runs inside a private network namespace the test makes (unshare -n; the servers listen
 on 127.0.0.1 there), so neither Chromium nor the programs can reach any other network. Exit 77
@@ -315,6 +317,10 @@ def run_tests(args):
         driver.get(url)
         wait_js(driver, "window.msv.state.points === 100000 && window.msv.state.keyframes === 1000",
                 60, "the 100,000-point map")
+        # Drawn on every animation frame, as while the user orbits the view (an idle page
+        # draws only when something changes).
+        driver.execute_script("window.msv.continuous = true")
+        time.sleep(1.5)
         fps = []
         for _ in range(5):
             time.sleep(1.1)
@@ -329,9 +335,58 @@ def run_tests(args):
         big.terminate()
         big.wait(20)
         big_log.close()
+    results["lcm"] = run_lcm_live(args, seq)
     with open(os.path.join(work, "results.json"), "w") as f:
         json.dump(results, f, indent=1)
     print("PASS")
+
+
+def run_lcm_live(args, seq):
+    """viewer --lcm watching a robot pipeline (camera_driver -> slam_node -> plane_node) over
+    multicast LCM, all inside this test's private network namespace."""
+    bin_dir, work = args.bin, args.work
+    subprocess.run(["ip", "route", "add", "224.0.0.0/4", "dev", "lo"], check=False)
+    url = "udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304"
+    settings = os.path.join(seq, "settings.yaml")
+    port = free_port()
+    procs = []
+    driver = None
+    try:
+        view, _ = start_program([os.path.join(bin_dir, "viewer"), "--lcm", "--lcm-url", url,
+                                 "--port", str(port)], os.path.join(work, "viewer_lcm.log"))
+        procs.append(view)
+        page = wait_line(view, "viewer: http", 30).split()[1]
+        for name, cmd in (
+                ("plane_node", ["plane_node", "--lcm-url", url, "--settings", settings]),
+                ("slam_node", ["slam_node", "--lcm-url", url, "--settings", settings]),
+                ("camera_driver", ["camera_driver", "--lcm-url", url, "--settings", settings,
+                                   "--rate", "0.5", "--preload", seq])):
+            cmd[0] = os.path.join(bin_dir, cmd[0])
+            p, _ = start_program(cmd, os.path.join(work, name + ".log"))
+            procs.append(p)
+        driver = browser()
+        driver.get(page)
+        wait_js(driver, "window.msv && window.msv.state.connected", 30, "LCM viewer connected")
+        wait_js(driver, "window.msv.state.trajectory >= 20 && window.msv.state.points > 100 && "
+                "window.msv.state.planes > 0 && window.msv.state.status.state === 'OK'", 120,
+                "the pipeline's pose, map points and planes in the page")
+        st = driver.execute_script("return window.msv.state")
+        print(f"lcm: page shows frame {st['frame']}, trajectory {st['trajectory']}, map points "
+              f"{st['points']}, planes {st['planes']}, mobile objects {st['objects_seen']} ids, "
+              f"state {st['status'].get('state')}, {st['updates']} updates, {st['bytes']} bytes")
+        driver.save_screenshot(os.path.join(work, "viewer_lcm.png"))
+        return {"frame": st["frame"], "trajectory": st["trajectory"], "points": st["points"],
+                "planes": st["planes"]}
+    finally:
+        if driver:
+            driver.quit()
+        for p in reversed(procs):
+            p.terminate()
+        for p in procs:
+            try:
+                p.wait(20)
+            except subprocess.TimeoutExpired:
+                p.kill()
 
 
 def main():

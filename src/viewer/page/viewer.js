@@ -105,6 +105,7 @@
       this.obj.geometry.attributes.position.needsUpdate = true;
       this.obj.geometry.attributes.color.needsUpdate = true;
       this.obj.geometry.setDrawRange(0, this.n);
+      this.obj.material.size = this.n > 50000 ? 1 : 2;  // dense maps: 1 px points draw faster
       state.points = this.n;
       if (!userMoved && this.n >= 200 && (!viewFitted || performance.now() - lastFit > 1000)) fitView();
     },
@@ -420,6 +421,7 @@
     }
     if (pointsChanged) points.commit();
     if (keyframesDirty) rebuildKeyframes();
+    needsRender = true;
     showStatus();
   }
 
@@ -457,7 +459,14 @@
   const follow = document.getElementById('follow');
 
   // ---- rendering and the page's own frame rate ----
-  let frames = 0, fpsT0 = performance.now();
+  // The scene is drawn when something changed (an update, the view moved, a layer switched), so
+  // an idle page costs the SLAM computer nothing; msv.continuous = true draws every animation
+  // frame (to measure the frame rate, as while the user orbits the view).
+  let frames = 0, fpsT0 = performance.now(), needsRender = true;
+  controls.addEventListener('change', () => { needsRender = true; });
+  document.querySelectorAll('[data-layer], #follow').forEach((el) => {
+    el.addEventListener('change', () => { needsRender = true; });
+  });
   function resize() {
     const w = host.clientWidth, h = host.clientHeight;
     if (renderer.domElement.width !== w || renderer.domElement.height !== h) {
@@ -467,6 +476,14 @@
     }
   }
   function render(now) {
+    requestAnimationFrame(render);
+    if (now - fpsT0 >= 1000) {
+      state.fps = frames * 1000 / (now - fpsT0);
+      frames = 0; fpsT0 = now;
+      showStatus();
+    }
+    if (!needsRender && !window.msv.continuous) return;
+    needsRender = false;
     resize();
     if (follow.checked && current) {
       const T = new THREE.Matrix4().fromArray(current);
@@ -477,14 +494,7 @@
     controls.update();
     renderer.render(scene, camera);
     ++frames;
-    if (now - fpsT0 >= 1000) {
-      state.fps = frames * 1000 / (now - fpsT0);
-      frames = 0; fpsT0 = now;
-      showStatus();
-    }
-    requestAnimationFrame(render);
   }
-  requestAnimationFrame(render);
 
   // ---- live: the WebSocket ----
   function connect() {
@@ -556,5 +566,8 @@
     connect();
   }
 
-  window.msv = { state, seek, play, pause, replayFrames: () => replay.frames.slice() };
+  window.msv = { state, seek, play, pause, replayFrames: () => replay.frames.slice(),
+    continuous: false };
+  window.addEventListener('resize', () => { needsRender = true; });
+  requestAnimationFrame(render);
 })();
