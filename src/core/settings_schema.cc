@@ -56,7 +56,7 @@ std::vector<KeySpec> base_schema() {
       number("Viz.Browser.ImageScale", K::Real, "0.5", 0.05, 1,
              "size of the frame image the viewer sends and records, relative to the camera's"),
       number("Viz.Browser.JpegQuality", K::Int, "70", 1, 100, "JPEG quality of that image"),
-      number("Viz.Browser.MaxRateHz", K::Real, "30", 0.1, 1000,
+      number("Viz.Browser.MaxRateHz", K::Real, "10", 0.1, 1000,
              "at most this many updates a second to each browser (a slow one gets fewer)"),
   };
 }

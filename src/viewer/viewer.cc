@@ -341,7 +341,8 @@ void SystemViewer::frame(size_t index, const RgbdImage& image, const TrackResult
       p.objects.push_back(o);
     }
     for (const MobilePointInfo& mp : impl_->slam.mobile_points()) {
-      if (mp.seen_now && !mp.trail.empty()) {
+      // Points of a reported object seen in this frame (candidates are not yet object points).
+      if (mp.valid && mp.seen_now && !mp.trail.empty() && at.count(mp.object)) {
         OverlayKeypoint k;
         k.u = mp.trail.back().x;
         k.v = mp.trail.back().y;

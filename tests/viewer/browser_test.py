@@ -15,7 +15,9 @@
 Everything runs inside a private network namespace the test makes (unshare -n; the servers listen
 on 127.0.0.1 there), so neither Chromium nor the programs can reach any other network. Exit 77
 (skip) when Chromium, chromedriver or Selenium is missing, unless CI=true (then 1).
---bench DATASET: instead, the tracking cost of a connected browser (see run_bench).
+--bench SEQ --settings FILE: instead, tracking time per frame without any viewer, with the viewer
+(server and recording) but no browser, and with a connected browser (also one at nice 19),
+interleaved runs, paced at the sequence's rate (see run_bench).
 """
 import argparse
 import json
@@ -59,11 +61,18 @@ def free_port():
     return port
 
 
-def browser():
+def browser(nice=False, work=None):
+    """Headless Chromium through chromedriver; nice: at the lowest CPU priority (nice 19)."""
     from selenium import webdriver
     from selenium.webdriver.chrome.service import Service
     opts = webdriver.ChromeOptions()
     opts.binary_location = CHROMIUM
+    if nice:
+        wrapper = os.path.join(work, "chromium-nice")
+        with open(wrapper, "w") as f:
+            f.write(f'#!/bin/sh\nexec nice -n 19 {CHROMIUM} "$@"\n')
+        os.chmod(wrapper, 0o755)
+        opts.binary_location = wrapper
     for a in ("--headless=new", "--no-sandbox", "--use-angle=swiftshader",
               "--enable-unsafe-swiftshader", "--window-size=1280,800", "--disable-dev-shm-usage",
               "--allow-file-access-from-files", "--disable-background-networking",
@@ -291,6 +300,26 @@ def run_tests(args):
         driver.execute_script("window.msv.play()")
         time.sleep(1.0)
         driver.execute_script("window.msv.pause()")
+        played = driver.execute_script("return window.msv.state.replay_index")
+        if played == k:
+            fail(f"play did not move the replay from update {k}")
+        # The same folder served by viewer --replay.
+        rport = free_port()
+        rep, rep_log = start_program([os.path.join(bin_dir, "viewer"), "--replay",
+                                      os.path.join(out, "viewer"), "--port", str(rport)],
+                                     os.path.join(work, "viewer_replay.log"))
+        try:
+            driver.get(wait_line(rep, "viewer: http", 30).split()[1])
+            wait_js(driver, f"window.msv && window.msv.state.replay_updates === {len(frames)}",
+                    60, "viewer --replay")
+            served = driver.execute_script("return window.msv.state")
+            if served["frame"] != frames[-1]:
+                fail(f"viewer --replay opens at frame {served['frame']}, not the last "
+                     f"({frames[-1]})")
+        finally:
+            rep.terminate()
+            rep.wait(20)
+            rep_log.close()
         results["replay"] = {"updates": len(frames), "slider": k, "frame": st["frame"],
                              "pose_error_m": err}
     finally:
@@ -389,11 +418,80 @@ def run_lcm_live(args, seq):
                 p.kill()
 
 
+def tracking_median(out):
+    with open(os.path.join(out, "timings.json")) as f:
+        return json.load(f)["stages"]["tracking"]["median"]
+
+
+def run_bench(args):
+    """Tracking time with the viewer and a connected browser against without any viewer, on a
+    real sequence, runs interleaved, paced like a camera (--realtime 1)."""
+    bin_dir, work = args.bin, args.work
+    shutil.rmtree(work, ignore_errors=True)
+    os.makedirs(work)
+    sets = [a for kv in args.set for a in ("--set", kv)]
+    rows = []
+    modes = tuple(args.modes.split(","))
+    for r in range(args.runs):
+        for mode in modes:
+            out = os.path.join(work, f"{mode}-{r}")
+            cmd = [os.path.join(bin_dir, "rgbd_slam"), "--settings", args.settings, "--sequence",
+                   args.bench, "--out", out, "--quiet", "--realtime", "1"]
+            driver = None
+            if mode == "none":
+                cmd.append("--no-viewer-record")
+                subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
+            elif mode == "viewer":  # the server and the recording, no browser
+                subprocess.run(cmd + ["--viewer", "0"] + sets, check=True,
+                               stdout=subprocess.DEVNULL)
+            else:
+                driver = browser(nice=mode == "browser_nice", work=work)
+                port = free_port()
+                slam, log = start_program(cmd + ["--viewer", str(port), "--viewer-hold"] + sets,
+                                          os.path.join(work, f"{mode}-{r}.log"))
+                url = wait_line(slam, "viewer: http", 60).split()[1]
+                driver.get(url)
+                wait_line(slam, "viewer: serving the final state", 600)
+                driver.quit()
+                slam.terminate()
+                slam.wait(20)
+                log.close()
+            row = {"mode": mode, "run": r, "tracking_median_ms": tracking_median(out)}
+            with open(os.path.join(out, "ate.json")) as f:
+                row["ate_m"] = json.load(f)["ate"]["rmse"]
+            if mode != "none":
+                with open(os.path.join(out, "viewer_stats.json")) as f:
+                    v = json.load(f)
+                row.update(bytes_sent=v["bytes_sent"], updates_sent=v["updates_sent"],
+                           frames_built=v["frames_built"], build_ms=v["build_ms"]["median"],
+                           offer_ms=v["offer_ms"]["median"],
+                           snapshot_ms=v["snapshot_ms"]["median"])
+            rows.append(row)
+            print(json.dumps(row), flush=True)
+    def med(m):
+        return sorted(x["tracking_median_ms"] for x in rows if x["mode"] == m)[args.runs // 2]
+    b = [x for x in rows if x["mode"] == "browser"]
+    summary = {"tracking_median_ms": {m: med(m) for m in modes},
+               "ratio_to_none": {m: med(m) / med("none") for m in modes},
+               "bytes_per_frame": sum(x["bytes_sent"] for x in b) / sum(x["frames_built"] for x in b)}
+    print(json.dumps(summary))
+    with open(os.path.join(work, "bench.json"), "w") as f:
+        json.dump({"rows": rows, "summary": summary}, f, indent=1)
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
     ap.add_argument("--bin", required=True, help="folder with rgbd_slam, make_sequence, viewer")
     ap.add_argument("--work", required=True, help="scratch folder (emptied)")
     ap.add_argument("--frames", type=int, default=150)
+    ap.add_argument("--bench", metavar="SEQ", help="benchmark mode on the TUM-layout folder SEQ")
+    ap.add_argument("--settings", help="with --bench: the settings file")
+    ap.add_argument("--runs", type=int, default=3, help="with --bench: runs of each mode")
+    ap.add_argument("--modes", default="none,viewer,browser_nice,browser",
+                    help="with --bench: none (no viewer), viewer (server and recording, no "
+                    "browser), browser_nice (a browser at nice 19), browser")
+    ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                    help="with --bench: a setting for the runs with the viewer")
     ap.add_argument("--in-netns", action="store_true", help=argparse.SUPPRESS)
     args = ap.parse_args()
     for path, what in ((CHROMIUM, "chromium"), (CHROMEDRIVER, "chromium-driver")):
@@ -415,7 +513,10 @@ def main():
         me = [sys.executable, os.path.abspath(__file__)] + sys.argv[1:] + ["--in-netns"]
         cmd = ["unshare", "-n", "sh", "-c", 'ip link set lo up && exec "$@"', "sh"] + me
         sys.exit(subprocess.run(cmd).returncode)
-    run_tests(args)
+    if args.bench:
+        run_bench(args)
+    else:
+        run_tests(args)
 
 
 if __name__ == "__main__":

@@ -23,7 +23,7 @@ struct ServerOptions {
   std::string document_root;       ///< folder served at / (index.html, viewer.js, ...)
   /// Folder with three.min.js (build/) and examples/js/controls/OrbitControls.js.
   std::string three_dir = "/usr/share/javascript/three";
-  double max_rate_hz = 30;  ///< at most this many updates a second per client
+  double max_rate_hz = 10;  ///< at most this many updates a second per client
   /// Throws Error naming the bad field (port range, missing folders, rate).
   void validate() const;
 };

@@ -30,13 +30,13 @@ struct ViewerOptions {
   std::string bind = "127.0.0.1";  ///< --viewer-bind
   std::string page_dir;            ///< "" : default_page_dir()
   std::string record_dir;          ///< "" : no recording; else the replay folder to write
-  double map_interval_s = 0.2;     ///< Viewer.MapIntervalS: wall time between map snapshots
-  double image_scale = 0.5;        ///< Viewer.ImageScale: the frame's JPEG size (0, 1]
-  int jpeg_quality = 70;           ///< Viewer.JpegQuality [1, 100]
-  double max_rate_hz = 30;         ///< Viewer.MaxRateHz: updates a second per browser
-  /// Throws Error naming the Viewer.* key of the first bad value.
+  double map_interval_s = 0.2;     ///< Viz.Browser.MapIntervalS: wall time between map snapshots
+  double image_scale = 0.5;        ///< Viz.Browser.ImageScale: the frame JPEG size [0.05, 1]
+  int jpeg_quality = 70;           ///< Viz.Browser.JpegQuality [1, 100]
+  double max_rate_hz = 10;         ///< Viz.Browser.MaxRateHz: updates a second per browser
+  /// Throws Error naming the Viz.Browser.* key of the first bad value.
   void validate() const;
-  /// Viewer.* of the settings over the defaults (port, bind and folders stay as they are).
+  /// Viz.Browser.* of the settings over the defaults (port, bind and folders stay as they are).
   void load(const Settings& settings);
 };
 

@@ -30,7 +30,7 @@
     frame: -1, has_pose: false, pose: null, timestamp: 0, keyframes: 0, points: 0,
     trajectory: 0, groundtruth: 0, objects_now: 0, objects_seen: 0, planes: 0, loops: 0,
     status: {}, fps: 0, final: false, replay_updates: 0, replay_index: -1, errors: 0,
-    updates_before_final: 0,
+    updates_before_final: 0, apply_ms: {},
   };
   const seenObjects = new Set();
 
@@ -132,36 +132,50 @@
     for (const p of pts) r += p.distanceToSquared(c);
     r = Math.max(0.5, Math.sqrt(r / Math.max(1, pts.length)));
     controls.target.copy(c);
-    camera.position.set(c.x, c.y - 1.0 * r, c.z - 1.8 * r);
+    camera.position.set(c.x, c.y - 0.7 * r, c.z - 1.3 * r);
     controls.update();
     viewFitted = true;
     lastFit = performance.now();
   }
 
   const keyframes = new Map();  // id -> Float32Array(16), T_wc column-major
-  let keyframesDirty = false;
+  let keyframesDirty = false, pointsDirty = false;
+  let sceneDirty = true, statusDirty = true, frameDirty = false;  // what the next paint draws
   let loops = [];
   let trajectory = new Float32Array(0), trajectoryN = 0;
   let current = null;  // T_wc of the newest frame
   const trails = new Map();  // object id -> [x, y, z, ...]
 
+  // Materials are made once per kind and colour and never disposed: a disposed material's shader
+  // program is released, and compiling it again for the next update costs far more than the
+  // update itself (tens of milliseconds in a software-rendered browser).
+  const materials = new Map();
+  function material(key, make) {
+    let m = materials.get(key);
+    if (!m) { m = make(); materials.set(key, m); }
+    return m;
+  }
+  const lineMaterial = (colour) => material('line' + colour, () => new THREE.LineBasicMaterial({ color: colour }));
+  const coneGeometry = new THREE.ConeBufferGeometry(0.03, 0.08, 8);
+  coneGeometry.translate(0, -0.04, 0);  // the tip at the origin
+
   function lineObject(positions, colour) {
     const g = new THREE.BufferGeometry();
     g.setAttribute('position', new THREE.BufferAttribute(positions, 3));
-    return new THREE.LineSegments(g, new THREE.LineBasicMaterial({ color: colour }));
+    return new THREE.LineSegments(g, lineMaterial(colour));
   }
   function polyline(positions, n, colour) {
     const g = new THREE.BufferGeometry();
     g.setAttribute('position', new THREE.BufferAttribute(positions, 3));
     g.setDrawRange(0, n);
-    const l = new THREE.Line(g, new THREE.LineBasicMaterial({ color: colour }));
+    const l = new THREE.Line(g, lineMaterial(colour));
     l.frustumCulled = false;
     return l;
   }
-  function clearGroup(g) {
+  function clearGroup(g) {  // geometries are per object; materials are shared (above)
     while (g.children.length) {
       const c = g.children.pop();
-      c.traverse((o) => { if (o.geometry) o.geometry.dispose(); if (o.material) o.material.dispose(); });
+      c.traverse((o) => { if (o.geometry && o.geometry !== coneGeometry) o.geometry.dispose(); });
     }
   }
   // Frustum edges of a camera pose (16 vertices) written at out[at..].
@@ -245,14 +259,19 @@
       g.add(lineObject(boxEdges([d[6], d[7], d[8]], [d[9], d[10], d[11]]), COLOURS.object));
       const v = new THREE.Vector3(d[3], d[4], d[5]);
       const speed = v.length();
-      if (speed > 1e-4) {
-        g.add(new THREE.ArrowHelper(v.clone().normalize(), new THREE.Vector3(d[0], d[1], d[2]),
-          Math.max(0.05, speed), 0xff00ff));
+      if (speed > 1e-4) {  // velocity arrow: the distance covered in one second
+        const from = new THREE.Vector3(d[0], d[1], d[2]);
+        const to = from.clone().add(v);
+        g.add(lineObject(new Float32Array([from.x, from.y, from.z, to.x, to.y, to.z]), 0xff00ff));
+        const head = new THREE.Mesh(coneGeometry, material('cone', () => new THREE.MeshBasicMaterial({ color: 0xff00ff })));
+        head.position.copy(to);
+        head.quaternion.setFromUnitVectors(new THREE.Vector3(0, 1, 0), v.clone().normalize());
+        g.add(head);
       }
       if (np[i]) {
         const pg = new THREE.BufferGeometry();
         pg.setAttribute('position', new THREE.BufferAttribute(new Float32Array(buf.slice(pts, pts + 12 * np[i])), 3));
-        g.add(new THREE.Points(pg, new THREE.PointsMaterial({ size: 4, sizeAttenuation: false, color: COLOURS.object })));
+        g.add(new THREE.Points(pg, material('objpoints', () => new THREE.PointsMaterial({ size: 4, sizeAttenuation: false, color: COLOURS.object }))));
       }
       pts += 12 * np[i];
       let t = trails.get(id);
@@ -275,8 +294,8 @@
       const d = f.subarray(18 * i, 18 * i + 18);
       const geo = new THREE.PlaneGeometry(2 * d[15], 2 * d[16]);
       const colour = (PLANE[labels[i]] || PLANE[0])[1];
-      const mesh = new THREE.Mesh(geo, new THREE.MeshBasicMaterial({
-        color: colour, transparent: true, opacity: 0.18, side: THREE.DoubleSide, depthWrite: false }));
+      const mesh = new THREE.Mesh(geo, material('plane' + colour, () => new THREE.MeshBasicMaterial({
+        color: colour, transparent: true, opacity: 0.18, side: THREE.DoubleSide, depthWrite: false })));
       const m = new THREE.Matrix4().makeBasis(new THREE.Vector3(d[6], d[7], d[8]),
         new THREE.Vector3(d[9], d[10], d[11]), new THREE.Vector3(d[12], d[13], d[14]));
       m.setPosition(new THREE.Vector3(d[3], d[4], d[5]));
@@ -289,7 +308,9 @@
 
   // ---- the frame panel ----
   const frameCanvas = document.getElementById('frame');
-  const fctx = frameCanvas.getContext('2d');
+  // A small canvas drawn on the CPU: cheaper than a GPU-backed one with a software GL, and no
+  // worse with a GPU.
+  const fctx = frameCanvas.getContext('2d', { willReadFrequently: true });
   let frameImage = null, frameKeypoints = null, frameScale = 1, frameToken = 0;
   function drawFrame() {
     if (frameImage) {
@@ -300,9 +321,19 @@
     }
     if (!frameKeypoints) return;
     const { uv, kind, filter } = frameKeypoints;
+    // One path per colour: a handful of fills instead of one per keypoint.
+    const byColour = new Map();
     for (let i = 0; i < kind.length; ++i) {
-      fctx.fillStyle = kind[i] === 4 ? (FILTER_COLOURS[filter[i]] || KIND[4][1]) : KIND[kind[i]][1];
-      fctx.fillRect(uv[2 * i] * frameScale - 1.5, uv[2 * i + 1] * frameScale - 1.5, 3, 3);
+      const c = kind[i] === 4 ? (FILTER_COLOURS[filter[i]] || KIND[4][1]) : (KIND[kind[i]] || KIND[0])[1];
+      let list = byColour.get(c);
+      if (!list) { list = []; byColour.set(c, list); }
+      list.push(i);
+    }
+    for (const [c, list] of byColour) {
+      fctx.fillStyle = c;
+      fctx.beginPath();
+      for (const i of list) fctx.rect(uv[2 * i] * frameScale - 1.5, uv[2 * i + 1] * frameScale - 1.5, 3, 3);
+      fctx.fill();
     }
   }
   function setImage(buf, off) {
@@ -314,7 +345,7 @@
     const blob = new Blob([new Uint8Array(buf, off + 16, len)], { type: 'image/jpeg' });
     createImageBitmap(blob).then((bmp) => {
       if (token !== frameToken) return;
-      frameImage = bmp; drawFrame();
+      frameImage = bmp; frameDirty = true;
     }).catch(() => { state.errors++; });
   }
 
@@ -330,11 +361,25 @@
     const dv = new DataView(buf);
     if (buf.byteLength < 8 || dv.getUint32(0, true) !== MAGIC) { state.errors++; return; }
     const nSections = dv.getUint32(4, true);
-    let at = 8, pointsChanged = false;
+    let at = 8;
+    pointsDirty = false;
     for (let s = 0; s < nSections && at + 8 <= buf.byteLength; ++s) {
       const type = dv.getUint32(at, true), len = dv.getUint32(at + 4, true);
       const off = at + 8;
       at = off + ((len + 3) & ~3);
+      const t0 = performance.now();
+      handleSection(type, buf, dv, off, len, withImage);
+      state.apply_ms[type] = (state.apply_ms[type] || 0) + performance.now() - t0;
+    }
+    const t1 = performance.now();
+    if (pointsDirty) points.commit();
+    if (keyframesDirty) rebuildKeyframes();
+    sceneDirty = true;
+    statusDirty = true;
+    state.apply_ms.commit = (state.apply_ms.commit || 0) + performance.now() - t1;
+  }
+  function handleSection(type, buf, dv, off, len, withImage) {
+    {
       switch (type) {
         case SEC.Reset: clearAll(); break;
         case SEC.Status: {
@@ -374,14 +419,14 @@
           const rgb = new Uint8Array(buf, off + 4 + 16 * n, 3 * n);
           for (let i = 0; i < n; ++i)
             points.upsert(ids[i], xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2], rgb[3 * i], rgb[3 * i + 1], rgb[3 * i + 2]);
-          pointsChanged = true;
+          pointsDirty = true;
           break;
         }
         case SEC.PointsRemove: {
           const n = dv.getUint32(off, true);
           const ids = new Uint32Array(buf, off + 4, n);
           for (let i = 0; i < n; ++i) points.remove(ids[i]);
-          pointsChanged = true;
+          pointsDirty = true;
           break;
         }
         case SEC.Trajectory: {
@@ -403,6 +448,7 @@
             kind: new Uint8Array(buf.slice(off + 4 + 8 * n, off + 4 + 9 * n)),
             filter: new Uint8Array(buf.slice(off + 4 + 9 * n, off + 4 + 10 * n)),
           };
+          frameDirty = true;
           break;
         }
         case SEC.Objects: setObjects(buf, off); break;
@@ -419,10 +465,6 @@
         default: break;  // a newer server's section: skipped
       }
     }
-    if (pointsChanged) points.commit();
-    if (keyframesDirty) rebuildKeyframes();
-    needsRender = true;
-    showStatus();
   }
 
   // ---- status, legend, layers ----
@@ -434,8 +476,7 @@
       `${conn}  ${s.state || '-'}${s.final ? ' (final)' : ''}\n` +
       `frame ${state.frame + 1}/${s.frames || '?'}  ${(s.fps || 0).toFixed(1)} fps  tracked ${s.tracked || 0}\n` +
       `keyframes ${state.keyframes}  map points ${state.points}  loops ${state.loops}\n` +
-      `mobile objects ${state.objects_now} now, ${s.object_ids || state.objects_seen} ids  view ${state.fps.toFixed(0)} fps`;
-    drawFrame();
+      `mobile objects ${state.objects_now} now, ${s.object_ids || state.objects_seen} ids  3D drawn ${state.fps.toFixed(0)}/s`;
   }
   function legendRow(colour, text) {
     const c = typeof colour === 'number' ? '#' + colour.toString(16).padStart(6, '0') : colour;
@@ -458,14 +499,20 @@
   });
   const follow = document.getElementById('follow');
 
-  // ---- rendering and the page's own frame rate ----
-  // The scene is drawn when something changed (an update, the view moved, a layer switched), so
-  // an idle page costs the SLAM computer nothing; msv.continuous = true draws every animation
-  // frame (to measure the frame rate, as while the user orbits the view).
-  let frames = 0, fpsT0 = performance.now(), needsRender = true;
-  controls.addEventListener('change', () => { needsRender = true; });
+  // ---- painting, and the page's own frame rate ----
+  // Updates are applied as they arrive (cheap); the page is painted (status line, frame panel, 3D
+  // view) at most PAINT_HZ times a second, and on every animation frame while the user drags
+  // the view. Each painted frame costs the browser's compositor and GL (on a software renderer
+  // tens of milliseconds of CPU, taken from tracking when the browser runs on the SLAM
+  // computer); an idle page paints nothing. msv.continuous paints every animation frame (to
+  // measure the frame rate, as while orbiting).
+  const PAINT_HZ = Number(new URLSearchParams(location.search).get('paint')) || 10;  // ?paint=N
+  let frames = 0, fpsT0 = performance.now(), lastPaint = -1e9, dragging = false;
+  controls.addEventListener('start', () => { dragging = true; });
+  controls.addEventListener('end', () => { dragging = false; sceneDirty = true; });
+  controls.addEventListener('change', () => { sceneDirty = true; });
   document.querySelectorAll('[data-layer], #follow').forEach((el) => {
-    el.addEventListener('change', () => { needsRender = true; });
+    el.addEventListener('change', () => { sceneDirty = true; });
   });
   function resize() {
     const w = host.clientWidth, h = host.clientHeight;
@@ -480,10 +527,16 @@
     if (now - fpsT0 >= 1000) {
       state.fps = frames * 1000 / (now - fpsT0);
       frames = 0; fpsT0 = now;
-      showStatus();
+      statusDirty = true;
     }
-    if (!needsRender && !window.msv.continuous) return;
-    needsRender = false;
+    const continuous = window.msv.continuous;
+    if (!continuous && !dragging && now - lastPaint < 1000 / PAINT_HZ) return;
+    if (!continuous && !sceneDirty && !statusDirty && !frameDirty) return;
+    lastPaint = now;
+    if (statusDirty) { showStatus(); statusDirty = false; }
+    if (frameDirty) { drawFrame(); frameDirty = false; }
+    if (!sceneDirty && !continuous) return;
+    sceneDirty = false;
     resize();
     if (follow.checked && current) {
       const T = new THREE.Matrix4().fromArray(current);
@@ -492,6 +545,7 @@
       camera.position.copy(eye); controls.target.copy(at);
     }
     controls.update();
+    sceneDirty = false;  // controls.update() may report the change it just made
     renderer.render(scene, camera);
     ++frames;
   }
@@ -500,13 +554,13 @@
   function connect() {
     const ws = new WebSocket((location.protocol === 'https:' ? 'wss://' : 'ws://') + location.host + '/ws');
     ws.binaryType = 'arraybuffer';
-    ws.onopen = () => { state.connected = true; showStatus(); };
+    ws.onopen = () => { state.connected = true; statusDirty = true; };
     ws.onmessage = (ev) => {
       state.updates++; state.bytes += ev.data.byteLength;
       apply(ev.data, true);
       if (!state.final) state.updates_before_final++;
     };
-    ws.onclose = () => { state.connected = false; showStatus(); setTimeout(connect, 1000); };
+    ws.onclose = () => { state.connected = false; statusDirty = true; setTimeout(connect, 1000); };
   }
 
   // ---- replay: stream.js ----
@@ -567,7 +621,8 @@
   }
 
   window.msv = { state, seek, play, pause, replayFrames: () => replay.frames.slice(),
-    continuous: false };
-  window.addEventListener('resize', () => { needsRender = true; });
+    continuous: false,
+    pixelRatio: (r) => { renderer.setPixelRatio(r); renderer.setSize(host.clientWidth, host.clientHeight, false); sceneDirty = true; } };
+  window.addEventListener('resize', () => { sceneDirty = true; });
   requestAnimationFrame(render);
 })();
