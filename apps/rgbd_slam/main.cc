@@ -1,12 +1,7 @@
 // Copyright (c) 2026, the motionslam developers. BSD-3-Clause.
 // rgbd_slam: RGB-D SLAM over a TUM-layout sequence; writes the trajectories, the map, timings
 // and (with ground truth) ATE / RPE and a plot.
-#include <signal.h>
 #include <unistd.h>
-
-#include <atomic>
-#include <chrono>
-#include <thread>
 
 #include <cstdio>
 #include <cstdlib>
@@ -111,20 +106,6 @@ class Progress {
   Stopwatch clock_;
   bool tty_, quiet_;
 };
-
-std::atomic<bool> g_interrupted{false};
-extern "C" void on_interrupt(int) {
-  g_interrupted = true;
-}
-
-// Until SIGINT or SIGTERM (--viewer-hold).
-void wait_for_interrupt() {
-  struct sigaction sa {};
-  sa.sa_handler = on_interrupt;
-  sigaction(SIGINT, &sa, nullptr);
-  sigaction(SIGTERM, &sa, nullptr);
-  while (!g_interrupted) std::this_thread::sleep_for(std::chrono::milliseconds(100));
-}
 
 }  // namespace
 
@@ -290,10 +271,6 @@ int main(int argc, char** argv) {
                             to_json(planes->segmentation, planes->time_ms));
     }
     slam.save_map_ply((out / "map.ply").string());
-    if (view) {
-      view->finish();
-      write_text_atomically((out / "viewer_stats.json").string(), view->stats().json() + "\n");
-    }
     write_text_atomically((out / "timings.json").string(), timings_json(rep));
     write_text_atomically((out / "mobile_objects.csv").string(), mobile_csv);
     write_text_atomically((out / "mapping.csv").string(), mapping_csv(slam.mapping_steps()));
@@ -303,6 +280,11 @@ int main(int argc, char** argv) {
     if (!sheet.empty())
       write_image_atomically((fs::path(viz_dir) / "contact_sheet.png").string(),
                              contact_sheet(sheet, 4, 0.5));
+    // Last: the viewer's final state and its replay folder (a failure there loses nothing else).
+    if (view) {
+      write_text_atomically((out / "viewer_stats.json").string(), view->stats().json() + "\n");
+      view->finish();
+    }
 
     const MapSummary ms = slam.map_summary();
     std::printf(

@@ -1,15 +1,10 @@
 // Copyright (c) 2026, the motionslam developers. BSD-3-Clause.
 // viewer: the browser viewer outside rgbd_slam: a robot run live over LCM, a recorded run's
 // viewer/ folder, or a generated map of a given size (to measure the page on large maps).
-#include <signal.h>
-
-#include <atomic>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <random>
-#include <thread>
 
 #include "motionslam/core/cli.h"
 #include "motionslam/core/error.h"
@@ -23,11 +18,6 @@ using namespace motionslam;
 namespace fs = std::filesystem;
 
 namespace {
-
-std::atomic<bool> g_interrupted{false};
-extern "C" void on_interrupt(int) {
-  g_interrupted = true;
-}
 
 // A room of `n_points` points on its walls and floor, seen by `n_keyframes` keyframes on a
 // loop through it (the map's frame: y down, as a camera's).
@@ -120,16 +110,7 @@ int main(int argc, char** argv) {
       std::printf("viewer: %s\n", node.summary().c_str());
       return 0;
     }
-    struct sigaction sa {};
-    sa.sa_handler = on_interrupt;
-    sigaction(SIGINT, &sa, nullptr);
-    sigaction(SIGTERM, &sa, nullptr);
-    const auto t0 = std::chrono::steady_clock::now();
-    while (
-        !g_interrupted &&
-        (duration_s <= 0 ||
-         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() < duration_s))
-      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    wait_for_interrupt(duration_s);
     return 0;
   });
 }

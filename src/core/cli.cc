@@ -1,10 +1,15 @@
 // Copyright (c) 2026, the motionslam developers. BSD-3-Clause.
 #include "motionslam/core/cli.h"
 
+#include <signal.h>
+
 #include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <iostream>
+#include <thread>
 
 #include "motionslam/core/error.h"
 #include "motionslam/core/text.h"
@@ -160,6 +165,28 @@ int run_main(const std::string& program, const std::function<int()>& body, int u
     report(e.what());
   }
   return 1;
+}
+
+namespace {
+std::atomic<bool> g_interrupted{false};
+extern "C" void on_interrupt(int) {
+  g_interrupted = true;
+}
+}  // namespace
+
+bool wait_for_interrupt(double duration_s) {
+  struct sigaction sa {};
+  sa.sa_handler = on_interrupt;
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+  const auto t0 = std::chrono::steady_clock::now();
+  while (!g_interrupted) {
+    if (duration_s > 0 &&
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() >= duration_s)
+      return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  return true;
 }
 
 }  // namespace motionslam

@@ -19,12 +19,14 @@ class Recorder {
   ~Recorder();
   Recorder(const Recorder&) = delete;
   Recorder& operator=(const Recorder&) = delete;
+  /// Throws Error (naming stream.js and the reason, e.g. a full disk) when the write fails.
   void append(const std::string& update);
   /// Closes stream.js and moves the folder into place. Throws Error on an I/O failure.
   void finish();
 
  private:
-  std::string dir_, tmp_;
+  void put(const std::string& text);  ///< to stream.js; throws Error naming it on failure
+  std::string dir_, tmp_, stream_path_;
   std::ofstream stream_;
   bool finished_ = false;
 };

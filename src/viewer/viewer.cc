@@ -99,6 +99,7 @@ struct SystemViewer::Impl {
   std::unique_ptr<Server> server;
   std::unique_ptr<Recorder> recorder;
   uint64_t recorded_since = 0;
+  std::string record_error;  ///< why the recording stopped (viewer thread, then finish())
   std::vector<std::string> filter_names;
 
   std::mutex mutex;
@@ -236,8 +237,13 @@ struct SystemViewer::Impl {
     size_t recorded = 0;
     if (recorder) {
       const std::string u = scene.encode_since(recorded_since);
-      if (!u.empty()) recorder->append(u);
-      recorded = u.size();
+      try {
+        if (!u.empty()) recorder->append(u);
+        recorded = u.size();
+      } catch (const Error& e) {  // e.g. a full disk: recording stops, finish() reports it
+        record_error = e.what();
+        recorder.reset();  // removes the unfinished folder
+      }
     }
     if (server) server->notify();
     const double ms =
@@ -387,6 +393,7 @@ void SystemViewer::finish() {
   // The final state: the newest frame over the final map.
   if (!last) last = d.last_built;  // nothing pending: the newest built frame again
   d.build(last ? std::move(*last) : Packet{}, true);
+  if (!d.record_error.empty()) throw Error(cat("viewer recording stopped: ", d.record_error));
   if (d.recorder) d.recorder->finish();
 }
 

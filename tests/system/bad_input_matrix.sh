@@ -250,7 +250,7 @@ if unshare -m --propagation private true 2>/dev/null; then
   }
   export full
   export -f in_full
-  expect "rgbd_slam disk_full" "full/out/[a-z_.A-Z]+: write failed: No space left on device" - -- \
+  expect "rgbd_slam disk_full" "full/out/[a-z_./A-Z]+: write failed: No space left on device" - -- \
     in_full sh -c '"$1" --settings "$2" --deterministic --quiet --sequence "$3" --out "$4/out"; rc=$?; cp -a "$4/out" "$5" 2>/dev/null; exit $rc' \
     sh "$bin/rgbd_slam" "$settings" "$good" "$full" "$work/full_slam"
   check_outputs_complete "rgbd_slam disk_full" "$work/full_slam"

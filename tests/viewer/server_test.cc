@@ -113,7 +113,10 @@ TEST(ViewerServer, PushesTheSceneAndThenOnlyItsChanges) {
   }
   EXPECT_EQ(server.stats().clients_now, 1u);
   EXPECT_EQ(server.stats().clients_connected, 1u);
-  EXPECT_GE(server.stats().updates_sent, 2u);
+  // The server counts a write when it completes, which may be just after the client read it.
+  for (int i = 0; i < 200 && server.stats().updates_sent < 2; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  EXPECT_EQ(server.stats().updates_sent, 2u);
   c.close();
 }
 

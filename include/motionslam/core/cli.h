@@ -71,4 +71,9 @@ class ArgParser {
 /// other error; else returns what body returns.
 int run_main(const std::string& program, const std::function<int()>& body, int usage_status = 1);
 
+/// Returns when the process gets SIGINT or SIGTERM (handlers installed here) or, with
+/// `duration_s` > 0, when that many seconds have passed; true for a signal. For programs that
+/// serve until stopped (rgbd_slam --viewer-hold, viewer).
+bool wait_for_interrupt(double duration_s = 0);
+
 }  // namespace motionslam
