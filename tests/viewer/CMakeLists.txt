@@ -20,3 +20,5 @@ if(TARGET rgbd_slam AND TARGET make_sequence AND TARGET viewer)
   set_tests_properties(viewer/browser PROPERTIES LABELS integration TIMEOUT 600 SKIP_RETURN_CODE 77
     ENVIRONMENT "MOTIONSLAM_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 endif()
+motionslam_add_test(viewer system_viewer LABEL integration THREADS
+                    LIBS motionslam::viewer motionslam::sim Boost::boost)
