@@ -70,6 +70,7 @@ void Scene::reset() {
   removed_points_.clear();
   trajectory_.clear();
   trajectory_version_.clear();
+  trajectory_cuts_.clear();
   planes_.clear();
   planes_version_ = reset_version_;
   loops_.clear();
@@ -115,6 +116,7 @@ void Scene::set_map(const MapView& map) {
 void Scene::set_trajectory(const std::vector<Eigen::Vector3f>& positions) {
   std::lock_guard<std::mutex> lk(mutex_);
   const uint64_t v = bump();
+  if (positions.size() < trajectory_.size()) trajectory_cuts_.emplace_back(v, positions.size());
   trajectory_.resize(std::min(trajectory_.size(), positions.size()));
   trajectory_version_.resize(trajectory_.size());
   for (size_t i = 0; i < positions.size(); ++i) {
@@ -276,7 +278,13 @@ std::string Scene::encode_since(uint64_t& since) const {
       first = i;
       break;
     }
-  if (first < trajectory_.size()) {
+  bool cut = false;  // the trajectory got shorter since: the client must drop its tail
+  for (const auto& [v, at] : trajectory_cuts_)
+    if (v > after && !full) {
+      first = std::min(first, at);
+      cut = true;
+    }
+  if (first < trajectory_.size() || cut) {
     w.begin(SectionType::Trajectory);
     w.put_u32(static_cast<uint32_t>(first));
     w.put_u32(static_cast<uint32_t>(trajectory_.size() - first));

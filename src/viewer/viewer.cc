@@ -117,6 +117,7 @@ struct SystemViewer::Impl {
   size_t loops = 0;
   FpsMeter fps;
   std::optional<Packet> last_built;
+  double trajectory_until = -1e300;  ///< timestamp of the newest frame of the last map copy
 
   Impl(const System& s, const ViewerOptions& opt, size_t n, const Trajectory& gt)
       : slam(s), o(opt), frames(n), ground_truth(gt) {}
@@ -152,6 +153,8 @@ struct SystemViewer::Impl {
     positions.reserve(traj.size());
     for (const SE3& T : traj.poses) positions.push_back(T.translation().cast<float>());
     scene.set_trajectory(positions);
+    // Frames tracked after this copy come as packets later; those it already holds do not.
+    trajectory_until = traj.empty() ? -1e300 : traj.stamps.back();
     scene.set_planes(planes);
     std::vector<std::pair<uint64_t, uint64_t>> pairs;
     for (const LoopEvent& e : ls.loops) pairs.emplace_back(e.kf_id, e.loop_kf_id);
@@ -206,7 +209,7 @@ struct SystemViewer::Impl {
     if (final || t0 - last_snapshot >= std::chrono::duration<double>(o.map_interval_s)) {
       snapshot_map(&snapshot_ms);
       last_snapshot = t0;
-    } else if (p.has_pose) {
+    } else if (p.has_pose && p.timestamp > trajectory_until) {
       scene.append_trajectory(p.T_wc.translation().cast<float>());
     }
     align_ground_truth(p);

@@ -127,6 +127,17 @@ TEST(ViewerScene, TrajectorySendsFromTheFirstChangedEntry) {
   EXPECT_EQ(u32(t, 4), 3u);
 }
 
+TEST(ViewerScene, AShorterTrajectoryTellsTheClientToDropItsTail) {
+  Scene s;
+  s.set_trajectory({{0, 0, 0}, {1, 0, 0}, {2, 0, 0}, {3, 0, 0}});
+  uint64_t since = 0;
+  s.encode_since(since);
+  s.set_trajectory({{0, 0, 0}, {1, 0, 0}});
+  const auto t = sections(s.encode_since(since)).at(SectionType::Trajectory);
+  EXPECT_EQ(u32(t, 0), 2u);  // keep [0, 2)
+  EXPECT_EQ(u32(t, 4), 0u);  // and nothing after
+}
+
 TEST(ViewerScene, FrameSectionsAreAlignedAndComplete) {
   Scene s;
   FrameView f;

@@ -152,6 +152,7 @@ class Scene {
   std::unordered_map<uint64_t, uint64_t> removed_keyframes_, removed_points_;  ///< id -> version
   std::vector<Eigen::Vector3f> trajectory_;
   std::vector<uint64_t> trajectory_version_;
+  std::vector<std::pair<uint64_t, size_t>> trajectory_cuts_;  ///< (version, new length) shrinks
   std::vector<Eigen::Vector3f> ground_truth_;
   uint64_t ground_truth_version_ = 0;
   std::vector<ViewPlane> planes_;
