@@ -5,6 +5,7 @@
 #include <numeric>
 
 #include "motionslam/core/stats.h"
+#include "motionslam/core/text.h"
 
 namespace motionslam {
 
@@ -22,6 +23,14 @@ double TimingStats::percentile(double p) const {
 
 double TimingStats::max() const {
   return samples_.empty() ? 0.0 : *std::max_element(samples_.begin(), samples_.end());
+}
+
+std::string to_json(const TimingStats& t) {
+  std::string o = "{\"count\": " + std::to_string(t.count());
+  if (t.count() > 0)
+    o += ", \"median\": " + format_number(t.median()) + ", \"mean\": " + format_number(t.mean()) +
+         ", \"p95\": " + format_number(t.percentile(95)) + ", \"max\": " + format_number(t.max());
+  return o + "}";
 }
 
 }  // namespace motionslam

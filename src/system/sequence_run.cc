@@ -131,12 +131,7 @@ SequenceRunReport run_sequence(System& slam, const TumSequence& seq,
 
 namespace {
 void stage(std::ostringstream& o, const char* name, const TimingStats& t, bool comma) {
-  o << "    \"" << name << "\": {\"count\": " << t.count();
-  if (t.count() > 0)
-    o << ", \"median\": " << format_number(t.median()) << ", \"mean\": " << format_number(t.mean())
-      << ", \"p95\": " << format_number(t.percentile(95))
-      << ", \"max\": " << format_number(t.max());
-  o << "}" << (comma ? "," : "") << "\n";
+  o << "    \"" << name << "\": " << to_json(t) << (comma ? "," : "") << "\n";
 }
 }  // namespace
 

@@ -54,6 +54,15 @@ struct Packet {
   std::vector<ViewObject> objects;
 };
 
+// What the status line says of a frame (kept after the frame's data moved into the scene).
+struct FrameInfo {
+  size_t index = 0;
+  TrackingState state = TrackingState::NotInitialized;
+  int matches = 0;
+  size_t objects = 0;
+  double timestamp = 0;
+};
+
 }  // namespace
 
 void ViewerOptions::validate() const {
@@ -75,16 +84,12 @@ void ViewerOptions::load(const Settings& s) {
 }
 
 std::string ViewerStats::json() const {
-  auto t = [](const TimingStats& s) {
-    return cat("{\"count\": ", s.count(), ", \"median\": ", s.median(),
-               ", \"p95\": ", s.percentile(95), ", \"max\": ", s.max(), "}");
-  };
   return cat("{\"frames_offered\": ", frames_offered, ", \"frames_built\": ", frames_built,
              ", \"frames_replaced\": ", frames_replaced, ", \"map_snapshots\": ", map_snapshots,
-             ", \"offer_ms\": ", t(offer_ms), ", \"build_ms\": ", t(build_ms),
-             ", \"snapshot_ms\": ", t(snapshot_ms), ", \"clients_connected\": ", clients_connected,
-             ", \"updates_sent\": ", updates_sent, ", \"bytes_sent\": ", bytes_sent,
-             ", \"bytes_per_built_frame_sent\": ",
+             ", \"offer_ms\": ", to_json(offer_ms), ", \"build_ms\": ", to_json(build_ms),
+             ", \"snapshot_ms\": ", to_json(snapshot_ms),
+             ", \"clients_connected\": ", clients_connected, ", \"updates_sent\": ", updates_sent,
+             ", \"bytes_sent\": ", bytes_sent, ", \"bytes_per_built_frame_sent\": ",
              frames_built ? static_cast<double>(bytes_sent) / frames_built : 0.0,
              ", \"recorded_updates\": ", recorded_updates, ", \"recorded_bytes\": ", recorded_bytes,
              "}");
@@ -116,7 +121,7 @@ struct SystemViewer::Impl {
   SceneCounts map_counts;
   size_t loops = 0;
   FpsMeter fps;
-  std::optional<Packet> last_built;
+  FrameInfo last_info;               ///< of the newest built frame
   double trajectory_until = -1e300;  ///< timestamp of the newest frame of the last map copy
 
   Impl(const System& s, const ViewerOptions& opt, size_t n, const Trajectory& gt)
@@ -179,7 +184,7 @@ struct SystemViewer::Impl {
     scene.set_ground_truth(xyz);
   }
 
-  std::string status(const Packet& p, bool final) {
+  std::string status(const FrameInfo& p, bool final) {
     StatusLine s;
     s.state = to_string(p.state);
     s.frame = p.index;
@@ -189,7 +194,7 @@ struct SystemViewer::Impl {
     s.keyframes = map_counts.keyframes;
     s.points = map_counts.points;
     s.loops = loops;
-    s.objects = p.objects.size();
+    s.objects = p.objects;
     s.final = final;
     s.timestamp = p.timestamp;
     {
@@ -203,7 +208,7 @@ struct SystemViewer::Impl {
 
   void build(Packet p, bool final) {
     const auto t0 = std::chrono::steady_clock::now();
-    last_built = p;
+    last_info = {p.index, p.state, p.matches, p.objects.size(), p.timestamp};
     fps.tick(t0);
     double snapshot_ms = -1;
     if (final || t0 - last_snapshot >= std::chrono::duration<double>(o.map_interval_s)) {
@@ -233,10 +238,22 @@ struct SystemViewer::Impl {
     }
     f.keypoints = std::move(p.keypoints);
     f.objects = std::move(p.objects);
-    Packet header = p;  // for the status (keypoints and objects moved out above)
-    header.objects.resize(f.objects.size());
-    f.status_json = status(header, final);
+    f.status_json = status(last_info, final);
     scene.set_frame(std::move(f));
+    publish(t0, snapshot_ms, true);
+  }
+
+  // The final state when no frame is pending: the newest frame stays, map and status are new.
+  void finish_without_frame() {
+    const auto t0 = std::chrono::steady_clock::now();
+    double snapshot_ms = -1;
+    snapshot_map(&snapshot_ms);
+    scene.set_status(status(last_info, true));
+    publish(t0, snapshot_ms, false);
+  }
+
+  // After a scene change: recorded, browsers told, counted.
+  void publish(std::chrono::steady_clock::time_point t0, double snapshot_ms, bool frame_built) {
     size_t recorded = 0;
     if (recorder) {
       const std::string u = scene.encode_since(recorded_since);
@@ -252,8 +269,10 @@ struct SystemViewer::Impl {
     const double ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     std::lock_guard<std::mutex> lk(mutex);
-    ++stats.frames_built;
-    stats.build_ms.add(ms);
+    if (frame_built) {
+      ++stats.frames_built;
+      stats.build_ms.add(ms);
+    }
     if (snapshot_ms >= 0) {
       ++stats.map_snapshots;
       stats.snapshot_ms.add(snapshot_ms);
@@ -394,8 +413,10 @@ void SystemViewer::finish() {
   d.wake.notify_all();
   if (d.worker.joinable()) d.worker.join();
   // The final state: the newest frame over the final map.
-  if (!last) last = d.last_built;  // nothing pending: the newest built frame again
-  d.build(last ? std::move(*last) : Packet{}, true);
+  if (last)
+    d.build(std::move(*last), true);
+  else
+    d.finish_without_frame();
   if (!d.record_error.empty()) throw Error(cat("viewer recording stopped: ", d.record_error));
   if (d.recorder) d.recorder->finish();
 }

@@ -41,4 +41,8 @@ class TimingStats {
   std::vector<double> samples_;
 };
 
+/// {"count": N, "median": .., "mean": .., "p95": .., "max": ..} (ms; only the count when empty),
+/// the form of timings.json's stages.
+std::string to_json(const TimingStats& t);
+
 }  // namespace motionslam

@@ -609,7 +609,10 @@
   }
   if (state.mode === 'replay') {
     replay.buffers = window.MSV_REPLAY.map(decodeBase64);
+    // An update without a frame (the final map and status) shows the frame before it.
     replay.frames = replay.buffers.map(frameOf);
+    for (let i = 1; i < replay.frames.length; ++i)
+      if (replay.frames[i] < 0) replay.frames[i] = replay.frames[i - 1];
     state.replay_updates = replay.buffers.length;
     document.getElementById('replay').hidden = false;
     slider.max = String(Math.max(0, replay.buffers.length - 1));
