@@ -192,6 +192,8 @@ int main(int argc, char** argv) {
 
     if (args.has("localize-only") && !args.has("load-map"))
       throw UsageError("--localize-only needs --load-map FILE");
+    if (args.has("viewer-hold") && !args.has("viewer"))
+      throw UsageError("--viewer-hold needs --viewer PORT");
     System slam(settings);
     if (args.has("load-map")) slam.load_map(args.get("load-map"));
     if (args.has("localize-only")) slam.set_localize_only(true);
@@ -255,8 +257,6 @@ int main(int argc, char** argv) {
       ro.on_image = [&](size_t i, const RgbdImage& img, const TrackResult& r) {
         view->frame(i, img, r);
       };
-    } else if (args.has("viewer-hold")) {
-      throw UsageError("--viewer-hold needs --viewer PORT");
     }
     const SequenceRunReport rep = run_sequence(slam, seq, ro);
     init_log.finish();
