@@ -114,7 +114,8 @@ done
   for t in "${targets[@]}"; do
     log=$log_dir/$t.log
     execs=$(awk '/^stat::number_of_executed_units:/ {n = $2} END {print n}' "$log")
-    took=$(grep -o 'Done [0-9]* runs in [0-9]* second' "$log" | awk '{print $5}' | tail -1)
+    # A target that found a bug prints no "Done" line: no match is not an error here.
+    took=$({ grep -o 'Done [0-9]* runs in [0-9]* second' "$log" || true; } | awk '{print $5}' | tail -1)
     new=$(awk '/^stat::new_units_added:/ {n = $2} END {print n}' "$log")
     finds=$(find "$build_dir/fuzz-artifacts/$t" -type f | wc -l)
     execs=${execs:-0}

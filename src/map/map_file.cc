@@ -290,6 +290,13 @@ struct MapFileAccess {
           r.fail(cat("has keyframe image bounds (", k.bounds[0], ", ", k.bounds[1], ") - (",
                      k.bounds[2], ", ", k.bounds[3], ") that are not the camera's (", bx0, ", ",
                      by0, ") - (", bx1, ", ", by1, ")"));
+      // An undistorted keypoint lies in the image, give or take its distortion: one image
+      // size beyond the bounds is a corrupt file, not a lens.
+      const float mx = bx1 - bx0, my = by1 - by0;
+      for (const cv::Point2f& u : k.und)
+        if (!(u.x >= bx0 - mx && u.x <= bx1 + mx && u.y >= by0 - my && u.y <= by1 + my))
+          r.fail(cat("has keyframe ", k.id, " with a keypoint at (", u.x, ", ", u.y,
+                     "), far outside the image"));
       k.T_cw = get_pose(r);
       k.connections.resize(r.count(12, "covisibility edges"));
       for (auto& [id, wgt] : k.connections) {

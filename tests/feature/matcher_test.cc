@@ -75,6 +75,18 @@ TEST(KeypointGrid, InAreaMatchesBruteForce) {
   EXPECT_TRUE(g.in_area(std::nanf(""), 10, 5).empty());
 }
 
+// A keypoint or a query far outside the image (a crafted map file, a projection of a point
+// almost in the camera plane) is outside the grid; no int overflow (UBSan found 9.85e20).
+TEST(KeypointGrid, CoordinatesFarOutsideTheImageAreOutside) {
+  const std::vector<cv::Point2f> pts = {{9.85e20f, 10}, {10, -3e38f}, {100, 100}};
+  const std::vector<int> levels = {0, 0, 0};
+  const KeypointGrid g(pts, levels, 0, 0, 640, 480);
+  EXPECT_TRUE(g.in_area(9.85e20f, 10, 5).empty());
+  EXPECT_TRUE(g.in_area(10, -3e38f, 5).empty());
+  EXPECT_EQ(g.in_area(100, 100, 3e38f), std::vector<int>({2}));
+  EXPECT_EQ(g.in_area(100, 100, 1), std::vector<int>({2}));
+}
+
 TEST(RotationHistogram, BinsAndDominantBins) {
   EXPECT_EQ(rotation_bin(10, 10, 30), 0);
   EXPECT_EQ(rotation_bin(350, 10, 30), 2);   // +20 deg
