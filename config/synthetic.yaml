@@ -56,6 +56,9 @@ Filters.Floor.CellFraction: 0.25       # a filter never starves tracking: per ce
                                        # fraction stays static (marginal geometric verdicts taken back)
 Filters.Floor.MarginalScore: 2         # marginal: residual below this x the test's threshold
 Filters.Floor.MinStatic: 150           # and at least this many keypoints per frame stay static
+Filters.Refill.MinFraction: 0.2        # a frame with at least this fraction of its keypoints dynamic gets
+                                       # its ORB features again outside them (the whole budget; 0: off)
+Filters.Refill.RadiusPx: 16            # no new feature this close to a dynamic keypoint (px)
 # Models: relative paths resolve against Perception.ModelDir; the environment variable
 # MOTIONSLAM_MODELS overrides it (e.g. MOTIONSLAM_MODELS=../shared/models).
 Perception.ModelDir: "models"

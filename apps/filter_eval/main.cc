@@ -63,10 +63,27 @@ int run_sequence_eval(const ArgParser& args) {
   std::vector<int8_t> truth;
   SequenceRunOptions ro;
   ro.max_frames = static_cast<size_t>(args.get_int("max-frames", 0, 1LL << 40));
-  ro.on_frame = [&](size_t, size_t, const TrackResult& r) {
+  // Per frame (frames.csv): what the filter marked and what reached the pose. "matched_moving"
+  // are keypoints on a mover that the pose used: the ones that can drag the camera.
+  std::ostringstream csv;
+  csv << "frame,timestamp,state,keypoints,moving,tp,fp,fn,matched,matched_moving,"
+         "position_outliers_moving,moving_cluster\n";
+  ro.on_frame = [&](size_t i, size_t, const TrackResult& r) {
     std::vector<uint8_t> st(r.verdicts.size());
     for (size_t k = 0; k < st.size(); ++k) st[k] = r.verdicts[k] != KeypointVerdict::Dynamic;
+    const KeypointScore before = score;
     score.add(r.keypoints, st, gt.moving_mask(r.timestamp), 2, &truth);
+    size_t moving = 0, matched = 0, matched_moving = 0, outlier_moving = 0;
+    for (size_t k = 0; k < r.verdicts.size() && k < truth.size(); ++k) {
+      moving += truth[k] == 1;
+      matched += r.verdicts[k] == KeypointVerdict::Matched;
+      matched_moving += truth[k] == 1 && r.verdicts[k] == KeypointVerdict::Matched;
+      outlier_moving += truth[k] == 1 && r.verdicts[k] == KeypointVerdict::PositionOutlier;
+    }
+    csv << i << ',' << format_number(r.timestamp) << ',' << to_string(r.state) << ','
+        << r.keypoints.size() << ',' << moving << ',' << score.tp - before.tp << ','
+        << score.fp - before.fp << ',' << score.fn - before.fn << ',' << matched << ','
+        << matched_moving << ',' << outlier_moving << ',' << (r.moving_cluster ? 1 : 0) << '\n';
     for (size_t k = 0; k < r.dynamic_source.size(); ++k) {
       const FilterId f = r.dynamic_source[k];
       if (f == FilterId::None) continue;
@@ -79,6 +96,7 @@ int run_sequence_eval(const ArgParser& args) {
   const SequenceRunReport rep = run_sequence(slam, seq, ro);
   slam.save_camera_trajectory((out / "CameraTrajectory.txt").string());
   write_text_atomically((out / "timings.json").string(), timings_json(rep));
+  write_text_atomically((out / "frames.csv").string(), csv.str());
   std::ostringstream j;
   j << "{\n  \"sequence\": \"" << fs::path(dir).filename().string() << "\",\n  \"filter\": \""
     << join_strings(s.get_strings("Filters.Type")) << "\",\n  \"frames\": " << rep.frames

@@ -78,6 +78,13 @@ std::vector<KeySpec> schema_part_filters() {
       number("Filters.Floor.MinStatic", K::Int, "150", 0, 100000,
              "at least this many keypoints of a frame stay static (any geometric verdict taken "
              "back, weakest first; detector and segmenter verdicts never)"),
+      number("Filters.Refill.MinFraction", K::Real, "0.2", 0, 1,
+             "when the filters leave at least this fraction of a frame's keypoints dynamic, "
+             "ORB features are extracted again outside them, so that the tracker gets its "
+             "whole budget of keypoints on the rest of the image (0: never)"),
+      number("Filters.Refill.RadiusPx", K::Real, "16", 0, 1000,
+             "refill: no new feature within this of a dynamic keypoint (or half its patch, if "
+             "larger) (px)"),
       number("Filters.Combined.OcclusionPx", K::Real, "32", 0, 1000,
              "combined: outside dynamic boxes, a geometric verdict within this distance of a "
              "bbox_reduction keypoint more than DepthMarginM nearer is flow bleeding across an "

@@ -334,9 +334,11 @@ std::vector<cv::Mat> OrbExtractor::build_pyramid(const cv::Mat& gray) const {
   return pyr;
 }
 
-OrbFeatures OrbExtractor::extract(const cv::Mat& image) const {
+OrbFeatures OrbExtractor::extract(const cv::Mat& image, const cv::Mat& allowed) const {
   if (image.empty() || image.depth() != CV_8U || (image.channels() != 1 && image.channels() != 3))
     throw Error("ORB extraction needs an 8-bit grey or BGR image");
+  if (!allowed.empty() && (allowed.type() != CV_8UC1 || allowed.size() != image.size()))
+    throw Error("ORB extraction: the allowed-area mask must be CV_8UC1 of the image's size");
   cv::Mat gray;
   if (image.channels() == 3) {
     cv::cvtColor(image, gray, cv::COLOR_BGR2GRAY);
@@ -405,6 +407,17 @@ OrbFeatures OrbExtractor::extract(const cv::Mat& image) const {
                 !has_strong[cell_index(k)])
               candidates.push_back(k);
         }
+    if (!allowed.empty()) {
+      const float scale = static_cast<float>(scales_[level]);
+      candidates.erase(
+          std::remove_if(candidates.begin(), candidates.end(),
+                         [&](const cv::KeyPoint& k) {
+                           const int x = std::min(allowed.cols - 1, cvRound(k.pt.x * scale));
+                           const int y = std::min(allowed.rows - 1, cvRound(k.pt.y * scale));
+                           return allowed.at<uint8_t>(y, x) == 0;
+                         }),
+          candidates.end());
+    }
     std::vector<cv::KeyPoint> kept =
         distribute(candidates, static_cast<float>(min_x), static_cast<float>(min_y),
                    static_cast<float>(max_x), static_cast<float>(max_y), per_level_[level]);

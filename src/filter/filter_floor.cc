@@ -11,6 +11,21 @@
 
 namespace motionslam {
 
+FilterRefillOptions FilterRefillOptions::from_settings(const Settings& s) {
+  FilterRefillOptions o;
+  o.min_fraction = s.get_real("Filters.Refill.MinFraction");
+  o.radius_px = s.get_real("Filters.Refill.RadiusPx");
+  o.validate();
+  return o;
+}
+
+void FilterRefillOptions::validate() const {
+  if (!(min_fraction >= 0 && min_fraction <= 1))
+    throw Error("Filters.Refill.MinFraction must be in [0, 1]");
+  if (!(radius_px >= 0 && radius_px <= 1000))
+    throw Error("Filters.Refill.RadiusPx must be in [0, 1000]");
+}
+
 FilterFloorOptions FilterFloorOptions::from_settings(const Settings& s) {
   FilterFloorOptions o;
   o.cell_fraction = s.get_real("Filters.Floor.CellFraction");

@@ -47,15 +47,42 @@ Frame::Frame(const cv::Mat& color, double timestamp, const DepthSource& depth_m,
     gray_ = color.clone();
   }
   OrbFeatures f = orb.extract(gray_);
-  keypoints_ = std::move(f.keypoints);
-  descriptors_ = std::move(f.descriptors);
-  undistorted_ = undistort_keypoints(keypoints_, cam.K(), cam.dist_coeffs());
-
   const cv::Mat depth = depth_m();
   if (depth.type() != CV_32FC1) throw Error(cat("frame ", id, ": depth must be CV_32FC1 metres"));
   if (depth.size() != color.size())
     throw Error(cat("frame ", id, ": depth is ", depth.cols, "x", depth.rows, " but colour is ",
                     color.cols, "x", color.rows));
+  set_features(std::move(f), depth);
+}
+
+std::vector<size_t> Frame::refill(const OrbExtractor& orb, const std::vector<size_t>& keep,
+                                  float radius_px, const cv::Mat& depth_m) {
+  if (depth_m.type() != CV_32FC1 || depth_m.size() != gray_.size())
+    throw Error(cat("frame ", id_, ": refill needs the frame's depth (CV_32FC1, its size)"));
+  cv::Mat allowed(gray_.size(), CV_8UC1, cv::Scalar(255));
+  for (size_t i : keep)
+    cv::circle(allowed, keypoints_[i].pt,
+               static_cast<int>(std::ceil(std::max(radius_px, 0.5f * keypoints_[i].size))),
+               cv::Scalar(0), cv::FILLED);
+  OrbFeatures f = orb.extract(gray_, allowed);
+  // The kept keypoints follow the new ones, with their descriptors.
+  std::vector<size_t> index(keep.size());
+  cv::Mat kept_desc(static_cast<int>(keep.size()), 32, CV_8U);
+  for (size_t j = 0; j < keep.size(); ++j) {
+    index[j] = f.keypoints.size() + j;
+    descriptors_.row(static_cast<int>(keep[j])).copyTo(kept_desc.row(static_cast<int>(j)));
+  }
+  for (size_t i : keep) f.keypoints.push_back(keypoints_[i]);
+  if (!keep.empty()) cv::vconcat(f.descriptors, kept_desc, f.descriptors);
+  set_features(std::move(f), depth_m);
+  return index;
+}
+
+void Frame::set_features(OrbFeatures f, const cv::Mat& depth) {
+  const PinholeRgbd& cam = cam_;
+  keypoints_ = std::move(f.keypoints);
+  descriptors_ = std::move(f.descriptors);
+  undistorted_ = undistort_keypoints(keypoints_, cam.K(), cam.dist_coeffs());
   const size_t n = keypoints_.size();
   depth_.assign(n, 0.0f);
   near_depth_.assign(n, 0.0f);

@@ -81,6 +81,7 @@ SequenceRunReport run_sequence(System& slam, const TumSequence& seq,
       rep.flow.add(r.timings.flow_ms);
       rep.filter_removed.add(static_cast<double>(r.timings.filter_removed));
       rep.floor_frames += r.timings.filter_restored > 0;
+      if (r.timings.refill_ms > 0) rep.refill.add(r.timings.refill_ms);
       rep.floor_restored += r.timings.filter_restored;
       if (r.timings.inference_worker_ms > 0) {
         ++rep.inference_results;
@@ -167,7 +168,8 @@ std::string timings_json(const SequenceRunReport& r) {
       << ", \"mean\": " << format_number(r.filter_removed.mean())
       << ", \"max\": " << format_number(r.filter_removed.max()) << "},\n"
       << "  \"floor_frames\": " << r.floor_frames << ",\n  \"floor_restored\": " << r.floor_restored
-      << ",\n";
+      << ",\n  \"refill_frames\": " << r.refill.count()
+      << ",\n  \"refill_ms\": " << to_json(r.refill) << ",\n";
   if (r.mobile.count() > 0 && r.orb_extraction.median() > 0)
     o << "  \"mobile_over_orb_extraction\": "
       << format_number(r.mobile.median() / r.orb_extraction.median()) << ",\n";

@@ -293,7 +293,9 @@ TrackResult System::track_frame(const cv::Mat& bgr, double timestamp, const Dept
   res.frame_id = d.next_frame_id;
   res.timestamp = timestamp;
   Stopwatch sw;
-  auto frame = std::make_shared<Frame>(bgr, timestamp, depth_m, cam, d.orb, d.next_frame_id);
+  cv::Mat depth_image;  // kept for a refill (Filters.Refill)
+  const DepthSource keep_depth = [&] { return depth_image = depth_m(); };
+  auto frame = std::make_shared<Frame>(bgr, timestamp, keep_depth, cam, d.orb, d.next_frame_id);
   res.timings.orb_extraction_ms = sw.elapsed_ms();
   // Keypoint filters between extraction and tracking: they mark, the tracker skips.
   FilterStageResult filtered;
@@ -302,6 +304,21 @@ TrackResult System::track_frame(const cv::Mat& bgr, double timestamp, const Dept
     for (size_t i = 0; i < frame->size(); ++i) depth[i] = frame->depth(i);
     filtered = d.filters.run(bgr, frame->gray(), frame->keypoints(), frame->undistorted(), depth,
                              cam, timestamp);
+    // A large mover took much of the feature budget: extract again outside it and filter the
+    // new keypoints (the dynamic ones are kept, with their verdicts, for the mobile objects).
+    if (d.filters.refill_options().wanted(filtered.removed, frame->size())) {
+      std::vector<size_t> dynamic;
+      for (size_t i = 0; i < frame->size(); ++i)
+        if (!filtered.verdicts.is_static[i]) dynamic.push_back(i);
+      Stopwatch rs;
+      const std::vector<size_t> kept = frame->refill(
+          d.orb, dynamic, static_cast<float>(d.filters.refill_options().radius_px), depth_image);
+      res.timings.refill_ms = rs.elapsed_ms();
+      depth.assign(frame->size(), 0.f);
+      for (size_t i = 0; i < frame->size(); ++i) depth[i] = frame->depth(i);
+      d.filters.refilter(filtered, frame->keypoints(), frame->undistorted(), depth, cam, dynamic,
+                         kept);
+    }
     frame->is_static() = filtered.verdicts.is_static;
     res.timings.filter_ms = filtered.filter_ms;
     res.timings.inference_ms = filtered.inference_ms;

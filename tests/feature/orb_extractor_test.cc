@@ -120,6 +120,27 @@ TEST(OrbExtractor, Deterministic) {
   EXPECT_EQ(cv::norm(a.descriptors, b.descriptors, cv::NORM_HAMMING), 0);
 }
 
+// An allowed-area mask: every keypoint where it allows (in level-0 pixels), the budget spread
+// over that part, and an empty mask the same as none.
+TEST(OrbExtractor, AllowedAreaTakesTheWholeBudget) {
+  const cv::Mat img = clutter(640, 480, 3);
+  const OrbExtractor orb;
+  const OrbFeatures all = orb.extract(img), same = orb.extract(img, cv::Mat());
+  ASSERT_EQ(all.keypoints.size(), same.keypoints.size());
+  EXPECT_EQ(cv::norm(all.descriptors, same.descriptors, cv::NORM_HAMMING), 0);
+  cv::Mat allowed(img.size(), CV_8UC1, cv::Scalar(0));
+  allowed(cv::Rect(320, 0, 320, 480)).setTo(255);
+  const OrbFeatures right = orb.extract(img, allowed);
+  size_t all_right = 0;
+  for (const cv::KeyPoint& k : all.keypoints) all_right += cvRound(k.pt.x) >= 320;
+  for (const cv::KeyPoint& k : right.keypoints) EXPECT_GE(cvRound(k.pt.x), 319) << k.pt;
+  // The half image gets (nearly) the whole budget, not half of it.
+  EXPECT_GT(right.keypoints.size(), all_right + 250);
+  EXPECT_GT(right.keypoints.size(), 850u);
+  EXPECT_THROW(orb.extract(img, cv::Mat(10, 10, CV_8UC1)), Error);
+  EXPECT_THROW(orb.extract(img, cv::Mat(img.size(), CV_32FC1)), Error);
+}
+
 TEST(OrbExtractor, RepeatableUnderRotation) {
   const cv::Mat img = clutter(640, 480, 4);
   const cv::Mat H = cv::getRotationMatrix2D({320, 240}, 30.0, 1.0);

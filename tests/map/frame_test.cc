@@ -77,6 +77,43 @@ TEST(Frame, DepthRightCoordinateAndCloseFlags) {
   EXPECT_DOUBLE_EQ(f.inv_sigma2(0), 1.0 / std::pow(f.scales()[f.keypoints()[0].octave], 2));
 }
 
+// Filters.Refill: the features again outside discs around kept keypoints, which follow the
+// new ones unchanged (position, level, descriptor) with their depth read again.
+TEST(Frame, RefillExtractsOutsideTheKeptKeypoints) {
+  const OrbExtractor orb;
+  const RgbdImage img = textured(2);
+  Frame f(img, camera(), orb, 3);
+  std::vector<size_t> keep;
+  for (size_t i = 0; i < f.size(); ++i)
+    if (f.keypoints()[i].pt.x < 200) keep.push_back(i);
+  ASSERT_GT(keep.size(), 100u);
+  const std::vector<cv::KeyPoint> before = f.keypoints();
+  const cv::Mat desc = f.descriptors().clone();
+  const std::vector<size_t> at = f.refill(orb, keep, 16, img.depth_m);
+  ASSERT_EQ(at.size(), keep.size());
+  ASSERT_EQ(f.size(), at.back() + 1);
+  for (size_t j = 0; j < keep.size(); ++j) {
+    EXPECT_EQ(f.keypoints()[at[j]].pt, before[keep[j]].pt);
+    EXPECT_EQ(f.keypoints()[at[j]].octave, before[keep[j]].octave);
+    EXPECT_EQ(cv::norm(f.descriptors().row(int(at[j])), desc.row(int(keep[j])), cv::NORM_HAMMING),
+              0);
+  }
+  const size_t fresh = at.front();
+  EXPECT_GT(fresh, 800u);  // the budget, on the rest of the image
+  for (size_t i = 0; i < fresh; ++i) {
+    const cv::KeyPoint& k = f.keypoints()[i];
+    for (size_t j : keep) {
+      const float r = std::max(16.f, 0.5f * before[j].size);
+      ASSERT_GT(cv::norm(k.pt - before[j].pt), r - 1.5f) << k.pt << " near " << before[j].pt;
+    }
+    const float want = std::lround(k.pt.x) < 320 ? 2.0f : 5.0f;
+    const bool in_hole = k.pt.x >= 99.5f && k.pt.x < 159.5f && k.pt.y >= 99.5f && k.pt.y < 159.5f;
+    if (!in_hole) EXPECT_TRUE(f.depth(i) == want || f.depth(i) == 0.0f) << k.pt;
+  }
+  EXPECT_EQ(f.is_static().size(), f.size());
+  EXPECT_THROW(f.refill(orb, keep, 16, cv::Mat()), Error);
+}
+
 TEST(Frame, DepthBeyondMaxDepthIsNoReading) {
   const OrbExtractor orb;
   PinholeRgbd cam = camera();

@@ -40,7 +40,11 @@ class OrbExtractor {
   explicit OrbExtractor(const OrbOptions& opt = {});
 
   /// Extracts features from an 8-bit grey or BGR image. Deterministic.
-  OrbFeatures extract(const cv::Mat& image) const;
+  OrbFeatures extract(const cv::Mat& image) const { return extract(image, cv::Mat()); }
+  /// The same, with FAST corners kept only where `allowed` (CV_8UC1, the image's size, level-0
+  /// pixels) is non-zero; each level's budget is spread over the allowed part. An empty
+  /// `allowed` allows everything (the result is then identical to extract(image)).
+  OrbFeatures extract(const cv::Mat& image, const cv::Mat& allowed) const;
 
   const OrbOptions& options() const { return opt_; }
   /// Scale of level i relative to level 0 (scale_factor^i).

@@ -23,6 +23,9 @@ struct FilterStageResult {
   double inference_worker_ms = 0, inference_age_ms = -1;
   size_t removed = 0;   ///< keypoints left dynamic (after the floor)
   size_t restored = 0;  ///< dynamic verdicts the floor took back (Filters.Floor.*)
+  /// Filters.Refill: the features were extracted again outside the dynamic keypoints
+  /// (removed and restored then count the refilled set).
+  bool refilled = false;
 };
 
 class FilterStage {
@@ -43,12 +46,28 @@ class FilterStage {
                         const std::vector<cv::KeyPoint>& keypoints,
                         const std::vector<cv::Point2f>& undistorted,
                         const std::vector<float>& depth, const PinholeRgbd& cam, double t);
+  /// Filters the refilled keypoints of the frame run() filtered last (Frame::refill), with the
+  /// same perception result: `kept[j]` is the new index of the first run's dynamic keypoint
+  /// `first_dynamic[j]`, which stays dynamic with its source. Replaces r.verdicts, adds the
+  /// filter time, counts removed and restored again and sets r.refilled.
+  void refilter(FilterStageResult& r, const std::vector<cv::KeyPoint>& keypoints,
+                const std::vector<cv::Point2f>& undistorted, const std::vector<float>& depth,
+                const PinholeRgbd& cam, const std::vector<size_t>& first_dynamic,
+                const std::vector<size_t>& kept);
+  const FilterRefillOptions& refill_options() const { return refill_; }
   /// Tells the stage what tracking made of the frame just filtered (T_cw: world to camera).
   void set_pose(bool has_pose, const SE3& T_cw);
 
  private:
   std::unique_ptr<KeypointFilter> filter_;
   FilterFloorOptions floor_;
+  FilterRefillOptions refill_;
+  // The previous frame's image as run() used it (prev_gray_ is the current one after run()).
+  cv::Mat run_prev_gray_;
+  FilterInput input(const std::vector<cv::KeyPoint>& keypoints,
+                    const std::vector<cv::Point2f>& undistorted, const std::vector<float>& depth,
+                    const PinholeRgbd& cam, const cv::Mat& gray, const cv::Mat& prev_gray,
+                    const PerceptionResult& seen) const;
   std::unique_ptr<Perception> perception_;
   cv::Mat prev_gray_;
   // Poses of the last two frames, when both were tracked and consecutive.

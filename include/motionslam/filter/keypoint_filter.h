@@ -84,6 +84,22 @@ struct FilterVerdicts {
   }
 };
 
+/// The refill (Filters.Refill.*): when the filters leave at least `min_fraction` of a frame's
+/// keypoints dynamic, the frame's features are extracted again outside discs of `radius_px`
+/// around them, and the new keypoints filtered, so that a large mover does not take the
+/// tracker's feature budget with it.
+struct FilterRefillOptions {
+  double min_fraction = 0.2;  ///< of the frame's keypoints left dynamic; 0: never
+  double radius_px = 16;      ///< no new feature this close to a dynamic keypoint (px)
+  static FilterRefillOptions from_settings(const Settings& s);
+  /// Throws Error naming the key of a value out of range.
+  void validate() const;
+  /// Whether a frame with `removed` of `total` keypoints dynamic is refilled.
+  bool wanted(size_t removed, size_t total) const {
+    return min_fraction > 0 && total > 0 && double(removed) >= min_fraction * double(total);
+  }
+};
+
 /// The floor that keeps a filter from starving the tracker (Filters.Floor.*): in each cell of an
 /// 8 x 6 grid at least `cell_fraction` of the cell's keypoints stay static, taking back marginal
 /// geometric verdicts (score below `marginal_score`), weakest first; and in the frame at least

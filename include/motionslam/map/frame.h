@@ -37,6 +37,14 @@ class Frame {
   Frame(const cv::Mat& color, double timestamp, const DepthSource& depth_m, const PinholeRgbd& cam,
         const OrbExtractor& orb, uint64_t id);
 
+  /// Extracts the frame's features again outside discs around the keypoints `keep` (radius
+  /// the larger of `radius_px` and half the keypoint's patch, px), so that the whole feature
+  /// budget lands elsewhere; the `keep` keypoints are appended after the new ones. Returns
+  /// their new indices. `depth_m`: the depth the frame was made with. Verdicts, map points and
+  /// outlier flags are reset (call before tracking).
+  std::vector<size_t> refill(const OrbExtractor& orb, const std::vector<size_t>& keep,
+                             float radius_px, const cv::Mat& depth_m);
+
   uint64_t id() const { return id_; }
   double timestamp() const { return timestamp_; }  ///< seconds
   size_t size() const { return keypoints_.size(); }
@@ -100,6 +108,8 @@ class Frame {
   }
 
  private:
+  void set_features(OrbFeatures f, const cv::Mat& depth_m);
+
   uint64_t id_;
   double timestamp_;
   PinholeRgbd cam_;

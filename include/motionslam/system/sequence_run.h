@@ -61,6 +61,7 @@ struct SequenceRunReport {
   TimingStats inference_worker, inference_age;
   size_t inference_results = 0, frames_without_inference = 0;
   TimingStats filter_removed;  ///< keypoints the filters marked dynamic, per frame
+  TimingStats refill;          ///< Filters.Refill: the second extraction, per refilled frame (ms)
   size_t floor_frames = 0,
          floor_restored = 0;  ///< frames where the floor took verdicts back; how many
   double wall_s = 0;          ///< whole run

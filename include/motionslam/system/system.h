@@ -61,7 +61,10 @@ struct TrackTimings {
   double inference_worker_ms = 0, inference_age_ms = -1;
   size_t filter_removed = 0;   ///< keypoints the filters marked dynamic (after the floor)
   size_t filter_restored = 0;  ///< verdicts the floor took back (Filters.Floor.*)
-  double mobile_ms = 0;        ///< mobile-object tracker (MobileObjects.*), after tracking_ms
+  /// Filters.Refill: the second ORB extraction outside the dynamic keypoints (ms; 0: none; its
+  /// second filter pass is in filter_ms)
+  double refill_ms = 0;
+  double mobile_ms = 0;  ///< mobile-object tracker (MobileObjects.*), after tracking_ms
   /// Plane segmentation of the map on the calling thread (Planes.*, deterministic mode, after a
   /// map update), after tracking_ms; with a thread it runs there (System::plane_timings).
   double plane_ms = 0;
