@@ -64,6 +64,17 @@ std::vector<size_t> Frame::refill(const OrbExtractor& orb, const std::vector<siz
     cv::circle(allowed, keypoints_[i].pt,
                static_cast<int>(std::ceil(std::max(radius_px, 0.5f * keypoints_[i].size))),
                cv::Scalar(0), cv::FILLED);
+  // Close the gaps between the discs (narrower than two radii): a mover's keypoints that no
+  // filter caught lie between the ones that were caught, and a new feature there would be one
+  // more on the mover.
+  const int r = static_cast<int>(std::ceil(radius_px));
+  if (r > 0 && !keep.empty()) {
+    const cv::Mat kernel =
+        cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * r + 1, 2 * r + 1));
+    cv::Mat blocked = allowed == 0;
+    cv::morphologyEx(blocked, blocked, cv::MORPH_CLOSE, kernel);
+    allowed = blocked == 0;
+  }
   OrbFeatures f = orb.extract(gray_, allowed);
   // The kept keypoints follow the new ones, with their descriptors.
   std::vector<size_t> index(keep.size());

@@ -110,6 +110,22 @@ TEST(Frame, RefillExtractsOutsideTheKeptKeypoints) {
     const bool in_hole = k.pt.x >= 99.5f && k.pt.x < 159.5f && k.pt.y >= 99.5f && k.pt.y < 159.5f;
     if (!in_hole) EXPECT_TRUE(f.depth(i) == want || f.depth(i) == 0.0f) << k.pt;
   }
+  // Gaps between two kept discs narrower than two radii are closed: no new feature midway
+  // between two level-0 kept keypoints 36-60 px apart (their discs 4-28 px apart).
+  size_t pairs = 0;
+  for (size_t a = 0; a < keep.size(); ++a)
+    for (size_t b = a + 1; b < keep.size(); ++b) {
+      const cv::KeyPoint &ka = before[keep[a]], &kb = before[keep[b]];
+      if (ka.octave || kb.octave) continue;
+      const double d = cv::norm(ka.pt - kb.pt);
+      if (d < 36 || d > 60) continue;
+      ++pairs;
+      const cv::Point2f mid = 0.5f * (ka.pt + kb.pt);
+      for (size_t i = 0; i < fresh; ++i)
+        ASSERT_GT(cv::norm(f.keypoints()[i].pt - mid), 2.0)
+            << "a new feature between " << ka.pt << " and " << kb.pt;
+    }
+  EXPECT_GT(pairs, 20u);
   EXPECT_EQ(f.is_static().size(), f.size());
   EXPECT_THROW(f.refill(orb, keep, 16, cv::Mat()), Error);
 }

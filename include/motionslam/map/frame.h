@@ -38,8 +38,9 @@ class Frame {
         const OrbExtractor& orb, uint64_t id);
 
   /// Extracts the frame's features again outside discs around the keypoints `keep` (radius
-  /// the larger of `radius_px` and half the keypoint's patch, px), so that the whole feature
-  /// budget lands elsewhere; the `keep` keypoints are appended after the new ones. Returns
+  /// the larger of `radius_px` and half the keypoint's patch, px; gaps between discs narrower
+  /// than 2 x `radius_px` closed), so that the whole feature budget lands elsewhere; the `keep`
+  /// keypoints are appended after the new ones. Returns
   /// their new indices. `depth_m`: the depth the frame was made with. Verdicts, map points and
   /// outlier flags are reset (call before tracking).
   std::vector<size_t> refill(const OrbExtractor& orb, const std::vector<size_t>& keep,
