@@ -334,7 +334,8 @@ std::vector<cv::Mat> OrbExtractor::build_pyramid(const cv::Mat& gray) const {
   return pyr;
 }
 
-OrbFeatures OrbExtractor::extract(const cv::Mat& image, const cv::Mat& allowed) const {
+OrbFeatures OrbExtractor::extract(const cv::Mat& image, const cv::Mat& allowed,
+                                  OrbScratch* scratch) const {
   if (image.empty() || image.depth() != CV_8U || (image.channels() != 1 && image.channels() != 3))
     throw Error("ORB extraction needs an 8-bit grey or BGR image");
   if (!allowed.empty() && (allowed.type() != CV_8UC1 || allowed.size() != image.size()))
@@ -345,9 +346,12 @@ OrbFeatures OrbExtractor::extract(const cv::Mat& image, const cv::Mat& allowed) 
   } else {
     gray = image;
   }
-  const std::vector<cv::Mat> pyr = build_pyramid(gray);
-  OrbFeatures out;
-  std::vector<cv::Mat> level_desc;
+  OrbScratch local;
+  OrbScratch& sc = scratch ? *scratch : local;
+  sc.pyramid = build_pyramid(gray);
+  const std::vector<cv::Mat>& pyr = sc.pyramid;
+  sc.candidates.assign(pyr.size(), {});
+  sc.smooth.assign(pyr.size(), cv::Mat());
   for (size_t level = 0; level < pyr.size(); ++level) {
     const cv::Mat& img = pyr[level];
     const int min_x = kEdge - kFastMargin, min_y = kEdge - kFastMargin;
@@ -378,7 +382,7 @@ OrbFeatures OrbExtractor::extract(const cv::Mat& image, const cv::Mat& allowed) 
       const int r = std::min(n_rows - 1, static_cast<int>((k.pt.y - min_y) / ch));
       return r * n_cols + c;
     };
-    std::vector<cv::KeyPoint> candidates;
+    std::vector<cv::KeyPoint>& candidates = sc.candidates[level];
     detect(cv::Rect(min_x, min_y, w, h), opt_.ini_th_fast, candidates);
     std::vector<uint8_t> has_strong(static_cast<size_t>(n_rows * n_cols), 0);
     for (const cv::KeyPoint& k : candidates) has_strong[cell_index(k)] = 1;
@@ -407,8 +411,33 @@ OrbFeatures OrbExtractor::extract(const cv::Mat& image, const cv::Mat& allowed) 
                 !has_strong[cell_index(k)])
               candidates.push_back(k);
         }
+  }
+  return describe_candidates(sc, allowed);
+}
+
+OrbFeatures OrbExtractor::extract_again(OrbScratch& scratch, const cv::Mat& allowed) const {
+  if (scratch.pyramid.empty() || scratch.pyramid[0].empty())
+    throw Error("ORB extraction again: no earlier extraction in the scratch");
+  if (!allowed.empty() &&
+      (allowed.type() != CV_8UC1 || allowed.size() != scratch.pyramid[0].size()))
+    throw Error("ORB extraction: the allowed-area mask must be CV_8UC1 of the image's size");
+  return describe_candidates(scratch, allowed);
+}
+
+OrbFeatures OrbExtractor::describe_candidates(OrbScratch& sc, const cv::Mat& allowed) const {
+  OrbFeatures out;
+  std::vector<cv::Mat> level_desc;
+  for (size_t level = 0; level < sc.pyramid.size(); ++level) {
+    const cv::Mat& img = sc.pyramid[level];
+    const int min_x = kEdge - kFastMargin, min_y = kEdge - kFastMargin;
+    const int max_x = img.cols - kEdge + kFastMargin, max_y = img.rows - kEdge + kFastMargin;
+    if (max_x - min_x <= 0 || max_y - min_y <= 0) continue;
+    std::vector<cv::KeyPoint> candidates;
+    const std::vector<cv::KeyPoint>* from = &sc.candidates[level];
     if (!allowed.empty()) {
       const float scale = static_cast<float>(scales_[level]);
+      candidates = *from;
+      from = &candidates;
       candidates.erase(
           std::remove_if(candidates.begin(), candidates.end(),
                          [&](const cv::KeyPoint& k) {
@@ -419,15 +448,16 @@ OrbFeatures OrbExtractor::extract(const cv::Mat& image, const cv::Mat& allowed) 
           candidates.end());
     }
     std::vector<cv::KeyPoint> kept =
-        distribute(candidates, static_cast<float>(min_x), static_cast<float>(min_y),
+        distribute(*from, static_cast<float>(min_x), static_cast<float>(min_y),
                    static_cast<float>(max_x), static_cast<float>(max_y), per_level_[level]);
     if (kept.empty()) continue;
 
-    cv::Mat smooth;
+    cv::Mat& smooth = sc.smooth[level];
     // ORB-SLAM's 7x7 Gaussian (sigma 2). A separable float filter would take half the time but
     // rounds differently by up to one grey level, which was enough to change keyframe choices
     // and the drift of the long synthetic loop (ATE 0.004 -> 0.011 m): kept bit-exact.
-    cv::GaussianBlur(img, smooth, cv::Size(7, 7), 2.0, 2.0, cv::BORDER_REFLECT_101);
+    if (smooth.empty())
+      cv::GaussianBlur(img, smooth, cv::Size(7, 7), 2.0, 2.0, cv::BORDER_REFLECT_101);
     cv::Mat desc(static_cast<int>(kept.size()), 32, CV_8U);
     const float scale = static_cast<float>(scales_[level]);
     for (size_t i = 0; i < kept.size(); ++i) {

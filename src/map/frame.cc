@@ -31,7 +31,7 @@ Frame::Frame(const RgbdImage& img, const PinholeRgbd& cam, const OrbExtractor& o
           img.color, img.timestamp, [&img] { return img.depth_m; }, cam, orb, id) {}
 
 Frame::Frame(const cv::Mat& color, double timestamp, const DepthSource& depth_m,
-             const PinholeRgbd& cam, const OrbExtractor& orb, uint64_t id)
+             const PinholeRgbd& cam, const OrbExtractor& orb, uint64_t id, OrbScratch* scratch)
     : id_(id),
       timestamp_(timestamp),
       cam_(cam),
@@ -46,7 +46,7 @@ Frame::Frame(const cv::Mat& color, double timestamp, const DepthSource& depth_m,
   } else {
     gray_ = color.clone();
   }
-  OrbFeatures f = orb.extract(gray_);
+  OrbFeatures f = orb.extract(gray_, cv::Mat(), scratch);
   const cv::Mat depth = depth_m();
   if (depth.type() != CV_32FC1) throw Error(cat("frame ", id, ": depth must be CV_32FC1 metres"));
   if (depth.size() != color.size())
@@ -56,7 +56,7 @@ Frame::Frame(const cv::Mat& color, double timestamp, const DepthSource& depth_m,
 }
 
 std::vector<size_t> Frame::refill(const OrbExtractor& orb, const std::vector<size_t>& keep,
-                                  float radius_px, const cv::Mat& depth_m) {
+                                  float radius_px, const cv::Mat& depth_m, OrbScratch* scratch) {
   if (depth_m.type() != CV_32FC1 || depth_m.size() != gray_.size())
     throw Error(cat("frame ", id_, ": refill needs the frame's depth (CV_32FC1, its size)"));
   cv::Mat allowed(gray_.size(), CV_8UC1, cv::Scalar(255));
@@ -67,15 +67,24 @@ std::vector<size_t> Frame::refill(const OrbExtractor& orb, const std::vector<siz
   // Close the gaps between the discs (narrower than two radii): a mover's keypoints that no
   // filter caught lie between the ones that were caught, and a new feature there would be one
   // more on the mover.
-  const int r = static_cast<int>(std::ceil(radius_px));
+  // At a quarter of the resolution (a 33 x 33 closing of the full image took longer than the
+  // second extraction itself); the coarse closed area is added to the exact discs.
+  const int r = static_cast<int>(std::ceil(radius_px / 4));
   if (r > 0 && !keep.empty()) {
+    const cv::Mat blocked = allowed == 0;
+    cv::Mat small;
+    cv::resize(blocked, small, cv::Size((blocked.cols + 3) / 4, (blocked.rows + 3) / 4), 0, 0,
+               cv::INTER_AREA);
+    small = small > 0;
     const cv::Mat kernel =
         cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * r + 1, 2 * r + 1));
-    cv::Mat blocked = allowed == 0;
-    cv::morphologyEx(blocked, blocked, cv::MORPH_CLOSE, kernel);
-    allowed = blocked == 0;
+    cv::morphologyEx(small, small, cv::MORPH_CLOSE, kernel);
+    cv::Mat closed;
+    cv::resize(small, closed, blocked.size(), 0, 0, cv::INTER_NEAREST);
+    allowed.setTo(0, closed);
   }
-  OrbFeatures f = orb.extract(gray_, allowed);
+  OrbFeatures f = scratch && !scratch->pyramid.empty() ? orb.extract_again(*scratch, allowed)
+                                                       : orb.extract(gray_, allowed);
   // The kept keypoints follow the new ones, with their descriptors.
   std::vector<size_t> index(keep.size());
   cv::Mat kept_desc(static_cast<int>(keep.size()), 32, CV_8U);

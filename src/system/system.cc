@@ -295,7 +295,10 @@ TrackResult System::track_frame(const cv::Mat& bgr, double timestamp, const Dept
   Stopwatch sw;
   cv::Mat depth_image;  // kept for a refill (Filters.Refill)
   const DepthSource keep_depth = [&] { return depth_image = depth_m(); };
-  auto frame = std::make_shared<Frame>(bgr, timestamp, keep_depth, cam, d.orb, d.next_frame_id);
+  OrbScratch orb_scratch;  // kept for a refill: its pyramid and FAST candidates
+  const bool may_refill = d.filters.enabled() && d.filters.refill_options().min_fraction > 0;
+  auto frame = std::make_shared<Frame>(bgr, timestamp, keep_depth, cam, d.orb, d.next_frame_id,
+                                       may_refill ? &orb_scratch : nullptr);
   res.timings.orb_extraction_ms = sw.elapsed_ms();
   // Keypoint filters between extraction and tracking: they mark, the tracker skips.
   FilterStageResult filtered;
@@ -311,8 +314,9 @@ TrackResult System::track_frame(const cv::Mat& bgr, double timestamp, const Dept
       for (size_t i = 0; i < frame->size(); ++i)
         if (!filtered.verdicts.is_static[i]) dynamic.push_back(i);
       Stopwatch rs;
-      const std::vector<size_t> kept = frame->refill(
-          d.orb, dynamic, static_cast<float>(d.filters.refill_options().radius_px), depth_image);
+      const std::vector<size_t> kept =
+          frame->refill(d.orb, dynamic, static_cast<float>(d.filters.refill_options().radius_px),
+                        depth_image, &orb_scratch);
       res.timings.refill_ms = rs.elapsed_ms();
       depth.assign(frame->size(), 0.f);
       for (size_t i = 0; i < frame->size(); ++i) depth[i] = frame->depth(i);

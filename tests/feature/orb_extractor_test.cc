@@ -137,6 +137,20 @@ TEST(OrbExtractor, AllowedAreaTakesTheWholeBudget) {
   // The half image gets (nearly) the whole budget, not half of it.
   EXPECT_GT(right.keypoints.size(), all_right + 250);
   EXPECT_GT(right.keypoints.size(), 850u);
+  // The second pass from the first's scratch equals a fresh extraction with that mask.
+  OrbScratch scratch;
+  const OrbFeatures first = orb.extract(img, cv::Mat(), &scratch);
+  ASSERT_EQ(first.keypoints.size(), all.keypoints.size());
+  const OrbFeatures again = orb.extract_again(scratch, allowed);
+  ASSERT_EQ(again.keypoints.size(), right.keypoints.size());
+  for (size_t i = 0; i < again.keypoints.size(); ++i) {
+    EXPECT_EQ(again.keypoints[i].pt, right.keypoints[i].pt);
+    EXPECT_EQ(again.keypoints[i].angle, right.keypoints[i].angle);
+    EXPECT_EQ(again.keypoints[i].octave, right.keypoints[i].octave);
+  }
+  EXPECT_EQ(cv::norm(again.descriptors, right.descriptors, cv::NORM_HAMMING), 0);
+  OrbScratch empty;
+  EXPECT_THROW(orb.extract_again(empty, allowed), Error);
   EXPECT_THROW(orb.extract(img, cv::Mat(10, 10, CV_8UC1)), Error);
   EXPECT_THROW(orb.extract(img, cv::Mat(img.size(), CV_32FC1)), Error);
 }

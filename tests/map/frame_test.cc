@@ -126,6 +126,15 @@ TEST(Frame, RefillExtractsOutsideTheKeptKeypoints) {
             << "a new feature between " << ka.pt << " and " << kb.pt;
     }
   EXPECT_GT(pairs, 20u);
+  // From the extraction's scratch (no second pyramid or FAST): the same keypoints.
+  OrbScratch scratch;
+  Frame g(
+      img.color, img.timestamp, [&img] { return img.depth_m; }, camera(), orb, 3, &scratch);
+  ASSERT_EQ(g.size(), before.size());
+  g.refill(orb, keep, 16, img.depth_m, &scratch);
+  ASSERT_EQ(g.size(), f.size());
+  for (size_t i = 0; i < g.size(); ++i) ASSERT_EQ(g.keypoints()[i].pt, f.keypoints()[i].pt);
+  EXPECT_EQ(cv::norm(g.descriptors(), f.descriptors(), cv::NORM_HAMMING), 0);
   EXPECT_EQ(f.is_static().size(), f.size());
   EXPECT_THROW(f.refill(orb, keep, 16, cv::Mat()), Error);
 }

@@ -35,6 +35,15 @@ struct OrbFeatures {
   cv::Mat descriptors;                  ///< one row of 32 bytes (CV_8U) per keypoint
 };
 
+/// What one extraction computed, kept so that a second one on the same image with another
+/// allowed area (OrbExtractor::extract_again) detects nothing again: the pyramid, each level's
+/// FAST candidates (before any allowed-area mask) and the smoothed levels described so far.
+struct OrbScratch {
+  std::vector<cv::Mat> pyramid;
+  std::vector<std::vector<cv::KeyPoint>> candidates;  ///< level pixels
+  std::vector<cv::Mat> smooth;                        ///< empty until a level is described
+};
+
 class OrbExtractor {
  public:
   explicit OrbExtractor(const OrbOptions& opt = {});
@@ -44,7 +53,12 @@ class OrbExtractor {
   /// The same, with FAST corners kept only where `allowed` (CV_8UC1, the image's size, level-0
   /// pixels) is non-zero; each level's budget is spread over the allowed part. An empty
   /// `allowed` allows everything (the result is then identical to extract(image)).
-  OrbFeatures extract(const cv::Mat& image, const cv::Mat& allowed) const;
+  /// `scratch` (optional) keeps what the extraction computed for extract_again().
+  OrbFeatures extract(const cv::Mat& image, const cv::Mat& allowed,
+                      OrbScratch* scratch = nullptr) const;
+  /// The features of the image that `scratch` was filled from, with another allowed area: the
+  /// result equals extract(image, allowed), without building the pyramid or running FAST again.
+  OrbFeatures extract_again(OrbScratch& scratch, const cv::Mat& allowed) const;
 
   const OrbOptions& options() const { return opt_; }
   /// Scale of level i relative to level 0 (scale_factor^i).
@@ -61,6 +75,8 @@ class OrbExtractor {
   }
 
  private:
+  OrbFeatures describe_candidates(OrbScratch& scratch, const cv::Mat& allowed) const;
+
   OrbOptions opt_;
   std::vector<double> scales_;
   std::vector<int> per_level_;

@@ -34,17 +34,20 @@ class Frame {
   /// `color` (8-bit grey or BGR), so that a caller can still be decoding it meanwhile. The
   /// result is identical to the first constructor's with that depth. Exceptions from `depth_m`
   /// propagate.
+  /// `scratch` (optional) keeps the extraction's pyramid and candidates for refill().
   Frame(const cv::Mat& color, double timestamp, const DepthSource& depth_m, const PinholeRgbd& cam,
-        const OrbExtractor& orb, uint64_t id);
+        const OrbExtractor& orb, uint64_t id, OrbScratch* scratch = nullptr);
 
   /// Extracts the frame's features again outside discs around the keypoints `keep` (radius
   /// the larger of `radius_px` and half the keypoint's patch, px; gaps between discs narrower
   /// than 2 x `radius_px` closed), so that the whole feature budget lands elsewhere; the `keep`
   /// keypoints are appended after the new ones. Returns
   /// their new indices. `depth_m`: the depth the frame was made with. Verdicts, map points and
-  /// outlier flags are reset (call before tracking).
+  /// outlier flags are reset (call before tracking). `scratch`: the one the frame was made
+  /// with (saves the pyramid and FAST); null: extracted from the frame's image again.
   std::vector<size_t> refill(const OrbExtractor& orb, const std::vector<size_t>& keep,
-                             float radius_px, const cv::Mat& depth_m);
+                             float radius_px, const cv::Mat& depth_m,
+                             OrbScratch* scratch = nullptr);
 
   uint64_t id() const { return id_; }
   double timestamp() const { return timestamp_; }  ///< seconds
