@@ -64,6 +64,7 @@ Filters.Refill.RadiusPx: 16            # no new feature this close to a dynamic 
 Perception.ModelDir: "models"
 Perception.Async: 1           # networks on their own thread, results carried by the flow (inline if deterministic)
 Perception.MaxAgeS: 0.5       # a result inferred on an older frame than this is not used (s)
+Perception.AsyncNice: 10      # the inference thread's nice value: tracking gets the CPU first
 # none | darknet | onnx | file | sim
 Perception.Detector.Type: "darknet"
 Perception.Detector.Model: "yolo-fastest/yolo-fastest-1.1-xl.weights"

@@ -104,6 +104,9 @@ std::vector<KeySpec> schema_part_filters() {
              "(inline with System.Deterministic: 1)"),
       number("Perception.MaxAgeS", K::Real, "0.5", 0, 100,
              "with Perception.Async: a result inferred on a frame older than this is not used (s)"),
+      number("Perception.AsyncNice", K::Int, "10", 0, 19,
+             "with Perception.Async: the inference thread's nice value, so that tracking gets the "
+             "CPU first on a loaded machine (0: the process's)"),
       text("Perception.Detector.Type", "none", {"none", "darknet", "onnx", "file", "sim"},
            "object detector"),
       text("Perception.Detector.Model", "", {}, "darknet .weights or .onnx file"),

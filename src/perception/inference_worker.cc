@@ -2,7 +2,11 @@
 #include "inference_worker.h"
 
 #include <pthread.h>
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
 
+#include <cerrno>
 #include <exception>
 #include <future>
 #include <utility>
@@ -14,8 +18,8 @@
 namespace motionslam::perception_detail {
 
 InferenceWorker::InferenceWorker(ObjectDetector* detector, SemanticSegmenter* segmenter,
-                                 bool parallel)
-    : detector_(detector), segmenter_(segmenter), parallel_(parallel) {
+                                 bool parallel, int nice)
+    : detector_(detector), segmenter_(segmenter), parallel_(parallel), nice_(nice) {
   thread_ = std::thread([this] { loop(); });
 }
 
@@ -57,6 +61,16 @@ void InferenceWorker::drain() {
 
 void InferenceWorker::loop() {
   pthread_setname_np(pthread_self(), "ms-infer");  // visible in top, perf and gdb
+  // Linux keeps a nice value per thread: this one (and the threads it starts) yield to tracking.
+  // Raising it needs no privilege; a failure leaves the thread as it was.
+  // Never lowered: a process already at a higher nice value keeps it (as root a lower one would
+  // raise the thread above tracking).
+  if (nice_ > 0) {
+    const id_t tid = static_cast<id_t>(syscall(SYS_gettid));
+    errno = 0;
+    const int now = getpriority(PRIO_PROCESS, tid);
+    if (errno == 0 && nice_ > now) (void)setpriority(PRIO_PROCESS, tid, nice_);
+  }
   std::unique_lock<std::mutex> lk(mutex_);
   for (;;) {
     wake_.wait(lk, [this] { return stop_ || pending_; });

@@ -37,7 +37,9 @@ InferenceResult infer_frame(ObjectDetector* detector, SemanticSegmenter* segment
 class InferenceWorker {
  public:
   /// `parallel`: the segmenter runs beside the detector on a second thread (Perception.Threaded).
-  InferenceWorker(ObjectDetector* detector, SemanticSegmenter* segmenter, bool parallel);
+  /// `nice`: the thread's nice value (0: unchanged); the segmenter's thread inherits it.
+  InferenceWorker(ObjectDetector* detector, SemanticSegmenter* segmenter, bool parallel,
+                  int nice = 0);
   ~InferenceWorker();
   InferenceWorker(const InferenceWorker&) = delete;
   InferenceWorker& operator=(const InferenceWorker&) = delete;
@@ -61,6 +63,7 @@ class InferenceWorker {
   ObjectDetector* detector_;
   SemanticSegmenter* segmenter_;
   bool parallel_;
+  int nice_ = 0;
   std::mutex mutex_;
   std::condition_variable wake_, done_;
   std::optional<Job> pending_;

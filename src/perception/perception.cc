@@ -37,6 +37,7 @@ PerceptionOptions PerceptionOptions::from_settings(const Settings& s) {
   o.threaded = s.get_bool("Perception.Threaded");
   o.async = s.get_bool("Perception.Async") && !s.get_bool("System.Deterministic");
   o.max_age_s = s.get_real("Perception.MaxAgeS");
+  o.async_nice = s.get_int("Perception.AsyncNice");
   o.detector_type = s.get_string("Perception.Detector.Type");
   o.detector_model = s.get_string("Perception.Detector.Model");
   o.detector_config = s.get_string("Perception.Detector.Config");
@@ -66,6 +67,7 @@ PerceptionOptions PerceptionOptions::from_settings(const Settings& s) {
 void PerceptionOptions::validate() const {
   if (every_nth < 1) throw Error("Perception.EveryNth must be >= 1");
   if (!(max_age_s >= 0)) throw Error("Perception.MaxAgeS must be >= 0");
+  if (async_nice < 0 || async_nice > 19) throw Error("Perception.AsyncNice must be in [0, 19]");
   if (detector_input < 32 || detector_input % 32 != 0)
     throw Error(cat("Perception.Detector.InputSize: ", detector_input,
                     " must be a multiple of 32 and >= 32"));
@@ -162,7 +164,8 @@ struct Perception::Async {
   double t = 0;  // timestamp of the frame it was inferred on
   std::vector<Detection2D> detections;
   cv::Mat segmentation;
-  Async(ObjectDetector* d, SemanticSegmenter* s, bool parallel) : worker(d, s, parallel) {}
+  Async(ObjectDetector* d, SemanticSegmenter* s, bool parallel, int nice)
+      : worker(d, s, parallel, nice) {}
   const cv::Mat* flow_of(uint64_t frame) const {
     for (const auto& [f, m] : flows)
       if (f == frame) return &m;
@@ -204,7 +207,7 @@ Perception::Perception(const PerceptionOptions& o, const PerceptionNeeds& needs)
   const bool networks =
       (detector_ && is_network(o.detector_type)) || (segmenter_ && is_network(o.segmenter_type));
   if (o.async && networks) {
-    async_ = std::make_unique<Async>(detector_.get(), segmenter_.get(), o.threaded);
+    async_ = std::make_unique<Async>(detector_.get(), segmenter_.get(), o.threaded, o.async_nice);
     if (!flow_) {
       PerceptionOptions fo = o;
       fo.flow_type = "dis_ultrafast";

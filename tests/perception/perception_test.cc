@@ -3,8 +3,13 @@
 
 #include <gtest/gtest.h>
 
+#include <sys/resource.h>
+
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -256,6 +261,27 @@ TEST(Perception, CarriedLabelsAndBoxesFollowTheFlow) {
   EXPECT_THROW(carry_labels(labels, cv::Mat(labels.size(), CV_32FC1)), Error);
 }
 
+// The nice value of this process's thread named `name` (Linux /proc), or -100 when none is.
+int nice_of_thread(const std::string& name) {
+  namespace fs = std::filesystem;
+  for (const auto& task : fs::directory_iterator("/proc/self/task")) {
+    std::ifstream comm(task.path() / "comm");
+    std::string c;
+    std::getline(comm, c);
+    if (c != name) continue;
+    std::ifstream stat(task.path() / "stat");
+    std::string line;
+    std::getline(stat, line);
+    // Fields after the ")" that ends the name: state is field 3, nice field 19.
+    std::istringstream rest(line.substr(line.rfind(')') + 2));
+    std::string field;
+    for (int i = 3; i <= 19 && rest >> field; ++i) {
+    }
+    return std::stoi(field);
+  }
+  return -100;
+}
+
 // Perception.Async: the networks run on their own thread; a frame takes the newest result that
 // has come back, carried to it by the flow, while it is no older than Perception.MaxAgeS.
 TEST(Perception, AsyncInferenceRunsBesideTheCallerAndCarriesItsResult) {
@@ -274,6 +300,8 @@ TEST(Perception, AsyncInferenceRunsBesideTheCallerAndCarriesItsResult) {
     EXPECT_EQ(r0.detector_ms, 0);  // nothing inferred on this thread
     EXPECT_EQ(r0.segmenter_ms, 0);
     p.wait_for_inference();
+    // Perception.AsyncNice (10): the inference thread yields to tracking.
+    EXPECT_EQ(nice_of_thread("ms-infer"), std::max(10, getpriority(PRIO_PROCESS, 0)));
     // The next frame (the same image: zero flow) gets frame 0's result, 1/30 s old.
     const PerceptionResult r1 = p.run(bgr, gray, gray, 10.0 + 1.0 / 30);
     EXPECT_TRUE(r1.fresh);
@@ -293,9 +321,11 @@ TEST(Perception, AsyncInferenceRunsBesideTheCallerAndCarriesItsResult) {
   }
   {
     s.set("Perception.MaxAgeS", "0.05");
+    s.set("Perception.AsyncNice", "0");
     Perception p(options_of(s), {true, true, false, false});
     p.run(bgr, gray, cv::Mat(), 10.0);
     p.wait_for_inference();
+    EXPECT_EQ(nice_of_thread("ms-infer"), getpriority(PRIO_PROCESS, 0));
     const PerceptionResult late = p.run(bgr, gray, gray, 10.1);  // 0.1 s > MaxAgeS
     EXPECT_TRUE(late.fresh);
     EXPECT_EQ(late.age_s, -1);

@@ -85,6 +85,9 @@ struct PerceptionOptions {
   /// takes the newest result, carried to it by the optical flow. Off with System.Deterministic.
   bool async = true;
   double max_age_s = 0.5;  ///< Perception.MaxAgeS: an older result is not used (s)
+  /// Perception.AsyncNice: the inference thread's nice value (Linux, per thread), so that on a
+  /// loaded machine tracking gets the CPU first and inference the rest (0: as the process).
+  int async_nice = 10;
 
   std::string detector_type = "none";  ///< none | darknet | onnx | file | sim
   std::string detector_model, detector_config, detector_classes, detector_file;
