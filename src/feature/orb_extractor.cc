@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <iterator>
 
 #if defined(__SSE2__)
 #include <emmintrin.h>
@@ -432,20 +433,18 @@ OrbFeatures OrbExtractor::describe_candidates(OrbScratch& sc, const cv::Mat& all
     const int min_x = kEdge - kFastMargin, min_y = kEdge - kFastMargin;
     const int max_x = img.cols - kEdge + kFastMargin, max_y = img.rows - kEdge + kFastMargin;
     if (max_x - min_x <= 0 || max_y - min_y <= 0) continue;
-    std::vector<cv::KeyPoint> candidates;
+    // Every candidate, or those the allowed area keeps (a copy: the scratch keeps them all).
+    std::vector<cv::KeyPoint> allowed_only;
     const std::vector<cv::KeyPoint>* from = &sc.candidates[level];
     if (!allowed.empty()) {
       const float scale = static_cast<float>(scales_[level]);
-      candidates = *from;
-      from = &candidates;
-      candidates.erase(
-          std::remove_if(candidates.begin(), candidates.end(),
-                         [&](const cv::KeyPoint& k) {
-                           const int x = std::min(allowed.cols - 1, cvRound(k.pt.x * scale));
-                           const int y = std::min(allowed.rows - 1, cvRound(k.pt.y * scale));
-                           return allowed.at<uint8_t>(y, x) == 0;
-                         }),
-          candidates.end());
+      std::copy_if(from->begin(), from->end(), std::back_inserter(allowed_only),
+                   [&](const cv::KeyPoint& k) {
+                     const int x = std::min(allowed.cols - 1, cvRound(k.pt.x * scale));
+                     const int y = std::min(allowed.rows - 1, cvRound(k.pt.y * scale));
+                     return allowed.at<uint8_t>(y, x) != 0;
+                   });
+      from = &allowed_only;
     }
     std::vector<cv::KeyPoint> kept =
         distribute(*from, static_cast<float>(min_x), static_cast<float>(min_y),

@@ -86,7 +86,6 @@ void FilterStage::refilter(FilterStageResult& r, const std::vector<cv::KeyPoint>
   r.filter_ms += sw.elapsed_ms();
   r.removed = 0;
   for (uint8_t s : r.verdicts.is_static) r.removed += s == 0;
-  r.refilled = true;
 }
 
 void FilterStage::set_pose(bool has_pose, const SE3& T_cw) {

@@ -303,10 +303,8 @@ TrackResult System::track_frame(const cv::Mat& bgr, double timestamp, const Dept
   // Keypoint filters between extraction and tracking: they mark, the tracker skips.
   FilterStageResult filtered;
   if (d.filters.enabled()) {
-    std::vector<float> depth(frame->size());
-    for (size_t i = 0; i < frame->size(); ++i) depth[i] = frame->depth(i);
-    filtered = d.filters.run(bgr, frame->gray(), frame->keypoints(), frame->undistorted(), depth,
-                             cam, timestamp);
+    filtered = d.filters.run(bgr, frame->gray(), frame->keypoints(), frame->undistorted(),
+                             frame->depths(), cam, timestamp);
     // A large mover took much of the feature budget: extract again outside it and filter the
     // new keypoints (the dynamic ones are kept, with their verdicts, for the mobile objects).
     if (d.filters.refill_options().wanted(filtered.removed, frame->size())) {
@@ -318,10 +316,8 @@ TrackResult System::track_frame(const cv::Mat& bgr, double timestamp, const Dept
           frame->refill(d.orb, dynamic, static_cast<float>(d.filters.refill_options().radius_px),
                         depth_image, &orb_scratch);
       res.timings.refill_ms = rs.elapsed_ms();
-      depth.assign(frame->size(), 0.f);
-      for (size_t i = 0; i < frame->size(); ++i) depth[i] = frame->depth(i);
-      d.filters.refilter(filtered, frame->keypoints(), frame->undistorted(), depth, cam, dynamic,
-                         kept);
+      d.filters.refilter(filtered, frame->keypoints(), frame->undistorted(), frame->depths(), cam,
+                         dynamic, kept);
     }
     frame->is_static() = filtered.verdicts.is_static;
     res.timings.filter_ms = filtered.filter_ms;

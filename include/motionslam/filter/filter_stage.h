@@ -23,9 +23,6 @@ struct FilterStageResult {
   double inference_worker_ms = 0, inference_age_ms = -1;
   size_t removed = 0;   ///< keypoints left dynamic (after the floor)
   size_t restored = 0;  ///< dynamic verdicts the floor took back (Filters.Floor.*)
-  /// Filters.Refill: the features were extracted again outside the dynamic keypoints
-  /// (removed and restored then count the refilled set).
-  bool refilled = false;
 };
 
 class FilterStage {
@@ -49,7 +46,7 @@ class FilterStage {
   /// Filters the refilled keypoints of the frame run() filtered last (Frame::refill), with the
   /// same perception result: `kept[j]` is the new index of the first run's dynamic keypoint
   /// `first_dynamic[j]`, which stays dynamic with its source. Replaces r.verdicts, adds the
-  /// filter time, counts removed and restored again and sets r.refilled.
+  /// filter time and counts removed and restored again (for the refilled set).
   void refilter(FilterStageResult& r, const std::vector<cv::KeyPoint>& keypoints,
                 const std::vector<cv::Point2f>& undistorted, const std::vector<float>& depth,
                 const PinholeRgbd& cam, const std::vector<size_t>& first_dynamic,

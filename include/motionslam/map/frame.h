@@ -58,6 +58,8 @@ class Frame {
   const cv::Mat& descriptors() const { return descriptors_; }  ///< 32 bytes per keypoint
   /// Depth of keypoint i (m), read at the detected position; 0 = no reading.
   float depth(size_t i) const { return depth_[i]; }
+  /// The same for every keypoint.
+  const std::vector<float>& depths() const { return depth_; }
   /// The nearest valid depth (m) within keypoint i's descriptor patch (radius size / 2 around
   /// the detected position, sampled on 8 rays), at most depth(i); 0 when depth(i) is 0. Much
   /// nearer than depth(i): the keypoint lies on the far side of a depth edge, where its patch
