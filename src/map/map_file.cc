@@ -407,6 +407,7 @@ struct MapFileAccess {
         o->obs_[id] = {kf_objs[kf_index[id]].get(), static_cast<int>(kp)};
       o->reference_ = p.reference == kNone ? nullptr : kf_objs[kf_index[p.reference]].get();
       if (!o->reference_ && !o->obs_.empty()) o->reference_ = o->obs_.begin()->second.first;
+      o->reference_index_ = o->reference_ ? o->index_in(o->reference_) : -1;
       o->min_distance_ = p.min_d, o->max_distance_ = p.max_d;
       o->visible_ = p.visible, o->found_ = p.found;
       if (!p.has_desc || o->obs_.empty()) o->bad_ = true;

@@ -23,6 +23,14 @@ int MapPoint::weighted_observations() const {
   return n;
 }
 
+bool MapPoint::has_weighted_observations(int n) const {
+  if (n <= 0) return true;
+  int w = 0;
+  for (const auto& [id, o] : obs_)
+    if ((w += o.first->u_right(o.second) >= 0 ? 2 : 1) >= n) return true;
+  return false;
+}
+
 int MapPoint::index_in(const KeyFrame* kf) const {
   auto it = obs_.find(kf->id());
   return it == obs_.end() ? -1 : it->second.second;
@@ -31,11 +39,15 @@ int MapPoint::index_in(const KeyFrame* kf) const {
 void MapPoint::add_observation(KeyFrame* kf, int keypoint) {
   if (obs_.empty()) reference_ = kf;
   obs_[kf->id()] = {kf, keypoint};
+  if (reference_ == kf) reference_index_ = keypoint;
 }
 
 void MapPoint::erase_observation(const KeyFrame* kf) {
   if (obs_.erase(kf->id()) == 0) return;
-  if (reference_ == kf) reference_ = obs_.empty() ? nullptr : obs_.begin()->second.first;
+  if (reference_ == kf) {
+    reference_ = obs_.empty() ? nullptr : obs_.begin()->second.first;
+    reference_index_ = obs_.empty() ? -1 : obs_.begin()->second.second;
+  }
   if (obs_.size() < 2) set_bad();
 }
 
@@ -43,6 +55,7 @@ void MapPoint::set_bad() {
   bad_ = true;
   Observations obs;
   obs.swap(obs_);
+  reference_index_ = -1;
   for (auto& [id, o] : obs) {
     KeyFrame* kf = o.first;
     if (kf->map_point(o.second).get() == this) kf->erase_map_point(o.second);
@@ -53,6 +66,7 @@ void MapPoint::replace_with(const std::shared_ptr<MapPoint>& by) {
   if (by.get() == this || bad_) return;
   Observations obs;
   obs.swap(obs_);
+  reference_index_ = -1;
   bad_ = true;
   replaced_ = by;
   for (auto& [id, o] : obs) {

@@ -27,6 +27,52 @@ struct DisjointSets {
   }
 };
 
+bool linked(const std::vector<cv::Point2f>& uv, const std::vector<float>& depth_m, int i, int j,
+            float r2, float depth_step) {
+  const float du = uv[j].x - uv[i].x, dv = uv[j].y - uv[i].y;
+  if (du * du + dv * dv > r2) return false;
+  return std::abs(depth_m[i] - depth_m[j]) <= depth_step * std::min(depth_m[i], depth_m[j]);
+}
+
+// The sets as lists of members in ascending order, ordered by their smallest member (the root).
+std::vector<std::vector<int>> groups_by_root(DisjointSets& sets, int n) {
+  std::vector<int> slot(n, -1);
+  std::vector<std::vector<int>> out;
+  for (int i = 0; i < n; ++i) {
+    const int r = sets.find(i);
+    if (slot[r] < 0) slot[r] = static_cast<int>(out.size()), out.emplace_back();
+    out[slot[r]].push_back(i);
+  }
+  return out;
+}
+
+// The same clustering over an ordered map of the occupied cells, for points spread too far for
+// a dense grid.
+std::vector<std::vector<int>> image_depth_clusters_sparse(const std::vector<cv::Point2f>& uv,
+                                                          const std::vector<float>& depth_m,
+                                                          float radius_px, float depth_step) {
+  const int n = static_cast<int>(uv.size());
+  std::map<std::pair<long, long>, std::vector<int>> grid;
+  auto cell = [&](int i) {
+    return std::make_pair(static_cast<long>(std::floor(double(uv[i].x) / radius_px)),
+                          static_cast<long>(std::floor(double(uv[i].y) / radius_px)));
+  };
+  for (int i = 0; i < n; ++i) grid[cell(i)].push_back(i);
+  DisjointSets sets(uv.size());
+  const float r2 = radius_px * radius_px;
+  for (int i = 0; i < n; ++i) {
+    const auto [x, y] = cell(i);
+    for (long dx = -1; dx <= 1; ++dx)
+      for (long dy = -1; dy <= 1; ++dy) {
+        const auto it = grid.find({x + dx, y + dy});
+        if (it == grid.end()) continue;
+        for (int j : it->second)
+          if (j > i && linked(uv, depth_m, i, j, r2, depth_step)) sets.join(i, j);
+      }
+  }
+  return groups_by_root(sets, n);
+}
+
 }  // namespace
 
 std::vector<std::vector<int>> image_depth_clusters(const std::vector<cv::Point2f>& uv,
@@ -35,37 +81,52 @@ std::vector<std::vector<int>> image_depth_clusters(const std::vector<cv::Point2f
   if (uv.size() != depth_m.size()) throw Error("image_depth_clusters: sizes differ");
   if (!(radius_px > 0) || !(depth_step >= 0)) throw Error("image_depth_clusters: bad radius");
   const int n = static_cast<int>(uv.size());
-  // Grid cells of the linking radius: neighbours are in the 3x3 cells around a point.
-  std::map<std::pair<int, int>, std::vector<int>> grid;
-  auto cell = [&](int i) {
-    return std::make_pair(static_cast<int>(std::floor(uv[i].x / radius_px)),
-                          static_cast<int>(std::floor(uv[i].y / radius_px)));
+  if (n == 0) return {};
+  // Grid cells of the linking radius: neighbours are in the 3x3 cells around a point. The cells
+  // are a dense array over the points' extent, the points listed cell by cell (a counting sort).
+  std::vector<int> cx(n), cy(n);
+  for (int i = 0; i < n; ++i) {
+    // Clamped far outside any image, so that the extent stays small whatever the input.
+    cx[i] = static_cast<int>(std::clamp(std::floor(uv[i].x / radius_px), -1e5f, 1e5f));
+    cy[i] = static_cast<int>(std::clamp(std::floor(uv[i].y / radius_px), -1e5f, 1e5f));
+  }
+  const auto [x_lo, x_hi] = std::minmax_element(cx.begin(), cx.end());
+  const auto [y_lo, y_hi] = std::minmax_element(cy.begin(), cy.end());
+  const int x0 = *x_lo, y0 = *y_lo;
+  const long w = *x_hi - x0 + 1, h = *y_hi - y0 + 1;
+  if (w * h > 4L * n + 4096) {
+    // Scattered far apart (not an image's keypoints): an ordered map of the occupied cells.
+    return image_depth_clusters_sparse(uv, depth_m, radius_px, depth_step);
+  }
+  std::vector<int> start(static_cast<size_t>(w * h) + 1, 0), order(n);
+  const auto cell_index = [&](int x, int y) {
+    return static_cast<size_t>((y - y0) * w + (x - x0));
   };
-  for (int i = 0; i < n; ++i) grid[cell(i)].push_back(i);
+  for (int i = 0; i < n; ++i) ++start[cell_index(cx[i], cy[i]) + 1];
+  for (size_t c = 1; c < start.size(); ++c) start[c] += start[c - 1];
+  {
+    std::vector<int> fill(start.begin(), start.end() - 1);
+    for (int i = 0; i < n; ++i) order[fill[cell_index(cx[i], cy[i])]++] = i;
+  }
   DisjointSets sets(uv.size());
   const float r2 = radius_px * radius_px;
   for (int i = 0; i < n; ++i) {
-    const auto [cx, cy] = cell(i);
-    for (int dx = -1; dx <= 1; ++dx)
-      for (int dy = -1; dy <= 1; ++dy) {
-        const auto it = grid.find({cx + dx, cy + dy});
-        if (it == grid.end()) continue;
-        for (int j : it->second) {
-          if (j <= i) continue;
-          const float du = uv[j].x - uv[i].x, dv = uv[j].y - uv[i].y;
-          if (du * du + dv * dv > r2) continue;
-          if (std::abs(depth_m[i] - depth_m[j]) > depth_step * std::min(depth_m[i], depth_m[j]))
-            continue;
+    for (int dy = -1; dy <= 1; ++dy) {
+      const int y = cy[i] + dy;
+      if (y < y0 || y >= y0 + h) continue;
+      for (int dx = -1; dx <= 1; ++dx) {
+        const int x = cx[i] + dx;
+        if (x < x0 || x >= x0 + w) continue;
+        const size_t c = cell_index(x, y);
+        for (int k = start[c]; k < start[c + 1]; ++k) {
+          const int j = order[k];
+          if (j <= i || !linked(uv, depth_m, i, j, r2, depth_step)) continue;
           sets.join(i, j);
         }
       }
+    }
   }
-  std::map<int, std::vector<int>> by_root;
-  for (int i = 0; i < n; ++i) by_root[sets.find(i)].push_back(i);
-  std::vector<std::vector<int>> out;
-  out.reserve(by_root.size());
-  for (auto& [root, members] : by_root) out.push_back(std::move(members));
-  return out;
+  return groups_by_root(sets, n);
 }
 
 }  // namespace motionslam::tracking_detail

@@ -2,6 +2,7 @@
 #include "motionslam/tracking/tracker.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <numeric>
 #include <set>
@@ -96,6 +97,13 @@ using tracking_detail::MovingForeground;
 using tracking_detail::observation_of;
 
 namespace {
+
+// A process-wide count for KeyFrame::shared_for_pass, so that no two counts share a number
+// whatever trackers and maps come and go.
+uint64_t next_observer_pass() {
+  static std::atomic<uint64_t> pass{0};
+  return ++pass;
+}
 
 // RANSAC over OpenCV's EPnP on 5-point samples drawn from `rng` (cv::solvePnPRansac draws from
 // a fixed seed of its own), then EPnP on all inliers of the best model, as cv::solvePnPRansac
@@ -655,25 +663,33 @@ bool Tracker::Impl::relocalize(Frame& f) {
 
 bool Tracker::Impl::track_local_map(Frame& f) {
   const uint64_t fid = f.id();
-  // Local keyframes.
-  std::map<uint64_t, std::pair<KeyFrame*, int>> counts;
+  // Local keyframes: those observing the frame's matches (counted on the keyframes themselves,
+  // then taken in id order), the best of them the new reference.
+  std::vector<KeyFrame*> observers;
+  const uint64_t pass = next_observer_pass();
   for (size_t i = 0; i < f.size(); ++i) {
     const MapPointPtr& p = f.map_points()[i];
     if (!is_real(p)) continue;
     for (const auto& [id, o] : p->observations()) {
-      auto& c = counts[id];
-      c.first = o.first;
-      ++c.second;
+      KeyFrame* kf = o.first;
+      if (kf->shared_for_pass != pass) {
+        kf->shared_for_pass = pass;
+        kf->shared_points = 0;
+        observers.push_back(kf);
+      }
+      ++kf->shared_points;
     }
   }
+  std::sort(observers.begin(), observers.end(),
+            [](const KeyFrame* a, const KeyFrame* b) { return a->id() < b->id(); });
   local_kfs.clear();
   KeyFrame* best = nullptr;
   int best_n = 0;
-  for (const auto& [id, c] : counts) {
-    if (c.first->is_bad()) continue;
-    if (c.second > best_n) best_n = c.second, best = c.first;
-    local_kfs.push_back(c.first);
-    c.first->local_for_frame = fid;
+  for (KeyFrame* kf : observers) {
+    if (kf->is_bad()) continue;
+    if (kf->shared_points > best_n) best_n = kf->shared_points, best = kf;
+    local_kfs.push_back(kf);
+    kf->local_for_frame = fid;
   }
   const size_t direct = local_kfs.size();
   auto add = [&](KeyFrame* kf) {
@@ -729,7 +745,7 @@ bool Tracker::Impl::track_local_map(Frame& f) {
     q.level = p->predict_level(v.distance, log_scale, n_levels);
     q.descriptor = p->descriptor().ptr<uint8_t>();
     const KeyFrame* ref = p->reference();
-    const int ri = ref ? p->index_in(ref) : -1;
+    const int ri = p->reference_index();
     q.ref_angle = ri >= 0 ? ref->keypoints()[ri].angle : -1.0f;
     q.radius_scale = th * (view_cos > 0.998 ? 2.5f : 4.0f);
     queries.push_back(q);

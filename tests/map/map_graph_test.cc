@@ -123,6 +123,33 @@ TEST(MapGraph, FusionMovesObservationsToTheSurvivor) {
   EXPECT_FALSE(a->descriptor().empty());
 }
 
+TEST(MapGraph, ReferenceIndexFollowsTheReferenceKeyFrame) {
+  Graph g;
+  build(g);
+  // Point 90: keyframes 0, 1, 2 at keypoint 90; keyframe 0 made it.
+  MapPoint& p = *g.points[90];
+  const auto agrees = [&] {
+    return p.reference_index() == (p.reference() ? p.index_in(p.reference()) : -1);
+  };
+  ASSERT_EQ(p.reference(), g.kfs[0].get());
+  EXPECT_EQ(p.reference_index(), 90);
+  p.add_observation(g.kfs[0].get(), 91);  // the reference's keypoint changes
+  EXPECT_EQ(p.reference_index(), 91);
+  p.erase_observation(g.kfs[0].get());  // the reference goes: the next observer takes over
+  EXPECT_EQ(p.reference(), g.kfs[1].get());
+  EXPECT_TRUE(agrees());
+  p.erase_observation(g.kfs[2].get());  // not the reference: unchanged; one observer left -> bad
+  EXPECT_TRUE(p.is_bad());
+  EXPECT_EQ(p.reference_index(), -1);
+  EXPECT_TRUE(agrees());
+  // Weighted observations, by the early-stopping count too (depth everywhere: 2 each).
+  const MapPoint& q = *g.points[100];  // keyframes 0, 1 and 2
+  EXPECT_EQ(q.weighted_observations(), 6);
+  EXPECT_TRUE(q.has_weighted_observations(6));
+  EXPECT_FALSE(q.has_weighted_observations(7));
+  EXPECT_TRUE(q.has_weighted_observations(0));
+}
+
 TEST(MapGraph, NormalAndScaleRange) {
   Graph g;
   build(g);

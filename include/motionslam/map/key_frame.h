@@ -97,6 +97,8 @@ class KeyFrame : public std::enable_shared_from_this<KeyFrame> {
 
   /// Per-run scratch of the tracker and mapper (avoids sets of pointers).
   uint64_t local_for_frame = UINT64_MAX;
+  uint64_t shared_for_pass = 0;  ///< the tracker's count that shared_points belongs to
+  int shared_points = 0;         ///< matches of the frame being tracked that this keyframe sees
   uint64_t reloc_query_frame = UINT64_MAX;
   uint64_t ba_local_for_kf = UINT64_MAX;
   uint64_t ba_fixed_for_kf = UINT64_MAX;

@@ -42,6 +42,8 @@ class MapPoint {
   /// Observations counted as ORB-SLAM counts them for RGB-D: 2 where the keypoint had depth
   /// (it constrains the point like a stereo pair), 1 otherwise.
   int weighted_observations() const;
+  /// weighted_observations() >= n, stopping as soon as it is known.
+  bool has_weighted_observations(int n) const;
   bool observed_by(const KeyFrame* kf) const;
   /// Keypoint index in `kf`, or -1.
   int index_in(const KeyFrame* kf) const;
@@ -51,6 +53,9 @@ class MapPoint {
 
   /// Reference keyframe (the one that created it, or another observer once that one is gone).
   KeyFrame* reference() const { return reference_; }
+  /// The point's keypoint index in reference() (-1 without a reference): index_in(reference())
+  /// without the search.
+  int reference_index() const { return reference_index_; }
 
   /// Recomputes normal and distance range from the observations (after they or the point moved).
   void update_normal_and_depth();
@@ -98,6 +103,7 @@ class MapPoint {
   cv::Mat descriptor_;
   Observations obs_;
   KeyFrame* reference_ = nullptr;
+  int reference_index_ = -1;  // obs_'s keypoint index of reference_
   float min_distance_ = 0, max_distance_ = 0;
   int visible_ = 1, found_ = 1;
   bool bad_ = false;

@@ -1,0 +1,3 @@
+# The tracking module's private parts (src/tracking/*.h), tested directly.
+motionslam_add_test(tracking image_depth_clusters LABEL unit LIBS motionslam::tracking)
+target_include_directories(test_tracking_image_depth_clusters PRIVATE ${PROJECT_SOURCE_DIR}/src/tracking)
