@@ -111,18 +111,17 @@ std::vector<std::vector<int>> image_depth_clusters(const std::vector<cv::Point2f
   DisjointSets sets(uv.size());
   const float r2 = radius_px * radius_px;
   for (int i = 0; i < n; ++i) {
-    for (int dy = -1; dy <= 1; ++dy) {
-      const int y = cy[i] + dy;
-      if (y < y0 || y >= y0 + h) continue;
-      for (int dx = -1; dx <= 1; ++dx) {
-        const int x = cx[i] + dx;
-        if (x < x0 || x >= x0 + w) continue;
-        const size_t c = cell_index(x, y);
-        for (int k = start[c]; k < start[c + 1]; ++k) {
-          const int j = order[k];
-          if (j <= i || !linked(uv, depth_m, i, j, r2, depth_step)) continue;
-          sets.join(i, j);
-        }
+    // Each pair of neighbouring cells once: the point's own cell (later points only) and the
+    // four cells after it (right, and the row below); the sets do not depend on the order.
+    static const int kForward[5][2] = {{0, 0}, {1, 0}, {-1, 1}, {0, 1}, {1, 1}};
+    for (const auto& [dx, dy] : kForward) {
+      const int x = cx[i] + dx, y = cy[i] + dy;
+      if (x < x0 || x >= x0 + w || y >= y0 + h) continue;
+      const size_t c = cell_index(x, y);
+      for (int k = start[c]; k < start[c + 1]; ++k) {
+        const int j = order[k];
+        if ((dx == 0 && dy == 0 && j <= i) || !linked(uv, depth_m, i, j, r2, depth_step)) continue;
+        sets.join(i, j);
       }
     }
   }
