@@ -82,7 +82,9 @@ bool MovingForeground::test(Frame& f, const std::function<void(Frame&)>& reoptim
   const auto groups =
       image_depth_clusters(uv, z, mo.link_radius * static_cast<float>(cam_.width), mo.depth_step);
   // Candidates: big enough, in front of the rest; the two largest are tested (ties: the first).
-  std::vector<const std::vector<int>*> cands;
+  // A group on a receding surface is tested only where fewer than two others are, and then only
+  // by its part that the rest's pose does not explain (below).
+  std::vector<const std::vector<int>*> cands, receding_cands;
   for (const auto& g : groups) {
     const int size = static_cast<int>(g.size());
     if (size < min_group || n - size < 2 * mo.min_points) continue;
@@ -92,15 +94,25 @@ bool MovingForeground::test(Frame& f, const std::function<void(Frame&)>& reoptim
     for (int a = 0; a < n; ++a)
       if (!member[a]) zr.push_back(z[a]);
     if (median_of(zg) > mo.foreground_ratio * median_of(zr)) continue;
-    if (receding(g, uv, z, 0.25 * median_of(zg))) continue;
-    cands.push_back(&g);
+    (receding(g, uv, z, 0.25 * median_of(zg)) ? receding_cands : cands).push_back(&g);
   }
-  std::stable_sort(cands.begin(), cands.end(),
-                   [](const auto* a, const auto* b) { return a->size() > b->size(); });
+  const auto by_size = [](const auto* a, const auto* b) { return a->size() > b->size(); };
+  std::stable_sort(cands.begin(), cands.end(), by_size);
+  std::stable_sort(receding_cands.begin(), receding_cands.end(), by_size);
   if (cands.size() > 2) cands.resize(2);
+  const size_t plain = cands.size();
+  for (const auto* g : receding_cands)
+    if (cands.size() < 2) cands.push_back(g);
 
   const SE3 A = f.T_cw();
-  for (const std::vector<int>* group : cands) {
+  for (size_t c = 0; c < cands.size(); ++c) {
+    // A receding group (a box on the table in front of it, linked to the table by depth) is
+    // judged by its core: the members the rest's pose misfits by MisfitChi2 or more. The core
+    // must itself be a group of its own size and not on the receding surface; the surface stays
+    // static. (A floor ahead of a camera moving forward misfits as a whole and stays receding.)
+    const bool whole = c < plain;
+    std::vector<int> core_members;
+    const std::vector<int>* group = cands[c];
     // The rest: every other match to a real, unflagged map point (outliers of A too); not the
     // temporary points, which carry the last frame's pose, right or wrong.
     std::vector<uint8_t> in_group(f.size(), 0);
@@ -113,8 +125,37 @@ bool MovingForeground::test(Frame& f, const std::function<void(Frame&)>& reoptim
       else if (is_real(p) && !is_moving(p))
         rest.push_back(observation_of(f, i));
     }
-    const PoseOptimizationResult B = optimize_pose(A, rest, cam_, pose_);
+    PoseOptimizationResult B = optimize_pose(A, rest, cam_, pose_);
     if (!B.converged || !B.T_cw.is_finite()) continue;
+    if (!whole) {
+      // Misfit beyond the rest's own spread under B: MisfitChi2, and MisfitRatio x the rest's
+      // median chi-square (a moving camera's rest is noisier than a still one's).
+      std::vector<double> rest_chi2;
+      for (size_t j = 0; j < rest.size(); ++j)
+        if (B.inlier[j]) rest_chi2.push_back(B.chi2[j]);
+      const double core_chi2 = std::max(mo.misfit_chi2, mo.misfit_ratio * median_of(rest_chi2));
+      for (int a : *group)
+        if (observation_chi2(B.T_cw, observation_of(f, in[a]), cam_) >= core_chi2)
+          core_members.push_back(a);
+      if (static_cast<int>(core_members.size()) < min_group) continue;
+      std::vector<double> zc;
+      for (int a : core_members) zc.push_back(z[a]);
+      if (receding(core_members, uv, z, 0.25 * median_of(zc))) continue;
+      // The rest gains the static part of the group; its pose is fitted again with it.
+      std::fill(in_group.begin(), in_group.end(), 0);
+      for (int a : core_members) in_group[in[a]] = 1;
+      rest.clear();
+      grp.clear();
+      for (size_t i = 0; i < f.size(); ++i) {
+        const MapPointPtr& p = f.map_points()[i];
+        if (in_group[i])
+          grp.push_back(observation_of(f, i));
+        else if (is_real(p) && !is_moving(p))
+          rest.push_back(observation_of(f, i));
+      }
+      B = optimize_pose(A, rest, cam_, pose_);
+      if (!B.converged || !B.T_cw.is_finite()) continue;
+    }
     int rest_fit_A = 0;
     std::vector<double> rest_B;
     for (size_t j = 0; j < rest.size(); ++j) {

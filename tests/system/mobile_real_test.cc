@@ -36,6 +36,7 @@ struct Outcome {
   std::set<uint64_t> box_ids, false_ids;
   int id_switches = 0;
   double median_velocity_error = 1e9;
+  double max_camera_drift_m = 0;  // the still camera's largest distance from its first pose
 };
 
 // Runs the scenario with `overrides` and scores every reported object against object 1.
@@ -50,7 +51,11 @@ Outcome run_crossing(const std::string& scenario, const std::vector<std::string>
   System slam(s);
   std::vector<std::vector<MobileObject>> reports(seq.size());
   SequenceRunOptions ro;
-  ro.on_frame = [&](size_t i, size_t, const TrackResult& r) { reports[i] = r.mobile_objects; };
+  std::vector<Vec3> centres;
+  ro.on_frame = [&](size_t i, size_t, const TrackResult& r) {
+    reports[i] = r.mobile_objects;
+    if (r.has_pose) centres.push_back(r.T_wc.translation());
+  };
   const SequenceRunReport rep = run_sequence(slam, seq, ro);
   EXPECT_TRUE(rep.error.empty()) << rep.error;
   EXPECT_EQ(rep.tracked, seq.size());
@@ -77,10 +82,12 @@ Outcome run_crossing(const std::string& scenario, const std::vector<std::string>
     }
     if (f) std::fclose(f);
   }
+  Outcome out;
+  for (const Vec3& c : centres)
+    out.max_camera_drift_m = std::max(out.max_camera_drift_m, (c - centres.front()).norm());
   std::map<uint64_t, std::pair<int, int>> per_id;  // id -> (reports, near the box)
   std::vector<double> velocity_errors;
   uint64_t last_box_id = 0;
-  Outcome out;
   for (size_t i = 0; i < seq.size(); ++i) {
     if (reports[i].empty()) continue;
     const RgbdImage img = seq.load(i);
@@ -127,9 +134,10 @@ Outcome run_crossing(const std::string& scenario, const std::vector<std::string>
   }
   std::printf(
       "%s %s: %d frames report the box, ids near it %zu, false ids %zu, %d switches, "
-      "median velocity error %.3f\n",
+      "median velocity error %.3f, camera drift %.4f m\n",
       scenario.c_str(), overrides.empty() ? "" : overrides[0].c_str(), out.reports_near_box,
-      out.box_ids.size(), out.false_ids.size(), out.id_switches, out.median_velocity_error);
+      out.box_ids.size(), out.false_ids.size(), out.id_switches, out.median_velocity_error,
+      out.max_camera_drift_m);
   fs::remove_all(dir);
   return out;
 }
@@ -152,6 +160,17 @@ TEST(MobileReal, BoxCrossingAStillCameraFarAwayIsOneObject) {
   if (testing::shared_dir().empty()) MOTIONSLAM_SKIP("../shared (7-Scenes frames) missing");
   // 5 cm/s at 2.5 m: its sparse points gave three ids at once before groups were merged.
   expect_clean(run_crossing("kitchen_box_cross_far", {"objects.0.speed_mps=0.05", "frames=150"}));
+}
+
+TEST(MobileReal, LargeBoxOnATableDoesNotDragTheStillCamera) {
+  if (testing::shared_dir().empty()) MOTIONSLAM_SKIP("../shared (7-Scenes frames) missing");
+  // The Fig. 3 case on the real background: a 0.45 x 0.5 m box face at 1 m, ~30 % of the view,
+  // at 5 cm/s. Its keypoints and the table's link into one receding group; before its core was
+  // tested the camera followed the box 16 cm (and five background groups were reported).
+  const Outcome o = run_crossing("kitchen_box_cross", {"objects.0.speed_mps=0.05", "frames=150",
+                                                       "objects.0.size=[0.45,0.3,0.5]"});
+  EXPECT_LT(o.max_camera_drift_m, 0.01);
+  expect_clean(o);
 }
 
 }  // namespace

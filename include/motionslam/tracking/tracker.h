@@ -39,7 +39,11 @@ class Settings;
 /// frame takes the rest's pose, and the group's map points are left out of every pose estimate
 /// (they are reported as position outliers, so the mobile-object tracker follows them) until
 /// they fit the camera's pose again for `release_frames` frames in a row. Groups on a receding
-/// surface (the floor ahead of a camera that moves forward) are structure and never tested.
+/// surface (the floor ahead of a camera that moves forward) are structure and are not tested as
+/// a whole; where fewer than two other groups are tested, such a group is tested by its core
+/// (the members the rest's pose misfits by misfit_chi2 and misfit_ratio x the rest's median
+/// chi-square) when that core is as large as a group and not on a receding surface itself: a box
+/// on the table in front of it, linked to the table by depth.
 struct MovingClusterOptions {
   bool enabled = true;            ///< Tracking.MovingCluster.Enabled
   float link_radius = 0.1f;       ///< keypoints link within this fraction of the image width
