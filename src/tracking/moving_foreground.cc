@@ -116,15 +116,21 @@ bool MovingForeground::test(Frame& f, const std::function<void(Frame&)>& reoptim
     // The rest: every other match to a real, unflagged map point (outliers of A too); not the
     // temporary points, which carry the last frame's pose, right or wrong.
     std::vector<uint8_t> in_group(f.size(), 0);
-    for (int a : *group) in_group[in[a]] = 1;
     std::vector<PoseObservation> rest, grp;
-    for (size_t i = 0; i < f.size(); ++i) {
-      const MapPointPtr& p = f.map_points()[i];
-      if (in_group[i])
-        grp.push_back(observation_of(f, i));
-      else if (is_real(p) && !is_moving(p))
-        rest.push_back(observation_of(f, i));
-    }
+    const auto split = [&](const std::vector<int>& members) {
+      std::fill(in_group.begin(), in_group.end(), 0);
+      for (int a : members) in_group[in[a]] = 1;
+      rest.clear();
+      grp.clear();
+      for (size_t i = 0; i < f.size(); ++i) {
+        const MapPointPtr& p = f.map_points()[i];
+        if (in_group[i])
+          grp.push_back(observation_of(f, i));
+        else if (is_real(p) && !is_moving(p))
+          rest.push_back(observation_of(f, i));
+      }
+    };
+    split(*group);
     PoseOptimizationResult B = optimize_pose(A, rest, cam_, pose_);
     if (!B.converged || !B.T_cw.is_finite()) continue;
     if (!whole) {
@@ -142,17 +148,7 @@ bool MovingForeground::test(Frame& f, const std::function<void(Frame&)>& reoptim
       for (int a : core_members) zc.push_back(z[a]);
       if (receding(core_members, uv, z, 0.25 * median_of(zc))) continue;
       // The rest gains the static part of the group; its pose is fitted again with it.
-      std::fill(in_group.begin(), in_group.end(), 0);
-      for (int a : core_members) in_group[in[a]] = 1;
-      rest.clear();
-      grp.clear();
-      for (size_t i = 0; i < f.size(); ++i) {
-        const MapPointPtr& p = f.map_points()[i];
-        if (in_group[i])
-          grp.push_back(observation_of(f, i));
-        else if (is_real(p) && !is_moving(p))
-          rest.push_back(observation_of(f, i));
-      }
+      split(core_members);
       B = optimize_pose(A, rest, cam_, pose_);
       if (!B.converged || !B.T_cw.is_finite()) continue;
     }
