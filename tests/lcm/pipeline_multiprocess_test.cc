@@ -212,9 +212,9 @@ FaultRun run_fault(const std::string& name, std::string script, const std::strin
   return r;
 }
 
-// The fault script that kills `program` 6 s in and starts it again `restart_s` later.
-std::string kill_and_restart(const std::string& program, int restart_s) {
-  return "sleep 6\nkill -KILL $(cat '@OUT@/" + program +
+// The fault script that kills `program` `kill_s` seconds in and starts it again `restart_s` later.
+std::string kill_and_restart(const std::string& program, int restart_s, int kill_s = 6) {
+  return "sleep " + std::to_string(kill_s) + "\nkill -KILL $(cat '@OUT@/" + program +
          ".pid')\necho fault $(date +%s%6N) > '@OUT@/faults.txt'\nsleep " +
          std::to_string(restart_s) +
          "\necho repair $(date +%s%6N) >> '@OUT@/faults.txt'\nexec '@BIN@/" + program +
@@ -268,7 +268,9 @@ TEST(LcmPipeline, SlamNodeKilledAndRestartedAcrossThreeHosts) {
 // the obstacle information is stale -- never a false "clear" -- until the new plane_node answers.
 TEST(LcmPipeline, PlaneNodeKilledAndRestartedAcrossThreeHosts) {
   MOTIONSLAM_SKIP_UNLESS_HOSTS();
-  const FaultRun r = run_fault("lcm_three_hosts_planes", kill_and_restart("plane_node", 4),
+  // Killed 8 s in: slam_node must have had an answer before (its first map request waits for
+  // keyframes; under a loaded machine the first answer came after 6 s once).
+  const FaultRun r = run_fault("lcm_three_hosts_planes", kill_and_restart("plane_node", 4, 8),
                                "--set Planes.UpHint=0,-1,0 --set Lcm.Slam.ObstacleMaxAgeS=1.5");
   EXPECT_EQ(value(r.result, "alive slam_node"), 1);
   EXPECT_EQ(value(r.result, "alive also2"), 1) << "the restarted plane_node";
