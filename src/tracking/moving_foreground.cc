@@ -107,9 +107,10 @@ bool MovingForeground::test(Frame& f, const std::function<void(Frame&)>& reoptim
   const SE3 A = f.T_cw();
   for (size_t c = 0; c < cands.size(); ++c) {
     // A receding group (a box on the table in front of it, linked to the table by depth) is
-    // judged by its core: the members the rest's pose misfits by MisfitChi2 or more. The core
-    // must itself be a group of its own size and not on the receding surface; the surface stays
-    // static. (A floor ahead of a camera moving forward misfits as a whole and stays receding.)
+    // judged by its core: the members the rest's pose misfits beyond the rest's own spread. The
+    // core must itself be a group of its own size and not on the receding surface; the surface
+    // stays static. (A floor ahead of a camera moving forward misfits as a whole and stays
+    // receding.)
     const bool whole = c < plain;
     std::vector<int> core_members;
     const std::vector<int>* group = cands[c];
