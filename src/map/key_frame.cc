@@ -50,7 +50,7 @@ void KeyFrame::set_pose(const SE3& T_cw) {
 int KeyFrame::tracked_points(int min_obs) const {
   int n = 0;
   for (const auto& p : points_)
-    if (p && !p->is_bad() && p->has_weighted_observations(min_obs)) ++n;
+    if (p && !p->is_bad() && p->weighted_observations(min_obs) >= min_obs) ++n;
   return n;
 }
 

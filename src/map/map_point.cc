@@ -17,18 +17,11 @@ bool MapPoint::observed_by(const KeyFrame* kf) const {
   return obs_.count(kf->id()) != 0;
 }
 
-int MapPoint::weighted_observations() const {
+int MapPoint::weighted_observations(int at_most) const {
   int n = 0;
-  for (const auto& [id, o] : obs_) n += o.first->u_right(o.second) >= 0 ? 2 : 1;
+  for (auto it = obs_.begin(); it != obs_.end() && n < at_most; ++it)
+    n += it->second.first->u_right(it->second.second) >= 0 ? 2 : 1;
   return n;
-}
-
-bool MapPoint::has_weighted_observations(int n) const {
-  if (n <= 0) return true;
-  int w = 0;
-  for (const auto& [id, o] : obs_)
-    if ((w += o.first->u_right(o.second) >= 0 ? 2 : 1) >= n) return true;
-  return false;
 }
 
 int MapPoint::index_in(const KeyFrame* kf) const {

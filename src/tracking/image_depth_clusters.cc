@@ -3,7 +3,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <map>
 #include <numeric>
 #include <utility>
 
@@ -46,33 +45,6 @@ std::vector<std::vector<int>> groups_by_root(DisjointSets& sets, int n) {
   return out;
 }
 
-// The same clustering over an ordered map of the occupied cells, for points spread too far for
-// a dense grid.
-std::vector<std::vector<int>> image_depth_clusters_sparse(const std::vector<cv::Point2f>& uv,
-                                                          const std::vector<float>& depth_m,
-                                                          float radius_px, float depth_step) {
-  const int n = static_cast<int>(uv.size());
-  std::map<std::pair<long, long>, std::vector<int>> grid;
-  auto cell = [&](int i) {
-    return std::make_pair(static_cast<long>(std::floor(double(uv[i].x) / radius_px)),
-                          static_cast<long>(std::floor(double(uv[i].y) / radius_px)));
-  };
-  for (int i = 0; i < n; ++i) grid[cell(i)].push_back(i);
-  DisjointSets sets(uv.size());
-  const float r2 = radius_px * radius_px;
-  for (int i = 0; i < n; ++i) {
-    const auto [x, y] = cell(i);
-    for (long dx = -1; dx <= 1; ++dx)
-      for (long dy = -1; dy <= 1; ++dy) {
-        const auto it = grid.find({x + dx, y + dy});
-        if (it == grid.end()) continue;
-        for (int j : it->second)
-          if (j > i && linked(uv, depth_m, i, j, r2, depth_step)) sets.join(i, j);
-      }
-  }
-  return groups_by_root(sets, n);
-}
-
 }  // namespace
 
 std::vector<std::vector<int>> image_depth_clusters(const std::vector<cv::Point2f>& uv,
@@ -82,44 +54,34 @@ std::vector<std::vector<int>> image_depth_clusters(const std::vector<cv::Point2f
   if (!(radius_px > 0) || !(depth_step >= 0)) throw Error("image_depth_clusters: bad radius");
   const int n = static_cast<int>(uv.size());
   if (n == 0) return {};
-  // Grid cells of the linking radius: neighbours are in the 3x3 cells around a point. The cells
-  // are a dense array over the points' extent, the points listed cell by cell (a counting sort).
-  std::vector<int> cx(n), cy(n);
-  for (int i = 0; i < n; ++i) {
-    // Clamped far outside any image, so that the extent stays small whatever the input.
-    cx[i] = static_cast<int>(std::clamp(std::floor(uv[i].x / radius_px), -1e5f, 1e5f));
-    cy[i] = static_cast<int>(std::clamp(std::floor(uv[i].y / radius_px), -1e5f, 1e5f));
-  }
-  const auto [x_lo, x_hi] = std::minmax_element(cx.begin(), cx.end());
-  const auto [y_lo, y_hi] = std::minmax_element(cy.begin(), cy.end());
-  const int x0 = *x_lo, y0 = *y_lo;
-  const long w = *x_hi - x0 + 1, h = *y_hi - y0 + 1;
-  if (w * h > 4L * n + 4096) {
-    // Scattered far apart (not an image's keypoints): an ordered map of the occupied cells.
-    return image_depth_clusters_sparse(uv, depth_m, radius_px, depth_step);
-  }
-  std::vector<int> start(static_cast<size_t>(w * h) + 1, 0), order(n);
-  const auto cell_index = [&](int x, int y) {
-    return static_cast<size_t>((y - y0) * w + (x - x0));
+  // Grid cells of the linking radius: neighbours are in the 3x3 cells around a point. The points
+  // are sorted cell by cell and a cell's points found by binary search, so that points however
+  // far apart cost no more than near ones (the cell index is clamped, which keeps neighbours
+  // neighbours: the linking test itself is exact).
+  struct Entry {
+    int y, x, i;
   };
-  for (int i = 0; i < n; ++i) ++start[cell_index(cx[i], cy[i]) + 1];
-  for (size_t c = 1; c < start.size(); ++c) start[c] += start[c - 1];
-  {
-    std::vector<int> fill(start.begin(), start.end() - 1);
-    for (int i = 0; i < n; ++i) order[fill[cell_index(cx[i], cy[i])]++] = i;
-  }
+  const auto cell_of = [&](float c) {
+    return static_cast<int>(std::clamp(std::floor(double(c) / radius_px), -1e9, 1e9));
+  };
+  std::vector<Entry> cells(n);
+  for (int i = 0; i < n; ++i) cells[i] = {cell_of(uv[i].y), cell_of(uv[i].x), i};
+  const auto before = [](const Entry& a, const Entry& b) {
+    return a.y != b.y ? a.y < b.y : a.x < b.x;
+  };
+  std::sort(cells.begin(), cells.end(), before);
   DisjointSets sets(uv.size());
   const float r2 = radius_px * radius_px;
-  for (int i = 0; i < n; ++i) {
+  for (const Entry& own : cells) {
     // Each pair of neighbouring cells once: the point's own cell (later points only) and the
     // four cells after it (right, and the row below); the sets do not depend on the order.
     static const int kForward[5][2] = {{0, 0}, {1, 0}, {-1, 1}, {0, 1}, {1, 1}};
+    const int i = own.i;
     for (const auto& [dx, dy] : kForward) {
-      const int x = cx[i] + dx, y = cy[i] + dy;
-      if (x < x0 || x >= x0 + w || y >= y0 + h) continue;
-      const size_t c = cell_index(x, y);
-      for (int k = start[c]; k < start[c + 1]; ++k) {
-        const int j = order[k];
+      const auto [first, last] =
+          std::equal_range(cells.begin(), cells.end(), Entry{own.y + dy, own.x + dx, 0}, before);
+      for (auto it = first; it != last; ++it) {
+        const int j = it->i;
         if ((dx == 0 && dy == 0 && j <= i) || !linked(uv, depth_m, i, j, r2, depth_step)) continue;
         sets.join(i, j);
       }

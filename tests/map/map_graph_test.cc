@@ -145,9 +145,10 @@ TEST(MapGraph, ReferenceIndexFollowsTheReferenceKeyFrame) {
   // Weighted observations, by the early-stopping count too (depth everywhere: 2 each).
   const MapPoint& q = *g.points[100];  // keyframes 0, 1 and 2
   EXPECT_EQ(q.weighted_observations(), 6);
-  EXPECT_TRUE(q.has_weighted_observations(6));
-  EXPECT_FALSE(q.has_weighted_observations(7));
-  EXPECT_TRUE(q.has_weighted_observations(0));
+  EXPECT_GE(q.weighted_observations(6), 6);
+  EXPECT_LT(q.weighted_observations(7), 7);
+  EXPECT_EQ(q.weighted_observations(3), 4);  // stops at the first count >= 3
+  EXPECT_EQ(q.weighted_observations(0), 0);  // nothing to count
 }
 
 TEST(MapGraph, NormalAndScaleRange) {

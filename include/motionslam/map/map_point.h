@@ -8,6 +8,7 @@
 /// Thread safety: a MapPoint is touched only while its Map's mutex is held (Map::mutex()).
 
 #include <cstdint>
+#include <limits>
 #include <map>
 #include <memory>
 
@@ -40,10 +41,9 @@ class MapPoint {
   const Observations& observations() const { return obs_; }
   int n_observations() const { return static_cast<int>(obs_.size()); }
   /// Observations counted as ORB-SLAM counts them for RGB-D: 2 where the keypoint had depth
-  /// (it constrains the point like a stereo pair), 1 otherwise.
-  int weighted_observations() const;
-  /// weighted_observations() >= n, stopping as soon as it is known.
-  bool has_weighted_observations(int n) const;
+  /// (it constrains the point like a stereo pair), 1 otherwise. The count stops once it reaches
+  /// `at_most` (a test against a threshold need not count the rest).
+  int weighted_observations(int at_most = std::numeric_limits<int>::max()) const;
   bool observed_by(const KeyFrame* kf) const;
   /// Keypoint index in `kf`, or -1.
   int index_in(const KeyFrame* kf) const;
